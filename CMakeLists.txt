@@ -1,0 +1,107 @@
+cmake_minimum_required(VERSION 3.16)
+
+# deal.II must come before project(): deal_ii_initialize_cached_variables() sets
+# the compiler and CMAKE_BUILD_TYPE (Debug|Release) and empties CMAKE_CXX_FLAGS*.
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Debug or Release" FORCE)
+endif()
+find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} $ENV{DEAL_II_DIR} /usr/share/cmake/deal.II)
+deal_ii_initialize_cached_variables()
+
+project(carneiro VERSION 0.1.0 LANGUAGES CXX)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(GTest REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(benchmark QUIET)
+include(GoogleTest)
+enable_testing()
+
+# --- deal.II as an INTERFACE target (see shared/BUILD.md, traps 1-4) ----------
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  set(_dealii_build DEBUG)
+else()
+  set(_dealii_build RELEASE)
+endif()
+include(${DEAL_II_TARGET_CONFIG})
+set(DEAL_II_TARGET_CONFIG_INCLUDED TRUE)
+add_library(dealii_config INTERFACE)
+target_include_directories(dealii_config SYSTEM INTERFACE ${DEAL_II_INCLUDE_DIRS})
+separate_arguments(_dealii_cxx UNIX_COMMAND "${DEAL_II_CXX_FLAGS} ${DEAL_II_CXX_FLAGS_${_dealii_build}}")
+option(CARNEIRO_RELEASE_DEBUGINFO "keep -g in Release" OFF)
+if(_dealii_build STREQUAL "RELEASE" AND NOT CARNEIRO_RELEASE_DEBUGINFO)
+  list(REMOVE_ITEM _dealii_cxx "-g")
+endif()
+target_compile_options(dealii_config INTERFACE $<$<COMPILE_LANGUAGE:CXX>:${_dealii_cxx}>)
+target_compile_definitions(dealii_config INTERFACE
+  ${DEAL_II_USER_DEFINITIONS} ${DEAL_II_USER_DEFINITIONS_${_dealii_build}})
+separate_arguments(_dealii_ld UNIX_COMMAND "${DEAL_II_LINKER_FLAGS} ${DEAL_II_LINKER_FLAGS_${_dealii_build}}")
+target_link_options(dealii_config INTERFACE ${_dealii_ld})
+target_link_libraries(dealii_config INTERFACE ${DEAL_II_TARGET_${_dealii_build}})
+
+# Flags for our own code (after deal.II's, so they win).
+add_library(project_options INTERFACE)
+target_compile_features(project_options INTERFACE cxx_std_17)
+target_compile_options(project_options INTERFACE -Wall -Wextra
+  $<$<CONFIG:Release>:-O3> $<$<CONFIG:Debug>:-O0 -g>)
+target_compile_definitions(project_options INTERFACE $<$<CONFIG:Release>:NDEBUG>)
+target_include_directories(project_options INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# --- libraries: one per module (sources picked up by folder) --------------------
+file(GLOB DEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dem/*.cc)
+add_library(carneiro_dem STATIC ${DEM_SOURCES})
+target_link_libraries(carneiro_dem PUBLIC dealii_config project_options OpenMP::OpenMP_CXX)
+
+file(GLOB FEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fem/*.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/fem/analytical/*.cc)
+add_library(carneiro_fem STATIC ${FEM_SOURCES})
+target_link_libraries(carneiro_fem PUBLIC dealii_config project_options)
+
+file(GLOB COUPLING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/coupling/*.cc)
+add_library(carneiro_coupling STATIC ${COUPLING_SOURCES})
+target_link_libraries(carneiro_coupling PUBLIC carneiro_dem carneiro_fem)
+
+# --- the program --------------------------------------------------------------
+file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cc)
+if(APP_SOURCES)
+  add_executable(carneiro ${APP_SOURCES})
+  target_link_libraries(carneiro PRIVATE carneiro_coupling)
+endif()
+
+# --- tests ----------------------------------------------------------------------
+foreach(module dem fem coupling)
+  file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/unit/${module}/*_test.cc)
+  if(_tests)
+    add_executable(${module}_tests ${_tests} tests/unit/main.cc)
+    target_link_libraries(${module}_tests PRIVATE carneiro_coupling GTest::gtest)
+    target_compile_definitions(${module}_tests PRIVATE
+      CARNEIRO_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    gtest_discover_tests(${module}_tests
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+      DISCOVERY_TIMEOUT 120
+      PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+  endif()
+endforeach()
+
+# Module boundaries (STYLE.md §1): dem/ may use deal.II base headers only.
+add_test(NAME module_boundaries
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_includes.cmake)
+
+# --- benchmarks (not run by ctest) ----------------------------------------------
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/benchmarks/*.cc)
+if(BENCH_SOURCES)
+  add_executable(dem_benchmark ${BENCH_SOURCES})
+  target_link_libraries(dem_benchmark PRIVATE carneiro_dem)
+endif()
+
+# --- example scenes run by ctest ------------------------------------------------
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/CMakeLists.txt)
+  add_subdirectory(apps)
+endif()

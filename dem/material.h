@@ -1,0 +1,62 @@
+/**
+ * @file material.h
+ * Micro-parameters of a bonded-particle material (PHYSICS.md §1–2).
+ * Plain data: declaration and parsing of the .prm entries live in
+ * dem/parameters.cc so that hot-loop files do not pay for ParameterHandler.
+ */
+#pragma once
+
+#include <limits>
+#include <string>
+
+namespace DEM
+{
+  /** Linear point contact (PHYSICS.md §1.2). */
+  struct ContactMaterial
+  {
+    double contact_modulus  = 50e9; ///< E_c, Pa
+    double stiffness_ratio  = 2.5;  ///< kappa = K_n/K_s, -
+    double friction         = 0.5;  ///< mu, -
+    double normal_damping   = 0.;   ///< viscous beta_n (critical-damping fraction), -
+    double shear_damping    = 0.;   ///< viscous beta_s, -
+  };
+
+  /** How a softened bond unloads (PHYSICS.md §2.3). */
+  enum class UnloadingRule
+  {
+    secant, ///< rule 1: straight back to the origin (damage), default
+    elastic ///< rule 2: with the loading stiffness, leaves a permanent opening
+  };
+
+  /** Parallel bond with the Ma & Huang (2018) softening normal law (PHYSICS.md §1.3–2). */
+  struct BondMaterial
+  {
+    /** Smallest accepted softening coefficient beta: below it the bond is
+     *  practically perfectly plastic in tension and never breaks. */
+    static constexpr double min_softening = 1e-3;
+
+    double modulus            = 50e9;  ///< E_bar_c, Pa
+    double stiffness_ratio    = 2.5;   ///< kappa_bar = k_bar_n/k_bar_s, -
+    double radius_multiplier  = 1.;    ///< lambda_bar, -
+    double tensile_strength   = 20e6;  ///< sigma_bar_c, Pa
+    double shear_strength     = 100e6; ///< tau_bar_c, Pa
+    /** beta = softening stiffness / loading stiffness; +infinity = brittle. */
+    double softening          = 0.1;
+    double moment_factor      = 1.;    ///< beta_bar_m in the peripheral stresses, -
+    UnloadingRule unloading   = UnloadingRule::secant;
+
+    bool
+    brittle() const
+    {
+      return softening == std::numeric_limits<double>::infinity();
+    }
+  };
+
+  /** A material: density plus contact and bond micro-parameters. */
+  struct Material
+  {
+    double          density = 2650.; ///< kg/m^3
+    ContactMaterial contact;
+    BondMaterial    bond;
+  };
+} // namespace DEM
