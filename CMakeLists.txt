@@ -60,12 +60,22 @@ target_link_libraries(carneiro_dem PUBLIC dealii_config project_options OpenMP::
 
 file(GLOB FEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fem/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/fem/analytical/*.cc)
-add_library(carneiro_fem STATIC ${FEM_SOURCES})
-target_link_libraries(carneiro_fem PUBLIC dealii_config project_options)
+if(FEM_SOURCES)
+  add_library(carneiro_fem STATIC ${FEM_SOURCES})
+  target_link_libraries(carneiro_fem PUBLIC dealii_config project_options)
+else()
+  add_library(carneiro_fem INTERFACE)
+  target_link_libraries(carneiro_fem INTERFACE dealii_config project_options)
+endif()
 
 file(GLOB COUPLING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/coupling/*.cc)
-add_library(carneiro_coupling STATIC ${COUPLING_SOURCES})
-target_link_libraries(carneiro_coupling PUBLIC carneiro_dem carneiro_fem)
+if(COUPLING_SOURCES)
+  add_library(carneiro_coupling STATIC ${COUPLING_SOURCES})
+  target_link_libraries(carneiro_coupling PUBLIC carneiro_dem carneiro_fem)
+else()
+  add_library(carneiro_coupling INTERFACE)
+  target_link_libraries(carneiro_coupling INTERFACE carneiro_dem carneiro_fem)
+endif()
 
 # --- the program --------------------------------------------------------------
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cc)
