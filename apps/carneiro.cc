@@ -1,0 +1,229 @@
+/**
+ * carneiro — simulator of the Brazilian test on bonded-particle disks.
+ *
+ *   carneiro SCENE.prm [--output DIR] [--set Section/Entry=value]... [--threads N]
+ *   carneiro --print-parameters     every entry with its documentation and range
+ *   carneiro --help | --version
+ *
+ * Exit codes: 0 success; 1 bad input (nothing run); 2 the run failed.
+ */
+#include <coupling/brazilian_test.h>
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <omp.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace
+{
+  const char *usage =
+    "Usage: carneiro SCENE.prm [options]\n"
+    "  --output DIR                  output directory (overrides Output/Directory)\n"
+    "  --set Section/Entry=value     override an entry of the file (repeatable)\n"
+    "  --threads N                   threads for the particle loops (default: all cores)\n"
+    "  --print-parameters            print every entry with documentation, default and range\n"
+    "  --help                        this text\n"
+    "  --version                     program version\n"
+    "Exit codes: 0 success, 1 bad input, 2 the run failed.\n";
+
+  void
+  declare_all(dealii::ParameterHandler &prm)
+  {
+    prm.declare_entry("Dimension", "2", dealii::Patterns::Integer(2, 3), "2 (disks of thickness t) or 3 (spheres).");
+    prm.declare_entry("Scene", "brazilian", dealii::Patterns::Selection("brazilian"),
+                      "brazilian: a bonded disk between two rigid platens loaded to failure.");
+    Coupling::BrazilianParameters::declare(prm);
+  }
+
+  /** Apply "A/B/Entry=value". */
+  void
+  apply_override(dealii::ParameterHandler &prm, const std::string &assignment)
+  {
+    const auto eq = assignment.find('=');
+    AssertThrow(eq != std::string::npos && eq > 0,
+                dealii::ExcMessage("--set '" + assignment + "': expected Section/Entry=value."));
+    std::string              path  = assignment.substr(0, eq);
+    const std::string        value = assignment.substr(eq + 1);
+    std::vector<std::string> parts;
+    std::size_t              start = 0, slash;
+    while ((slash = path.find('/', start)) != std::string::npos)
+      {
+        parts.push_back(path.substr(start, slash - start));
+        start = slash + 1;
+      }
+    const std::string entry = path.substr(start);
+    for (const auto &s : parts)
+      prm.enter_subsection(s);
+    try
+      {
+        prm.set(entry, value);
+      }
+    catch (...)
+      {
+        for (std::size_t i = 0; i < parts.size(); ++i)
+          prm.leave_subsection();
+        throw;
+      }
+    for (std::size_t i = 0; i < parts.size(); ++i)
+      prm.leave_subsection();
+  }
+
+  template <int dim>
+  int
+  run_brazilian(const Coupling::BrazilianParameters &p)
+  {
+    Coupling::BrazilianTest<dim> scene(p);
+    const auto                   r = scene.run();
+    std::cout << "Brazilian test (" << dim << "D): " << r.n_particles << " particles, " << r.n_bonds << " bonds\n"
+              << "  peak load            " << r.peak_load << " N\n"
+              << "  nominal strength     " << r.nominal_strength / 1e6 << " MPa (2P/(pi D t))\n"
+              << "  displacement at peak " << r.displacement_at_peak * 1e6 << " um\n"
+              << "  broken bonds         " << r.broken_at_peak << " at peak, " << r.broken_at_end << " at end\n"
+              << "  failed               " << (r.failed ? "yes" : "no (stopped by a limit)") << "\n"
+              << "  steps                " << r.steps << " (dt = " << r.time_step << " s)\n"
+              << "  wall time            " << r.genesis_wall_time << " s genesis, " << r.wall_time
+              << " s loading\n"
+              << "  energy balance error " << r.energy_balance_error << "\n"
+              << "  output               " << p.output_directory << "/\n";
+    return 0;
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  dealii::deal_II_exceptions::disable_abort_on_exception();
+  dealii::deal_II_exceptions::suppress_stacktrace_in_exceptions();
+  std::string              file, output;
+  std::vector<std::string> sets;
+  int                      threads = 0;
+  bool                     print   = false;
+  for (int i = 1; i < argc; ++i)
+    {
+      const std::string a = argv[i];
+      auto              next = [&]() -> std::string {
+        if (i + 1 >= argc)
+          {
+            std::cerr << "carneiro: option " << a << " needs a value\n" << usage;
+            std::exit(1);
+          }
+        return argv[++i];
+      };
+      if (a == "--help" || a == "-h")
+        {
+          std::cout << usage;
+          return 0;
+        }
+      else if (a == "--version")
+        {
+          std::cout << "carneiro 0.1.0\n";
+          return 0;
+        }
+      else if (a == "--print-parameters")
+        print = true;
+      else if (a == "--output")
+        output = next();
+      else if (a == "--set")
+        sets.push_back(next());
+      else if (a == "--threads")
+        {
+          const std::string v = next();
+          try
+            {
+              threads = std::stoi(v);
+            }
+          catch (...)
+            {
+              threads = -1;
+            }
+          if (threads < 1)
+            {
+              std::cerr << "carneiro: --threads " << v << ": expected a positive integer\n";
+              return 1;
+            }
+        }
+      else if (!a.empty() && a[0] == '-')
+        {
+          std::cerr << "carneiro: unknown option " << a << "\n" << usage;
+          return 1;
+        }
+      else if (file.empty())
+        file = a;
+      else
+        {
+          std::cerr << "carneiro: more than one parameter file given (" << file << ", " << a << ")\n";
+          return 1;
+        }
+    }
+
+  dealii::ParameterHandler prm;
+  declare_all(prm);
+  if (print)
+    {
+      prm.print_parameters(std::cout, dealii::ParameterHandler::PRM);
+      return 0;
+    }
+  if (file.empty())
+    {
+      std::cerr << "carneiro: no parameter file given\n" << usage;
+      return 1;
+    }
+
+  Coupling::BrazilianParameters p;
+  try
+    {
+      std::ifstream in(file);
+      AssertThrow(in.good(), dealii::ExcMessage("Cannot open the parameter file '" + file + "'."));
+      prm.parse_input(in, file);
+      for (const auto &s : sets)
+        apply_override(prm, s);
+      if (!output.empty())
+        {
+          prm.enter_subsection("Output");
+          prm.set("Directory", output);
+          prm.leave_subsection();
+        }
+      p.parse(prm);
+    }
+  catch (const std::exception &e)
+    {
+      std::cerr << "carneiro: bad input: " << e.what() << std::endl;
+      return 1;
+    }
+  if (threads > 0)
+    omp_set_num_threads(threads);
+
+  try
+    {
+      std::error_code ec;
+      std::filesystem::create_directories(p.output_directory, ec);
+      std::ofstream used(p.output_directory + "/parameters.prm");
+      if (!used.good())
+        {
+          std::cerr << "carneiro: bad input: Output/Directory = '" << p.output_directory
+                    << "' is not writable; choose a writable directory." << std::endl;
+          return 1;
+        }
+      // the values used, defaults included
+      prm.print_parameters(used, dealii::ParameterHandler::PRM);
+      used.close();
+      return p.dimension == 2 ? run_brazilian<2>(p) : run_brazilian<3>(p);
+    }
+  catch (const Coupling::RunFailed &e)
+    {
+      std::cerr << "carneiro: the run failed: " << e.what() << std::endl;
+      return 2;
+    }
+  catch (const std::exception &e)
+    {
+      // problems found while setting up (files, packing, ranges): nothing was run
+      std::cerr << "carneiro: bad input: " << e.what() << std::endl;
+      return 1;
+    }
+}

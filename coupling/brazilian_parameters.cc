@@ -1,0 +1,131 @@
+#include <coupling/brazilian_test.h>
+#include <dem/parameters.h>
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/parameter_handler.h>
+
+namespace Coupling
+{
+  using dealii::Patterns::Bool;
+  using dealii::Patterns::Double;
+  using dealii::Patterns::FileName;
+  using dealii::Patterns::Integer;
+  using dealii::Patterns::Selection;
+
+  void
+  BrazilianParameters::declare(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("Disk");
+    prm.declare_entry("Diameter", "0.05", Double(0.), "Disk diameter D, m.");
+    prm.declare_entry("Thickness", "0.025", Double(0.),
+                      "Disk thickness t, m: the out-of-plane thickness in 2D (used for masses, bond areas and "
+                      "2P/(pi D t)), the cylinder height in 3D.");
+    prm.leave_subsection();
+
+    DEM::declare_packing_parameters(prm);
+    prm.enter_subsection("Packing");
+    prm.declare_entry("Source", "generate", Selection("generate|hdf5|text"),
+                      "generate: dense random packing from the entries below; hdf5: a packing saved by Carneiro; "
+                      "text: one particle per line 'x y r' (2D) or 'x y z r' (3D), metres, bonded here.");
+    prm.declare_entry("File", "", FileName(), "Packing file for Source = hdf5 or text.");
+    prm.declare_entry("Save to", "", FileName(), "Save the generated packing (HDF5) to this file; empty: do not.");
+    prm.leave_subsection();
+
+    DEM::declare_material_parameters(prm);
+    DEM::declare_dem_parameters(prm);
+
+    prm.enter_subsection("Platens");
+    prm.declare_entry("Type", "rigid flat", Selection("rigid flat|rigid jaw"),
+                      "rigid flat: two flat rigid platens (ASTM); rigid jaw: curved rigid jaws (ISRM).");
+    prm.declare_entry("Jaw radius ratio", "1.5", Double(1.01, 100.), "Jaw face radius / disk radius (ISRM: 1.5).");
+    prm.declare_entry("Jaw half angle", "0.5", Double(0.01, 1.5),
+                      "Angular half-extent of the jaw face seen from its own axis, rad.");
+    prm.declare_entry("Friction coefficient", "0", Double(0., 10.), "Coulomb friction between particles and platens.");
+    prm.declare_entry("Speed", "0.05", Double(0.),
+                      "Speed of each platen toward the centre, m/s (nominal strain rate 2v/D).");
+    prm.declare_entry("Ramp time", "1e-4", Double(0.), "Smooth start of the platen speed, s.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Loading");
+    prm.declare_entry("Stop load fraction", "0.5", Double(0., 1.),
+                      "Stop after the peak once the load falls below this fraction of the peak load.");
+    prm.declare_entry("Maximum platen strain", "0.05", Double(0., 1.),
+                      "Stop when the platen-to-platen displacement exceeds this fraction of D.");
+    prm.declare_entry("Maximum steps", "10000000", Integer(1), "Hard limit on the number of time steps.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Output");
+    prm.declare_entry("Directory", "output", FileName(), "Output directory (created if needed).");
+    prm.declare_entry("Statistics interval", "100", Integer(1), "Steps between rows of statistics.csv.");
+    prm.declare_entry("VTU interval", "5000", Integer(0),
+                      "Steps between VTU frames (particles, bonds, cracks); 0: first and last frame only.");
+    prm.declare_entry("Write VTU", "true", Bool(), "Write ParaView files.");
+    prm.declare_entry("Quiet", "false", Bool(), "No progress line on the terminal.");
+    prm.leave_subsection();
+  }
+
+  void
+  BrazilianParameters::parse(dealii::ParameterHandler &prm)
+  {
+    dimension = prm.get_integer("Dimension");
+    prm.enter_subsection("Disk");
+    diameter  = prm.get_double("Diameter");
+    thickness = prm.get_double("Thickness");
+    prm.leave_subsection();
+    AssertThrow(diameter > 0., dealii::ExcMessage("Disk/Diameter = " + std::to_string(diameter) + " m: must be > 0."));
+    AssertThrow(thickness > 0.,
+                dealii::ExcMessage("Disk/Thickness = " + std::to_string(thickness) + " m: must be > 0."));
+
+    packing = DEM::parse_packing_parameters(prm);
+    prm.enter_subsection("Packing");
+    const std::string source = prm.get("Source");
+    packing_source           = source == "generate" ? PackingSource::generate :
+                               source == "hdf5"     ? PackingSource::hdf5 :
+                                                      PackingSource::text;
+    packing_file      = prm.get("File");
+    save_packing_file = prm.get("Save to");
+    prm.leave_subsection();
+    AssertThrow(packing_source == PackingSource::generate || !packing_file.empty(),
+                dealii::ExcMessage("Packing/Source = " + source + " needs Packing/File (now empty)."));
+
+    material = DEM::parse_material_parameters(prm);
+    {
+      const auto s     = DEM::parse_dem_settings<2>(prm, thickness);
+      local_damping    = s.local_damping;
+      time_step_safety = s.time_step_safety;
+      skin_fraction    = s.skin_fraction;
+      check_interval   = s.check_interval;
+      time_step        = DEM::parse_time_step(prm);
+    }
+
+    prm.enter_subsection("Platens");
+    platen_type      = prm.get("Type") == "rigid flat" ? PlatenType::flat : PlatenType::jaw;
+    jaw_radius_ratio = prm.get_double("Jaw radius ratio");
+    jaw_half_angle   = prm.get_double("Jaw half angle");
+    platen_friction  = prm.get_double("Friction coefficient");
+    platen_speed     = prm.get_double("Speed");
+    ramp_time        = prm.get_double("Ramp time");
+    prm.leave_subsection();
+    AssertThrow(platen_speed > 0.,
+                dealii::ExcMessage("Platens/Speed = " + std::to_string(platen_speed) + " m/s: must be > 0."));
+    AssertThrow(platen_speed <= 0.05 * diameter / 1e-4,
+                dealii::ExcMessage("Platens/Speed = " + std::to_string(platen_speed) +
+                                   " m/s is far from quasi-static for this disk (more than 5% of D per 0.1 ms); "
+                                   "lower it."));
+
+    prm.enter_subsection("Loading");
+    stop_load_fraction = prm.get_double("Stop load fraction");
+    max_platen_strain  = prm.get_double("Maximum platen strain");
+    max_steps          = prm.get_integer("Maximum steps");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Output");
+    output_directory    = prm.get("Directory");
+    statistics_interval = prm.get_integer("Statistics interval");
+    vtu_interval        = prm.get_integer("VTU interval");
+    write_vtu           = prm.get_bool("Write VTU");
+    quiet               = prm.get_bool("Quiet");
+    prm.leave_subsection();
+    AssertThrow(!output_directory.empty(), dealii::ExcMessage("Output/Directory is empty; name a directory."));
+  }
+} // namespace Coupling

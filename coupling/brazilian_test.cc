@@ -1,0 +1,382 @@
+#include <coupling/brazilian_test.h>
+#include <dem/particle_io.h>
+#include <dem/particle_output.h>
+#include <dem/vtu_writer.h>
+
+#include <deal.II/base/exceptions.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace Coupling
+{
+  namespace
+  {
+    template <int dim>
+    typename DEM::BondedAssembly<dim>::Settings
+    settings_of(const BrazilianParameters &p)
+    {
+      typename DEM::BondedAssembly<dim>::Settings s;
+      s.thickness        = p.thickness;
+      s.local_damping    = p.local_damping;
+      s.time_step_safety = p.time_step_safety;
+      s.skin_fraction    = p.skin_fraction;
+      s.check_interval   = p.check_interval;
+      return s;
+    }
+
+    double
+    seconds_since(const std::chrono::steady_clock::time_point &t0)
+    {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+
+    void
+    ensure_directory(const std::string &dir)
+    {
+      std::error_code ec;
+      std::filesystem::create_directories(dir, ec);
+      AssertThrow(!ec && std::filesystem::is_directory(dir),
+                  dealii::ExcMessage("Output/Directory = '" + dir + "' cannot be created (" + ec.message() +
+                                     "); choose a writable directory."));
+      const std::string probe = dir + "/.carneiro_write_test";
+      {
+        std::ofstream f(probe);
+        AssertThrow(f.good(), dealii::ExcMessage("Output/Directory = '" + dir +
+                                                 "' is not writable; choose a writable directory."));
+      }
+      std::filesystem::remove(probe, ec);
+    }
+  } // namespace
+
+  template <int dim>
+  BrazilianTest<dim>::BrazilianTest(const BrazilianParameters &parameters)
+    : prm_(parameters)
+    , assembly_(settings_of<dim>(parameters), std::vector<DEM::Material>{parameters.material})
+  {
+    AssertThrow(parameters.dimension == dim,
+                dealii::ExcMessage("Internal: BrazilianTest<" + std::to_string(dim) + "> built for dimension " +
+                                   std::to_string(parameters.dimension)));
+    AssertThrow(parameters.platen_speed > 0.,
+                dealii::ExcMessage("Platens/Speed = " + std::to_string(parameters.platen_speed) +
+                                   " m/s: must be > 0."));
+  }
+
+  template <int dim>
+  void
+  BrazilianTest<dim>::build_specimen(BrazilianResult &result)
+  {
+    auto &a = assembly_;
+    if (prm_.packing_source == BrazilianParameters::PackingSource::generate)
+      {
+        DEM::PackingParameters p = prm_.packing;
+        p.shape                  = DEM::PackingParameters::Shape::disk;
+        p.diameter               = prm_.diameter;
+        p.thickness              = prm_.thickness;
+        result.packing           = DEM::generate_packing<dim>(p, a);
+        if (!prm_.save_packing_file.empty())
+          {
+            DEM::PackingInfo info;
+            info.shape                             = "disk";
+            info.thickness                         = prm_.thickness;
+            info.density                           = prm_.material.density;
+            info.seed                              = p.seed;
+            info.attributes["diameter"]            = prm_.diameter;
+            info.attributes["porosity"]            = result.packing.porosity;
+            info.attributes["mean_coordination"]   = result.packing.mean_coordination;
+            info.attributes["isotropic_stress"]    = result.packing.mean_stress;
+            info.attributes["floater_fraction"]    = result.packing.floater_fraction;
+            DEM::save_packing<dim>(prm_.save_packing_file, a.particles, a.bonds, info);
+          }
+      }
+    else if (prm_.packing_source == BrazilianParameters::PackingSource::hdf5)
+      {
+        DEM::PackingInfo info;
+        DEM::load_packing<dim>(prm_.packing_file, a.particles, a.bonds, info);
+        if (dim == 2)
+          AssertThrow(std::abs(info.thickness - prm_.thickness) <= 1e-9 * prm_.thickness,
+                      dealii::ExcMessage("Packing file '" + prm_.packing_file + "' has thickness " +
+                                         std::to_string(info.thickness) + " m but Disk/Thickness = " +
+                                         std::to_string(prm_.thickness) + " m; make them equal."));
+        a.walls.clear();
+        a.initialize();
+      }
+    else
+      {
+        DEM::import_packing_text<dim>(prm_.packing_file, prm_.material.density, prm_.thickness, a.particles);
+        a.walls.clear();
+        a.install_bonds(prm_.packing.bond_gap_tolerance);
+      }
+    result.n_particles = a.particles.size();
+    result.n_bonds     = a.bonds.size();
+  }
+
+  template <int dim>
+  void
+  BrazilianTest<dim>::place_platens()
+  {
+    auto &     a  = assembly_;
+    const auto &P = a.particles;
+    AssertThrow(P.size() > 0, dealii::ExcMessage("The specimen has no particles."));
+    DEM::Wall<dim> top, bottom;
+    top.name = "top platen";
+    bottom.name = "bottom platen";
+    top.friction = bottom.friction = prm_.platen_friction;
+    top.velocity[1]    = -prm_.platen_speed;
+    bottom.velocity[1] = prm_.platen_speed;
+    top.ramp_time = bottom.ramp_time = prm_.ramp_time;
+    if (prm_.platen_type == BrazilianParameters::PlatenType::flat)
+      {
+        double ymax = -1e300, ymin = 1e300;
+        for (std::size_t i = 0; i < P.size(); ++i)
+          {
+            ymax = std::max(ymax, P.position[i][1] + P.radius[i]);
+            ymin = std::min(ymin, P.position[i][1] - P.radius[i]);
+          }
+        top.point[1]     = ymax;
+        top.normal[1]    = -1.;
+        bottom.point[1]  = ymin;
+        bottom.normal[1] = 1.;
+      }
+    else
+      {
+        const double Rj = prm_.jaw_radius_ratio * 0.5 * prm_.diameter;
+        double       ct = -1e300, cb = 1e300;
+        for (std::size_t i = 0; i < P.size(); ++i)
+          {
+            const double x = P.position[i][0], y = P.position[i][1];
+            const double h = std::sqrt(std::max(0., (Rj - P.radius[i]) * (Rj - P.radius[i]) - x * x));
+            ct             = std::max(ct, y - h);
+            cb             = std::min(cb, y + h);
+          }
+        for (auto *w : {&top, &bottom})
+          {
+            w->shape          = DEM::Wall<dim>::Shape::cylinder;
+            w->radius         = Rj;
+            w->inside         = true;
+            w->arc_half_angle = prm_.jaw_half_angle;
+          }
+        top.point[1]            = ct;
+        top.arc_direction[1]    = 1.;
+        bottom.point[1]         = cb;
+        bottom.arc_direction[1] = -1.;
+      }
+    a.walls.clear();
+    a.walls.push_back(top);
+    a.walls.push_back(bottom);
+    top_    = 0;
+    bottom_ = 1;
+    a.initialize();
+  }
+
+  template <int dim>
+  BrazilianResult
+  BrazilianTest<dim>::run()
+  {
+    BrazilianResult result;
+    const std::string &dir = prm_.output_directory;
+    ensure_directory(dir);
+    const auto t_genesis = std::chrono::steady_clock::now();
+    build_specimen(result);
+    result.genesis_wall_time = seconds_since(t_genesis);
+    place_platens();
+    auto &a = assembly_;
+    if (prm_.time_step > 0.)
+      a.set_time_step(prm_.time_step);
+    a.reset_energy_accounting();
+    result.time_step = a.time_step();
+
+    std::unique_ptr<DEM::PvdCollection> pvd_particles, pvd_bonds, pvd_cracks;
+    if (prm_.write_vtu)
+      {
+        ensure_directory(dir + "/vtu");
+        pvd_particles = std::make_unique<DEM::PvdCollection>(dir + "/particles.pvd");
+        pvd_bonds     = std::make_unique<DEM::PvdCollection>(dir + "/bonds.pvd");
+        pvd_cracks    = std::make_unique<DEM::PvdCollection>(dir + "/cracks.pvd");
+      }
+    std::vector<int> crack_type(a.bonds.size(), -1);
+    auto             frame = [&]() {
+      if (!prm_.write_vtu)
+        return;
+      char name[64];
+      std::snprintf(name, sizeof(name), "%08llu", static_cast<unsigned long long>(a.step_number()));
+      const std::string p = std::string("vtu/particles_") + name + ".vtu";
+      const std::string b = std::string("vtu/bonds_") + name + ".vtu";
+      const std::string c = std::string("vtu/cracks_") + name + ".vtu";
+      const auto        stress = a.particle_stress();
+      DEM::VtuField     sf;
+      sf.name         = "stress";
+      sf.n_components = 9;
+      std::vector<double> values;
+      values.reserve(9 * stress.size());
+      for (const auto &s : stress)
+        for (unsigned int i = 0; i < 3; ++i)
+          for (unsigned int j = 0; j < 3; ++j)
+            values.push_back(i < dim && j < dim ? s[i][j] : 0.);
+      sf.values = std::move(values);
+      DEM::write_particles_vtu<dim>(dir + "/" + p, a.particles, {sf});
+      DEM::write_bonds_vtu<dim>(dir + "/" + b, a.particles, a.bonds);
+      DEM::write_cracks_vtu<dim>(dir + "/" + c, a.particles, a.bonds, a.materials(), crack_type);
+      pvd_particles->add(a.time(), p);
+      pvd_bonds->add(a.time(), b);
+      pvd_cracks->add(a.time(), c);
+    };
+
+    std::ofstream events(dir + "/events.csv");
+    AssertThrow(events.good(), dealii::ExcMessage("Cannot write " + dir + "/events.csv"));
+    events << "step,time_s,type,x_m,y_m" << (dim == 3 ? ",z_m" : "") << ",nx,ny" << (dim == 3 ? ",nz" : "")
+           << ",bond_radius_m,id_a,id_b,platen_displacement_m,load_N\n";
+    events << std::setprecision(10);
+
+    const double D = prm_.diameter, t = prm_.thickness;
+    const auto   t_run = std::chrono::steady_clock::now();
+    std::size_t  n_events_done = 0, broken_now = 0;
+    double       peak = 0., disp_at_peak = 0.;
+    std::uint64_t peak_step = 0;
+    frame();
+    auto record = [&](const double disp_top, const double disp_bot, const double pt, const double pb) {
+      const auto      e = a.energy();
+      const auto      c = a.bond_counts();
+      BrazilianRecord r{a.step_number(), a.time(), disp_top, disp_bot, pt, pb, c.intact, c.softening, c.broken,
+                        e.kinetic, e.stored_contacts + e.stored_bonds, e.boundary_work, e.total_dissipated(),
+                        e.balance_error()};
+      result.records.push_back(r);
+    };
+    double last_print = 0.;
+    try
+    {
+    while (true)
+      {
+        a.step();
+        const auto & wt = a.walls[top_];
+        const auto & wb = a.walls[bottom_];
+        const double pt = wt.force[1], pb = -wb.force[1];
+        const double load = 0.5 * (pt + pb);
+        const double disp = wb.displacement[1] - wt.displacement[1];
+        // annotate new events with the current load and displacement
+        const auto &ev = a.events();
+        for (; n_events_done < ev.size(); ++n_events_done)
+          {
+            const auto &e = ev[n_events_done];
+            if (e.type != DEM::BondEventType::soft_onset)
+              {
+                ++broken_now;
+                crack_type[e.bond] = static_cast<int>(e.type);
+              }
+            events << e.step << ',' << e.time << ',' << DEM::to_string(e.type);
+            for (int d = 0; d < dim; ++d)
+              events << ',' << e.position[d];
+            for (int d = 0; d < dim; ++d)
+              events << ',' << e.normal[d];
+            events << ',' << e.radius << ',' << e.id_a << ',' << e.id_b << ',' << disp << ',' << load << '\n';
+          }
+        if (load > peak)
+          {
+            peak           = load;
+            disp_at_peak   = disp;
+            peak_step      = a.step_number();
+            result.broken_at_peak = broken_now;
+          }
+        if (a.step_number() % prm_.statistics_interval == 0)
+          record(-wt.displacement[1], wb.displacement[1], pt, pb);
+        if (prm_.vtu_interval > 0 && a.step_number() % prm_.vtu_interval == 0)
+          frame();
+        if (!prm_.quiet && seconds_since(t_run) - last_print > 2.)
+          {
+            last_print = seconds_since(t_run);
+            std::cout << "  t = " << std::setprecision(4) << a.time() << " s, displacement " << disp * 1e6
+                      << " um, load " << load << " N (peak " << peak << " N), broken bonds " << broken_now
+                      << ", wall " << std::setprecision(3) << last_print << " s" << std::endl;
+          }
+        const bool dropped = peak > 0. && load < prm_.stop_load_fraction * peak && broken_now > 0 &&
+                             a.step_number() > peak_step;
+        if (dropped)
+          result.failed = true;
+        if (dropped || disp > prm_.max_platen_strain * D || a.step_number() >= prm_.max_steps)
+          break;
+      }
+    }
+    catch (const std::exception &e)
+      {
+        events.flush();
+        throw RunFailed(e.what());
+      }
+    const double disp_end = a.walls[bottom_].displacement[1] - a.walls[top_].displacement[1];
+    record(-a.walls[top_].displacement[1], a.walls[bottom_].displacement[1], a.walls[top_].force[1],
+           -a.walls[bottom_].force[1]);
+    frame();
+    result.wall_time            = seconds_since(t_run);
+    result.steps                = a.step_number();
+    result.peak_load            = peak;
+    result.nominal_strength     = 2. * peak / (M_PI * D * t);
+    result.displacement_at_peak = disp_at_peak;
+    result.broken_at_end        = broken_now;
+    result.energy_balance_error = a.energy().balance_error();
+    result.time_step            = a.time_step();
+    for (const auto &r : result.records)
+      if (r.step <= peak_step && 0.5 * (r.load_top + r.load_bottom) > 0.5 * peak)
+        result.max_platen_imbalance_before_peak =
+          std::max(result.max_platen_imbalance_before_peak, std::abs(r.load_top - r.load_bottom) / peak);
+
+    // statistics.csv
+    {
+      std::ofstream s(dir + "/statistics.csv");
+      AssertThrow(s.good(), dealii::ExcMessage("Cannot write " + dir + "/statistics.csv"));
+      s << "step,time_s,displacement_top_m,displacement_bottom_m,platen_displacement_m,load_top_N,load_bottom_N,"
+           "load_N,nominal_stress_Pa,bonds_intact,bonds_softening,bonds_broken,kinetic_J,stored_J,"
+           "boundary_work_J,dissipated_J,energy_balance_error\n";
+      s << std::setprecision(10);
+      for (const auto &r : result.records)
+        {
+          const double load = 0.5 * (r.load_top + r.load_bottom);
+          s << r.step << ',' << r.time << ',' << r.displacement_top << ',' << r.displacement_bottom << ','
+            << r.displacement_top + r.displacement_bottom << ',' << r.load_top << ',' << r.load_bottom << ','
+            << load << ',' << 2. * load / (M_PI * D * t) << ',' << r.intact << ',' << r.softening << ','
+            << r.broken << ',' << r.kinetic << ',' << r.stored << ',' << r.boundary_work << ',' << r.dissipated
+            << ',' << r.balance_error << '\n';
+        }
+    }
+    // summary.json
+    {
+      std::ofstream s(dir + "/summary.json");
+      AssertThrow(s.good(), dealii::ExcMessage("Cannot write " + dir + "/summary.json"));
+      s << std::setprecision(10) << "{\n"
+        << "  \"scene\": \"brazilian\",\n"
+        << "  \"dimension\": " << dim << ",\n"
+        << "  \"contact_stiffness_convention\": \"" << DEM::contact_stiffness_convention<dim>() << "\",\n"
+        << "  \"platens\": \"" << (prm_.platen_type == BrazilianParameters::PlatenType::flat ? "rigid flat" : "rigid jaw")
+        << "\",\n"
+        << "  \"diameter_m\": " << D << ",\n"
+        << "  \"thickness_m\": " << t << ",\n"
+        << "  \"n_particles\": " << result.n_particles << ",\n"
+        << "  \"n_bonds\": " << result.n_bonds << ",\n"
+        << "  \"n_fe_dofs\": 0,\n"
+        << "  \"packing_porosity\": " << result.packing.porosity << ",\n"
+        << "  \"packing_mean_coordination\": " << result.packing.mean_coordination << ",\n"
+        << "  \"time_step_s\": " << result.time_step << ",\n"
+        << "  \"steps\": " << result.steps << ",\n"
+        << "  \"wall_time_s\": " << result.wall_time << ",\n"
+        << "  \"genesis_wall_time_s\": " << result.genesis_wall_time << ",\n"
+        << "  \"peak_load_N\": " << result.peak_load << ",\n"
+        << "  \"nominal_strength_Pa\": " << result.nominal_strength << ",\n"
+        << "  \"platen_displacement_at_peak_m\": " << result.displacement_at_peak << ",\n"
+        << "  \"platen_displacement_at_end_m\": " << disp_end << ",\n"
+        << "  \"broken_bonds_at_peak\": " << result.broken_at_peak << ",\n"
+        << "  \"broken_bonds_at_end\": " << result.broken_at_end << ",\n"
+        << "  \"failed\": " << (result.failed ? "true" : "false") << ",\n"
+        << "  \"max_platen_imbalance_before_peak\": " << result.max_platen_imbalance_before_peak << ",\n"
+        << "  \"energy_balance_error\": " << result.energy_balance_error << "\n"
+        << "}\n";
+    }
+    return result;
+  }
+
+  template class BrazilianTest<2>;
+  template class BrazilianTest<3>;
+} // namespace Coupling

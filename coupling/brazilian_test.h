@@ -1,0 +1,140 @@
+/**
+ * @file brazilian_test.h
+ * The Brazilian (diametral compression) test scene: a bonded disk (2D) or
+ * cylinder (3D, axis z) between two rigid platens moving toward each other
+ * along y at constant speed (smooth start).  Platens are flat (ASTM) or
+ * curved jaws (ISRM, face radius 1.5 R by default).
+ *
+ * Writes into the output directory: statistics.csv (time series, both
+ * platens), events.csv (bond events with the load at that moment),
+ * summary.json, and vtu/ with particles, bonds and cracks (.pvd collections).
+ */
+#pragma once
+
+#include <dem/assembly.h>
+#include <dem/material.h>
+#include <dem/packing.h>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace dealii
+{
+  class ParameterHandler;
+}
+
+namespace Coupling
+{
+  /** Thrown when a run fails after it started stepping (instability, solver
+   *  failure); what it had was written first. */
+  struct RunFailed : std::runtime_error
+  {
+    using std::runtime_error::runtime_error;
+  };
+
+  struct BrazilianParameters
+  {
+    int    dimension = 2;
+    double diameter  = 0.05;  ///< D, m
+    double thickness = 0.025; ///< t, m (2D: out-of-plane thickness; 3D: cylinder height)
+
+    enum class PackingSource
+    {
+      generate,
+      hdf5,
+      text
+    };
+    PackingSource           packing_source = PackingSource::generate;
+    std::string             packing_file;      ///< for hdf5/text
+    std::string             save_packing_file; ///< write the generated packing here (empty: no)
+    DEM::PackingParameters  packing;
+    DEM::Material           material;
+    double                  local_damping    = 0.7;
+    double                  time_step_safety = 0.8;
+    double                  skin_fraction    = 0.2;
+    unsigned int            check_interval   = 50;
+    double                  time_step        = 0.; ///< 0 = automatic
+
+    enum class PlatenType
+    {
+      flat,
+      jaw
+    };
+    PlatenType platen_type       = PlatenType::flat;
+    double     jaw_radius_ratio  = 1.5;  ///< jaw face radius / disk radius
+    double     jaw_half_angle    = 0.5;  ///< angular half-extent of the jaw face seen from its axis, rad
+    double     platen_friction   = 0.;
+    double     platen_speed      = 0.05; ///< each platen, m/s
+    double     ramp_time         = 1e-4; ///< smooth start, s
+
+    double        stop_load_fraction    = 0.5;  ///< stop after the peak when P < fraction * P_max
+    double        max_platen_strain     = 0.05; ///< stop when the platen–platen displacement / D exceeds this
+    std::uint64_t max_steps             = 10000000;
+
+    std::string  output_directory = "output";
+    unsigned int statistics_interval = 100; ///< steps between statistics rows
+    unsigned int vtu_interval        = 0;   ///< steps between VTU files (0: start, peak and end only)
+    bool         write_vtu           = true;
+    bool         quiet               = false; ///< no progress line
+
+    static void
+    declare(dealii::ParameterHandler &prm);
+    void
+    parse(dealii::ParameterHandler &prm);
+  };
+
+  /** One row of the time series. */
+  struct BrazilianRecord
+  {
+    std::uint64_t step;
+    double        time, displacement_top, displacement_bottom, load_top, load_bottom;
+    std::size_t   intact, softening, broken;
+    double        kinetic, stored, boundary_work, dissipated, balance_error;
+  };
+
+  struct BrazilianResult
+  {
+    std::size_t   n_particles = 0, n_bonds = 0;
+    double        time_step = 0.;
+    std::uint64_t steps     = 0;
+    double        wall_time = 0.; ///< s, loading stage (genesis excluded)
+    double        genesis_wall_time = 0.;
+    double        peak_load = 0.;                     ///< N (mean of both platens)
+    double        nominal_strength = 0.;              ///< 2 P_max/(pi D t), Pa
+    double        displacement_at_peak = 0.;          ///< platen–platen, m
+    std::size_t   broken_at_peak = 0, broken_at_end = 0;
+    bool          failed = false;                     ///< the load dropped below the stop fraction after the peak
+    double        energy_balance_error = 0.;
+    double        max_platen_imbalance_before_peak = 0.; ///< max |P_top - P_bottom|/P_max for P > 0.5 P_max
+    std::vector<BrazilianRecord> records;
+    DEM::PackingReport           packing;
+  };
+
+  template <int dim>
+  class BrazilianTest
+  {
+  public:
+    explicit BrazilianTest(const BrazilianParameters &parameters);
+    /** Build the specimen (generate or load the packing) and load it to failure. */
+    BrazilianResult
+    run();
+
+    const DEM::BondedAssembly<dim> &
+    assembly() const
+    {
+      return assembly_;
+    }
+
+  private:
+    void
+    build_specimen(BrazilianResult &result);
+    void
+    place_platens();
+
+    BrazilianParameters      prm_;
+    DEM::BondedAssembly<dim> assembly_;
+    std::size_t              top_ = 0, bottom_ = 1;
+  };
+} // namespace Coupling

@@ -1,0 +1,930 @@
+#include <dem/assembly.h>
+#include <dem/bond_law.h>
+
+#include <deal.II/base/exceptions.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace DEM
+{
+  namespace
+  {
+    /** Work is cut into chunks of fixed size, independent of the thread count;
+     *  partial sums per chunk are added in chunk order (deterministic). */
+    constexpr std::size_t chunk_size = 1024;
+
+    std::size_t
+    n_chunks(const std::size_t n)
+    {
+      return (n + chunk_size - 1) / chunk_size;
+    }
+
+    inline double
+    damped(const double f, const double v, const double alpha)
+    {
+      // PFC local damping: F_d = -alpha |F| sign(v), per component
+      return f - alpha * std::abs(f) * (v > 0. ? 1. : (v < 0. ? -1. : 0.));
+    }
+    template <int d>
+    inline Vector<d>
+    damped(const Vector<d> &f, const Vector<d> &v, const double alpha)
+    {
+      Vector<d> r;
+      for (unsigned int c = 0; c < d; ++c)
+        r[c] = damped(f[c], v[c], alpha);
+      return r;
+    }
+
+    inline double
+    sq(const double a)
+    {
+      return a * a;
+    }
+    inline double
+    sq(const Vector<3> &a)
+    {
+      return a * a;
+    }
+    inline double
+    sq(const Vector<2> &a)
+    {
+      return a * a;
+    }
+
+    inline bool
+    finite(const double a)
+    {
+      return std::isfinite(a);
+    }
+    template <int d>
+    inline bool
+    finite(const Vector<d> &a)
+    {
+      for (unsigned int c = 0; c < d; ++c)
+        if (!std::isfinite(a[c]))
+          return false;
+      return true;
+    }
+
+    /** Rotate a stored bond moment into the current contact plane: the bending
+     *  part is rotated like a shear force, the twist (3D) is kept along n. */
+    inline double
+    rotate_moment(const double m, const Vector<2> &, const double)
+    {
+      return m;
+    }
+    inline Vector<3>
+    rotate_moment(const Vector<3> &m, const Vector<3> &n, const double spin)
+    {
+      const double twist = m * n;
+      return rotate_into_plane<3>(m - twist * n, n, spin) + twist * n;
+    }
+
+    inline double
+    spin_about(const double, const double, const Vector<2> &, const double)
+    {
+      return 0.;
+    }
+    inline double
+    spin_about(const Vector<3> &wa, const Vector<3> &wb, const Vector<3> &n, const double dt)
+    {
+      return 0.5 * ((wa + wb) * n) * dt;
+    }
+  } // namespace
+
+  double
+  EnergyBudget::balance_error() const
+  {
+    const double lhs   = initial + boundary_work;
+    const double rhs   = kinetic + stored_contacts + stored_bonds + total_dissipated();
+    const double scale = std::max({std::abs(lhs), std::abs(rhs), std::numeric_limits<double>::min()});
+    return std::abs(lhs - rhs) / scale;
+  }
+
+  template <int dim>
+  BondedAssembly<dim>::BondedAssembly(const Settings &settings, const std::vector<Material> &materials)
+    : settings_(settings)
+    , materials_(materials)
+  {
+    AssertThrow(settings.thickness > 0.,
+                dealii::ExcMessage("DEM/Thickness = " + std::to_string(settings.thickness) +
+                                   " m: the out-of-plane thickness must be > 0."));
+    AssertThrow(settings.local_damping >= 0. && settings.local_damping < 1.,
+                dealii::ExcMessage("DEM/Local damping = " + std::to_string(settings.local_damping) +
+                                   ": allowed range is [0, 1)."));
+    AssertThrow(settings.time_step_safety > 0. && settings.time_step_safety <= 1.,
+                dealii::ExcMessage("DEM/Time step safety factor = " + std::to_string(settings.time_step_safety) +
+                                   ": allowed range is (0, 1]."));
+    AssertThrow(settings.skin_fraction > 0.,
+                dealii::ExcMessage("DEM/Verlet skin = " + std::to_string(settings.skin_fraction) +
+                                   " mean radii: must be > 0."));
+    AssertThrow(!materials.empty(), dealii::ExcMessage("No material given to the DEM assembly."));
+  }
+
+  template <int dim>
+  void
+  BondedAssembly<dim>::initialize()
+  {
+    const std::size_t n = particles.size();
+    for (std::size_t i = 0; i < n; ++i)
+      AssertThrow(particles.material[i] < materials_.size(),
+                  dealii::ExcMessage("Particle " + std::to_string(particles.id[i]) + " has material id " +
+                                     std::to_string(particles.material[i]) + " but only " +
+                                     std::to_string(materials_.size()) + " materials are defined."));
+    double mean_r = 0.;
+    for (std::size_t i = 0; i < n; ++i)
+      mean_r += particles.radius[i];
+    mean_r = n > 0 ? mean_r / n : 1.;
+    neighbors_.set_skin(settings_.skin_fraction * mean_r);
+    contact_pairs_.clear();
+    contact_state_.clear();
+    wall_candidates_.clear();
+    wall_state_.clear();
+    update_neighbors(true);
+    bond_force_.assign(bonds.size(), PairForce());
+    bond_flags_.assign(bonds.size(), 0);
+    {
+      std::vector<std::uint32_t> first(bonds.size()), second(bonds.size());
+      for (std::size_t m = 0; m < bonds.size(); ++m)
+        {
+          first[m]  = bonds[m].a;
+          second[m] = bonds[m].b;
+        }
+      build_csr(first, second, bond_offsets_, bond_entries_);
+    }
+    compute_forces();
+    if (automatic_dt_)
+      dt_ = stable_time_step();
+  }
+
+  template <int dim>
+  void
+  BondedAssembly<dim>::build_csr(const std::vector<std::uint32_t> &first, const std::vector<std::uint32_t> &second,
+                                 std::vector<std::uint32_t> &offsets, std::vector<std::uint32_t> &entries) const
+  {
+    // entry = 2*pair + role (0: particle is a, 1: particle is b), in pair order per particle
+    const std::size_t n = particles.size();
+    offsets.assign(n + 1, 0);
+    for (std::size_t k = 0; k < first.size(); ++k)
+      {
+        ++offsets[first[k] + 1];
+        ++offsets[second[k] + 1];
+      }
+    for (std::size_t i = 0; i < n; ++i)
+      offsets[i + 1] += offsets[i];
+    entries.resize(offsets[n]);
+    std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
+    for (std::size_t k = 0; k < first.size(); ++k)
+      {
+        entries[fill[first[k]]++]  = 2 * k;
+        entries[fill[second[k]]++] = 2 * k + 1;
+      }
+  }
+
+  template <int dim>
+  void
+  BondedAssembly<dim>::update_neighbors(const bool force_rebuild)
+  {
+    bool walls_moved = force_rebuild || wall_reference_point_.size() != walls.size();
+    const double half_skin2 = 0.25 * neighbors_.skin() * neighbors_.skin();
+    if (!walls_moved)
+      for (std::size_t w = 0; w < walls.size(); ++w)
+        if ((walls[w].point - wall_reference_point_[w]).norm_square() > half_skin2)
+          walls_moved = true;
+
+    bool rebuilt = false;
+    if (force_rebuild)
+      {
+        neighbors_.rebuild(particles.position, particles.radius);
+        rebuilt = true;
+      }
+    else
+      rebuilt = neighbors_.update(particles.position, particles.radius);
+
+    if (rebuilt)
+      {
+        contact_state_ = transfer_history(contact_pairs_, contact_state_, neighbors_.pairs());
+        contact_pairs_ = neighbors_.pairs();
+        contact_force_.resize(contact_pairs_.size());
+        std::vector<std::uint32_t> first(contact_pairs_.size()), second(contact_pairs_.size());
+        for (std::size_t k = 0; k < contact_pairs_.size(); ++k)
+          {
+            first[k]  = contact_pairs_[k].first;
+            second[k] = contact_pairs_[k].second;
+          }
+        build_csr(first, second, contact_offsets_, contact_entries_);
+      }
+
+    if (rebuilt || walls_moved)
+      {
+        // particles within the skin of a wall; wall moved at most skin/2 since
+        std::vector<ParticlePair>           old_keys, new_keys;
+        std::vector<WallCandidate>          cand;
+        for (const auto &c : wall_candidates_)
+          old_keys.emplace_back(c.wall, c.particle);
+        for (std::size_t w = 0; w < walls.size(); ++w)
+          for (std::size_t i = 0; i < particles.size(); ++i)
+            {
+              double      gap;
+              Vector<dim> n;
+              if (walls[w].gap_and_normal(particles.position[i], particles.radius[i], gap, n) &&
+                  gap < neighbors_.skin())
+                {
+                  cand.push_back({static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(i)});
+                  new_keys.emplace_back(w, i);
+                }
+            }
+        wall_state_      = transfer_history(old_keys, wall_state_, new_keys);
+        wall_candidates_ = std::move(cand);
+        wall_reference_point_.resize(walls.size());
+        for (std::size_t w = 0; w < walls.size(); ++w)
+          wall_reference_point_[w] = walls[w].point;
+      }
+  }
+
+  template <int dim>
+  std::size_t
+  BondedAssembly<dim>::install_bonds(const double gap_tolerance)
+  {
+    AssertThrow(gap_tolerance >= 0.,
+                dealii::ExcMessage("Bond gap tolerance = " + std::to_string(gap_tolerance) + ": must be >= 0."));
+    update_neighbors(true);
+    bonds.clear();
+    for (const auto &pr : contact_pairs_)
+      {
+        const double d   = (particles.position[pr.second] - particles.position[pr.first]).norm();
+        const double ra  = particles.radius[pr.first], rb = particles.radius[pr.second];
+        const double gap = d - ra - rb;
+        if (gap < gap_tolerance * std::min(ra, rb))
+          {
+            Bond<dim> b;
+            b.a = pr.first;
+            b.b = pr.second;
+            bonds.push_back(b);
+          }
+      }
+    initialize();
+    return bonds.size();
+  }
+
+  template <int dim>
+  double
+  BondedAssembly<dim>::stable_time_step() const
+  {
+    const std::size_t n = particles.size();
+    const double      t = settings_.thickness;
+    std::vector<double> k_tran(n, 0.), k_rot(n, 0.);
+    for (std::size_t k = 0; k < contact_pairs_.size(); ++k)
+      {
+        const auto   a = contact_pairs_[k].first, b = contact_pairs_[k].second;
+        const auto  &m = materials_[particles.material[a]];
+        const auto   s = contact_stiffness<dim>(m.contact, particles.radius[a], particles.radius[b], t);
+        const double kt = std::max(s.normal, s.shear);
+        k_tran[a] += kt;
+        k_tran[b] += kt;
+        k_rot[a] += s.shear * sq(particles.radius[a]);
+        k_rot[b] += s.shear * sq(particles.radius[b]);
+      }
+    for (const auto &bd : bonds)
+      {
+        if (bd.state.status == BondStatus::broken)
+          continue;
+        const auto &m = materials_[particles.material[bd.a]];
+        const auto  g = bond_geometry<dim>(m.bond, particles.radius[bd.a], particles.radius[bd.b], t);
+        const double kt = std::max(g.k_normal, g.k_shear);
+        k_tran[bd.a] += kt;
+        k_tran[bd.b] += kt;
+        k_rot[bd.a] += g.k_shear * sq(particles.radius[bd.a]) + g.k_bending + g.k_twist;
+        k_rot[bd.b] += g.k_shear * sq(particles.radius[bd.b]) + g.k_bending + g.k_twist;
+      }
+    for (const auto &c : wall_candidates_)
+      {
+        const auto &m = materials_[particles.material[c.particle]];
+        const auto  s = contact_stiffness<dim>(m.contact, particles.radius[c.particle],
+                                               std::numeric_limits<double>::infinity(), t);
+        k_tran[c.particle] += std::max(s.normal, s.shear);
+        k_rot[c.particle] += s.shear * sq(particles.radius[c.particle]);
+      }
+    double dt = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        double ktr = k_tran[i], kro = k_rot[i];
+        if (ktr == 0.)
+          {
+            // a free particle: assume one contact with an equal particle, so the
+            // step is already safe when it first touches something
+            const auto &m = materials_[particles.material[i]];
+            const auto  s = contact_stiffness<dim>(m.contact, particles.radius[i], particles.radius[i], t);
+            ktr           = std::max(s.normal, s.shear);
+            kro           = s.shear * sq(particles.radius[i]);
+          }
+        dt = std::min(dt, std::sqrt(particles.mass[i] / ktr));
+        if (kro > 0.)
+          dt = std::min(dt, std::sqrt(particles.inertia[i] / kro));
+      }
+    return settings_.time_step_safety * dt;
+  }
+
+  template <int dim>
+  void
+  BondedAssembly<dim>::set_time_step(const double dt)
+  {
+    AssertThrow(dt >= 0. && std::isfinite(dt),
+                dealii::ExcMessage("DEM/Time step = " + std::to_string(dt) + " s: must be >= 0 (0 = automatic)."));
+    if (dt == 0.)
+      {
+        automatic_dt_ = true;
+        dt_           = stable_time_step();
+        return;
+      }
+    const double stable = stable_time_step() / settings_.time_step_safety;
+    if (dt > stable)
+      {
+        std::ostringstream s;
+        s << "DEM/Time step = " << dt << " s exceeds the stable time step " << stable
+          << " s (min sqrt(m/k) over the particles for the current bonds and contacts); "
+             "set a smaller value or 0 for the automatic step.";
+        AssertThrow(false, dealii::ExcMessage(s.str()));
+      }
+    automatic_dt_ = false;
+    dt_           = dt;
+  }
+
+  template <int dim>
+  void
+  BondedAssembly<dim>::kick(const double h)
+  {
+    const std::size_t n     = particles.size();
+    const double      alpha = settings_.local_damping;
+    const std::size_t nc    = n_chunks(n);
+    chunk_sums_.assign(nc, {{0., 0., 0., 0.}});
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(nc); ++c)
+      {
+        double            dissipated = 0.;
+        const std::size_t end        = std::min(n, (c + 1) * chunk_size);
+        for (std::size_t i = c * chunk_size; i < end; ++i)
+          {
+            if (particles.fixed[i])
+              continue;
+            const Vector<dim> v0 = particles.velocity[i];
+            const Vector<dim> f  = damped(particles.force[i], v0, alpha);
+            const Vector<dim> v1 = v0 + (h / particles.mass[i]) * f;
+            particles.velocity[i] = v1;
+            const auto w0 = particles.angular_velocity[i];
+            const auto m  = damped(particles.torque[i], w0, alpha);
+            const auto w1 = w0 + (h / particles.inertia[i]) * m;
+            particles.angular_velocity[i] = w1;
+            if (alpha > 0.)
+              {
+                // work of the damping force over the kick: F_d . (v0+v1)/2 h
+                const Vector<dim> fd = f - particles.force[i];
+                const auto        md = m - particles.torque[i];
+                dissipated -= 0.5 * h * (fd * (v0 + v1) + angular_dot(md, w0 + w1));
+              }
+          }
+        chunk_sums_[c][0] = dissipated;
+      }
+    for (std::size_t c = 0; c < nc; ++c)
+      energy_.local_damping += chunk_sums_[c][0];
+  }
+
+  template <int dim>
+  void
+  BondedAssembly<dim>::drift(const double h)
+  {
+    const std::size_t n = particles.size();
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i)
+      particles.position[i] += h * particles.velocity[i];
+    for (auto &w : walls)
+      {
+        const Vector<dim> du = h * w.velocity_at(time_ + 0.5 * h);
+        w.point += du;
+        w.displacement += du;
+        // half of the boundary work with the force before the motion ...
+        energy_.boundary_work -= 0.5 * (w.force * du);
+      }
+  }
+
+  template <int dim>
+  void
+  BondedAssembly<dim>::compute_forces()
+  {
+    const std::size_t n  = particles.size();
+    const double      t  = settings_.thickness;
+    const double      dt = dt_;
+    const auto &      x  = particles.position;
+    const auto &      v  = particles.velocity;
+    const auto &      w  = particles.angular_velocity;
+    const auto &      r  = particles.radius;
+
+    // --- point contacts, per pair -------------------------------------------------
+    const std::size_t ncp = contact_pairs_.size();
+    const std::size_t ncc = n_chunks(ncp);
+    auto &sums = chunk_sums_;
+    sums.assign(ncc, {{0., 0., 0., 0.}});
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(ncc); ++c)
+      {
+        double            slip = 0., viscous = 0.;
+        const std::size_t end  = std::min(ncp, (c + 1) * chunk_size);
+        for (std::size_t k = c * chunk_size; k < end; ++k)
+          {
+            const std::uint32_t a = contact_pairs_[k].first, b = contact_pairs_[k].second;
+            const Vector<dim>   dx   = x[b] - x[a];
+            const double        rsum = r[a] + r[b];
+            const double        d2   = dx.norm_square();
+            PairForce &         out  = contact_force_[k];
+            auto &              st   = contact_state_[k];
+            if (d2 >= rsum * rsum)
+              {
+                if (st.shear_force.norm_square() > 0.)
+                  {
+                    const auto &m = materials_[particles.material[a]];
+                    slip += 0.5 * st.shear_force.norm_square() /
+                            contact_stiffness<dim>(m.contact, r[a], r[b], t).shear;
+                    st.shear_force = Vector<dim>();
+                  }
+                out = PairForce();
+                continue;
+              }
+            const double      d       = std::sqrt(d2);
+            const Vector<dim> nrm     = dx / d;
+            const double      gap     = d - rsum;
+            const double      lever_a = r[a] + 0.5 * gap, lever_b = r[b] + 0.5 * gap;
+            const Vector<dim> vrel =
+              v[b] + cross(w[b], (-lever_b) * nrm) - v[a] - cross(w[a], lever_a * nrm);
+            const double      vn = vrel * nrm;
+            const Vector<dim> vs = vrel - vn * nrm;
+            const auto &      m  = materials_[particles.material[a]];
+            const auto        s  = contact_stiffness<dim>(m.contact, r[a], r[b], t);
+            st.shear_force       = rotate_into_plane<dim>(st.shear_force, nrm, spin_about(w[a], w[b], nrm, dt));
+            const auto resp      = evaluate_point_contact<dim>(s, m.contact.friction, gap, nrm, vs * dt, st);
+            Vector<dim> f        = resp.force;
+            slip += resp.slip_work;
+            if (m.contact.normal_damping > 0. || m.contact.shear_damping > 0.)
+              {
+                const double      mc = particles.mass[a] * particles.mass[b] / (particles.mass[a] + particles.mass[b]);
+                const Vector<dim> fd = -(2. * m.contact.normal_damping * std::sqrt(mc * s.normal) * vn) * nrm -
+                                       (2. * m.contact.shear_damping * std::sqrt(mc * s.shear)) * vs;
+                f += fd;
+                viscous -= (fd * vrel) * dt;
+              }
+            out.force    = f;
+            out.torque_a = cross(lever_a * nrm, -f);
+            out.torque_b = cross((-lever_b) * nrm, f);
+          }
+        sums[c][0] = slip;
+        sums[c][1] = viscous;
+      }
+    for (std::size_t c = 0; c < ncc; ++c)
+      {
+        energy_.friction += sums[c][0];
+        energy_.viscous_damping += sums[c][1];
+      }
+
+    // --- bonds, per bond -----------------------------------------------------------
+    const std::size_t nb  = bonds.size();
+    const std::size_t nbc = n_chunks(nb);
+    bond_chunk_sums_.assign(nbc, 0.);
+    auto &bond_diss = bond_chunk_sums_;
+    chunk_events_.assign(nbc, 0);
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(nbc); ++c)
+      {
+        double            diss = 0.;
+        std::uint32_t     nev  = 0;
+        const std::size_t end  = std::min(nb, (c + 1) * chunk_size);
+        for (std::size_t k = c * chunk_size; k < end; ++k)
+          {
+            Bond<dim> &bd  = bonds[k];
+            PairForce &out = bond_force_[k];
+            if (bd.state.status == BondStatus::broken)
+              {
+                out = PairForce();
+                continue;
+              }
+            const std::uint32_t a = bd.a, b = bd.b;
+            const Vector<dim>   dx      = x[b] - x[a];
+            const double        d       = dx.norm();
+            const Vector<dim>   nrm     = dx / d;
+            const double        gap     = d - r[a] - r[b];
+            const double        lever_a = r[a] + 0.5 * gap, lever_b = r[b] + 0.5 * gap;
+            const Vector<dim>   vrel =
+              v[b] + cross(w[b], (-lever_b) * nrm) - v[a] - cross(w[a], lever_a * nrm);
+            const double        vn   = vrel * nrm;
+            const auto &        m    = materials_[particles.material[a]];
+            const BondGeometry  g    = bond_geometry<dim>(m.bond, r[a], r[b], t);
+            const double        spin = spin_about(w[a], w[b], nrm, dt);
+            bd.state.shear_force     = rotate_into_plane<dim>(bd.state.shear_force, nrm, spin);
+            bd.state.moment          = rotate_moment(bd.state.moment, nrm, spin);
+            BondKinematics<dim> kin;
+            kin.normal             = nrm;
+            kin.normal_increment   = vn * dt;
+            kin.shear_increment    = (vrel - vn * nrm) * dt;
+            kin.rotation_increment = (w[b] - w[a]) * dt;
+            const auto resp        = evaluate_bond<dim>(m.bond, g, kin, bd.state);
+            diss += resp.dissipated;
+            out.force    = resp.force;
+            out.torque_a = cross(lever_a * nrm, -resp.force) - resp.moment;
+            out.torque_b = cross((-lever_b) * nrm, resp.force) + resp.moment;
+            const std::uint8_t flags = (resp.soft_onset ? 1 : 0) | (resp.broke ? 2 : 0) |
+                                       (resp.broke && resp.break_type == BondEventType::break_shear ? 4 : 0);
+            bond_flags_[k] = flags;
+            nev += flags != 0;
+          }
+        bond_diss[c]     = diss;
+        chunk_events_[c] = nev;
+      }
+    for (std::size_t c = 0; c < nbc; ++c)
+      {
+        energy_.bond_damage += bond_diss[c];
+        if (chunk_events_[c] == 0)
+          continue;
+        const std::size_t end = std::min(nb, (c + 1) * chunk_size);
+        for (std::size_t k = c * chunk_size; k < end; ++k)
+          if (bond_flags_[k])
+            {
+              const auto &      bd  = bonds[k];
+              const Vector<dim> dx  = x[bd.b] - x[bd.a];
+              const double      d   = dx.norm();
+              BondEvent<dim>    ev;
+              ev.step     = step_;
+              ev.time     = time_;
+              ev.bond     = k;
+              ev.normal   = dx / d;
+              ev.position = x[bd.a] + (r[bd.a] + 0.5 * (d - r[bd.a] - r[bd.b])) * ev.normal;
+              ev.radius   = materials_[particles.material[bd.a]].bond.radius_multiplier * std::min(r[bd.a], r[bd.b]);
+              ev.id_a     = particles.id[bd.a];
+              ev.id_b     = particles.id[bd.b];
+              if (bond_flags_[k] & 1)
+                {
+                  ev.type = BondEventType::soft_onset;
+                  events_.push_back(ev);
+                }
+              if (bond_flags_[k] & 2)
+                {
+                  ev.type = (bond_flags_[k] & 4) ? BondEventType::break_shear : BondEventType::break_tensile;
+                  events_.push_back(ev);
+                }
+              bond_flags_[k] = 0;
+            }
+      }
+
+    // --- gather per particle ------------------------------------------------------
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i)
+      {
+        Vector<dim>        f;
+        AngularVector<dim> m{};
+        for (std::uint32_t e = contact_offsets_[i]; e < contact_offsets_[i + 1]; ++e)
+          {
+            const PairForce &pf = contact_force_[contact_entries_[e] >> 1];
+            if (contact_entries_[e] & 1)
+              {
+                f += pf.force;
+                m += pf.torque_b;
+              }
+            else
+              {
+                f -= pf.force;
+                m += pf.torque_a;
+              }
+          }
+        for (std::uint32_t e = bond_offsets_[i]; e < bond_offsets_[i + 1]; ++e)
+          {
+            const PairForce &pf = bond_force_[bond_entries_[e] >> 1];
+            if (bond_entries_[e] & 1)
+              {
+                f += pf.force;
+                m += pf.torque_b;
+              }
+            else
+              {
+                f -= pf.force;
+                m += pf.torque_a;
+              }
+          }
+        particles.force[i]  = f;
+        particles.torque[i] = m;
+      }
+
+    // --- walls (serial: few contacts, fixed order) -----------------------------------
+    for (auto &wl : walls)
+      {
+        wl.force  = Vector<dim>();
+        wl.moment = AngularVector<dim>();
+      }
+    const double inf = std::numeric_limits<double>::infinity();
+    for (std::size_t c = 0; c < wall_candidates_.size(); ++c)
+      {
+        const auto  i  = wall_candidates_[c].particle;
+        auto &      wl = walls[wall_candidates_[c].wall];
+        auto &      st = wall_state_[c];
+        double      gap;
+        Vector<dim> nrm;
+        const auto &m = materials_[particles.material[i]];
+        const auto  s = contact_stiffness<dim>(m.contact, r[i], inf, t);
+        if (!wl.gap_and_normal(x[i], r[i], gap, nrm) || gap >= 0.)
+          {
+            if (st.shear_force.norm_square() > 0.)
+              {
+                energy_.friction += 0.5 * st.shear_force.norm_square() / s.shear;
+                st.shear_force = Vector<dim>();
+              }
+            continue;
+          }
+        const double      lever = r[i] + 0.5 * gap;
+        const Vector<dim> vrel  = wl.velocity_at(time_) - v[i] - cross(w[i], lever * nrm);
+        const double      vn    = vrel * nrm;
+        const Vector<dim> vs    = vrel - vn * nrm;
+        st.shear_force          = rotate_into_plane<dim>(st.shear_force, nrm, 0.);
+        const auto resp         = evaluate_point_contact<dim>(s, wl.friction, gap, nrm, vs * dt, st);
+        energy_.friction += resp.slip_work;
+        const Vector<dim> f = resp.force; // on the wall
+        particles.force[i] -= f;
+        particles.torque[i] += cross(lever * nrm, -f);
+        wl.force += f;
+        wl.moment += cross(x[i] + lever * nrm - wl.point, f);
+      }
+  }
+
+  template <int dim>
+  void
+  BondedAssembly<dim>::step()
+  {
+    AssertThrow(dt_ > 0. && std::isfinite(dt_),
+                dealii::ExcMessage("DEM time step is " + std::to_string(dt_) +
+                                   " s; call initialize() (and install bonds) before stepping."));
+    const double dt = dt_;
+    kick(0.5 * dt);
+    drift(dt);
+    update_neighbors(false);
+    compute_forces();
+    // ... and the other half with the force after it (trapezoid)
+    for (auto &wl : walls)
+      energy_.boundary_work -= 0.5 * (wl.force * (dt * wl.velocity_at(time_ + 0.5 * dt)));
+    kick(0.5 * dt);
+    time_ += dt;
+    ++step_;
+    if (step_ % settings_.check_interval == 0)
+      check_stability();
+  }
+
+  template <int dim>
+  void
+  BondedAssembly<dim>::check_stability()
+  {
+    double      max_v2 = 0.;
+    double      min_r  = std::numeric_limits<double>::infinity();
+    std::size_t worst  = 0;
+    for (std::size_t i = 0; i < particles.size(); ++i)
+      {
+        if (!finite(particles.position[i]) || !finite(particles.velocity[i]))
+          {
+            std::ostringstream s;
+            s << "The DEM run became unstable at step " << step_ << " (t = " << time_ << " s): particle "
+              << particles.id[i] << " has a non-finite position or velocity. Time step " << dt_
+              << " s; lower 'DEM/Time step safety factor' (now " << settings_.time_step_safety
+              << ") or the prescribed time step.";
+            AssertThrow(false, dealii::ExcMessage(s.str()));
+          }
+        const double v2 = particles.velocity[i].norm_square();
+        if (v2 > max_v2)
+          {
+            max_v2 = v2;
+            worst  = i;
+          }
+        min_r = std::min(min_r, particles.radius[i]);
+      }
+    if (particles.size() > 0 && std::sqrt(max_v2) * dt_ > 0.05 * particles.radius[worst])
+      {
+        std::ostringstream s;
+        s << "The DEM run became unstable at step " << step_ << " (t = " << time_ << " s): particle "
+          << particles.id[worst] << " moved " << std::sqrt(max_v2) * dt_ / particles.radius[worst]
+          << " of its radius in one step (limit 0.05). Time step " << dt_ << " s vs stable "
+          << stable_time_step() / settings_.time_step_safety
+          << " s; lower 'DEM/Time step safety factor' or the prescribed time step, or slow the loading.";
+        AssertThrow(false, dealii::ExcMessage(s.str()));
+      }
+    if (automatic_dt_)
+      dt_ = stable_time_step();
+    else
+      {
+        const double stable = stable_time_step() / settings_.time_step_safety;
+        if (dt_ > stable)
+          {
+            std::ostringstream s;
+            s << "DEM/Time step = " << dt_ << " s exceeds the stable step " << stable << " s at step " << step_
+              << " (new contacts stiffened the assembly); set a smaller value or 0 for the automatic step.";
+            AssertThrow(false, dealii::ExcMessage(s.str()));
+          }
+      }
+  }
+
+  template <int dim>
+  EnergyBudget
+  BondedAssembly<dim>::energy() const
+  {
+    EnergyBudget e = energy_;
+    e.kinetic = e.stored_contacts = e.stored_bonds = 0.;
+    const double t = settings_.thickness;
+    for (std::size_t i = 0; i < particles.size(); ++i)
+      e.kinetic += 0.5 * particles.mass[i] * particles.velocity[i].norm_square() +
+                   0.5 * particles.inertia[i] * sq(particles.angular_velocity[i]);
+    for (std::size_t k = 0; k < contact_pairs_.size(); ++k)
+      {
+        const auto   a = contact_pairs_[k].first, b = contact_pairs_[k].second;
+        const double gap = (particles.position[b] - particles.position[a]).norm() - particles.radius[a] -
+                           particles.radius[b];
+        if (gap >= 0.)
+          continue;
+        const auto &m = materials_[particles.material[a]];
+        const auto  s = contact_stiffness<dim>(m.contact, particles.radius[a], particles.radius[b], t);
+        e.stored_contacts += stored_energy<dim>(s, s.normal * gap, contact_state_[k]);
+      }
+    for (std::size_t c = 0; c < wall_candidates_.size(); ++c)
+      {
+        const auto  i = wall_candidates_[c].particle;
+        double      gap;
+        Vector<dim> nrm;
+        if (!walls[wall_candidates_[c].wall].gap_and_normal(particles.position[i], particles.radius[i], gap, nrm) ||
+            gap >= 0.)
+          continue;
+        const auto &m = materials_[particles.material[i]];
+        const auto  s = contact_stiffness<dim>(m.contact, particles.radius[i], std::numeric_limits<double>::infinity(), t);
+        e.stored_contacts += stored_energy<dim>(s, s.normal * gap, wall_state_[c]);
+      }
+    for (const auto &bd : bonds)
+      {
+        if (bd.state.status == BondStatus::broken)
+          continue;
+        const auto &m = materials_[particles.material[bd.a]];
+        const auto  g = bond_geometry<dim>(m.bond, particles.radius[bd.a], particles.radius[bd.b], t);
+        e.stored_bonds += stored_energy<dim>(m.bond, g, bd.state);
+      }
+    return e;
+  }
+
+  template <int dim>
+  void
+  BondedAssembly<dim>::reset_energy_accounting()
+  {
+    energy_         = EnergyBudget();
+    const auto e    = energy();
+    energy_.initial = e.kinetic + e.stored_contacts + e.stored_bonds;
+  }
+
+  template <int dim>
+  BondCounts
+  BondedAssembly<dim>::bond_counts() const
+  {
+    BondCounts c;
+    for (const auto &b : bonds)
+      {
+        if (b.state.status == BondStatus::intact)
+          ++c.intact;
+        else if (b.state.status == BondStatus::softening)
+          ++c.softening;
+        else
+          ++c.broken;
+      }
+    return c;
+  }
+
+  template <int dim>
+  std::vector<unsigned int>
+  BondedAssembly<dim>::coordination() const
+  {
+    std::vector<unsigned int> z(particles.size(), 0);
+    for (const auto &pr : contact_pairs_)
+      {
+        const double d = (particles.position[pr.second] - particles.position[pr.first]).norm();
+        if (d < particles.radius[pr.first] + particles.radius[pr.second])
+          {
+            ++z[pr.first];
+            ++z[pr.second];
+          }
+      }
+    for (const auto &c : wall_candidates_)
+      {
+        double      gap;
+        Vector<dim> nrm;
+        if (walls[c.wall].gap_and_normal(particles.position[c.particle], particles.radius[c.particle], gap, nrm) &&
+            gap < 0.)
+          ++z[c.particle];
+      }
+    return z;
+  }
+
+  template <int dim>
+  double
+  BondedAssembly<dim>::mean_coordination() const
+  {
+    const auto z = coordination();
+    double     s = 0.;
+    for (const auto zi : z)
+      s += zi;
+    return z.empty() ? 0. : s / z.size();
+  }
+
+  template <int dim>
+  std::size_t
+  BondedAssembly<dim>::n_contacts() const
+  {
+    std::size_t n = 0;
+    for (const auto &pr : contact_pairs_)
+      if ((particles.position[pr.second] - particles.position[pr.first]).norm() <
+          particles.radius[pr.first] + particles.radius[pr.second])
+        ++n;
+    return n;
+  }
+
+  template <int dim>
+  dealii::Tensor<2, dim>
+  BondedAssembly<dim>::average_stress(const Vector<dim> &center, const double radius) const
+  {
+    dealii::Tensor<2, dim> s;
+    auto add = [&](const std::uint32_t a, const std::uint32_t b, const Vector<dim> &f) {
+      const Vector<dim> L  = particles.position[b] - particles.position[a];
+      const double      d  = L.norm();
+      const double      g  = d - particles.radius[a] - particles.radius[b];
+      const Vector<dim> xc = particles.position[a] + (particles.radius[a] + 0.5 * g) / d * L;
+      if ((xc - center).norm_square() <= radius * radius)
+        s -= dealii::outer_product(f, L);
+    };
+    for (std::size_t k = 0; k < contact_pairs_.size(); ++k)
+      if (contact_force_[k].force.norm_square() > 0.)
+        add(contact_pairs_[k].first, contact_pairs_[k].second, contact_force_[k].force);
+    for (std::size_t k = 0; k < bonds.size(); ++k)
+      if (bonds[k].state.status != BondStatus::broken)
+        add(bonds[k].a, bonds[k].b, bond_force_[k].force);
+    const double volume =
+      dim == 2 ? M_PI * radius * radius * settings_.thickness : 4. / 3. * M_PI * radius * radius * radius;
+    s /= volume;
+    return 0.5 * (s + dealii::transpose(s));
+  }
+
+  template <int dim>
+  std::vector<dealii::Tensor<2, dim>>
+  BondedAssembly<dim>::particle_stress() const
+  {
+    const std::size_t                   n = particles.size();
+    std::vector<dealii::Tensor<2, dim>> s(n);
+    auto add = [&](const std::uint32_t a, const std::uint32_t b, const Vector<dim> &f) {
+      const Vector<dim> L  = particles.position[b] - particles.position[a];
+      const double      d  = L.norm();
+      const double      g  = d - particles.radius[a] - particles.radius[b];
+      const Vector<dim> nn = L / d;
+      // (x_c - x_p) (x) f(c -> p)
+      s[a] += dealii::outer_product((particles.radius[a] + 0.5 * g) * nn, -f);
+      s[b] += dealii::outer_product(-(particles.radius[b] + 0.5 * g) * nn, f);
+    };
+    for (std::size_t k = 0; k < contact_pairs_.size(); ++k)
+      if (contact_force_[k].force.norm_square() > 0.)
+        add(contact_pairs_[k].first, contact_pairs_[k].second, contact_force_[k].force);
+    for (std::size_t k = 0; k < bonds.size(); ++k)
+      if (bonds[k].state.status != BondStatus::broken)
+        add(bonds[k].a, bonds[k].b, bond_force_[k].force);
+    for (std::size_t c = 0; c < wall_candidates_.size(); ++c)
+      {
+        const auto  i = wall_candidates_[c].particle;
+        double      gap;
+        Vector<dim> nrm;
+        if (!walls[wall_candidates_[c].wall].gap_and_normal(particles.position[i], particles.radius[i], gap, nrm) ||
+            gap >= 0.)
+          continue;
+        const auto &m = materials_[particles.material[i]];
+        const auto  st = contact_stiffness<dim>(m.contact, particles.radius[i],
+                                               std::numeric_limits<double>::infinity(), settings_.thickness);
+        const Vector<dim> f_on_p = -(-(st.normal * gap) * nrm + wall_state_[c].shear_force);
+        s[i] += dealii::outer_product((particles.radius[i] + 0.5 * gap) * nrm, f_on_p);
+      }
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        const double r = particles.radius[i];
+        const double volume = dim == 2 ? M_PI * r * r * settings_.thickness : 4. / 3. * M_PI * r * r * r;
+        s[i]                = 0.5 * (s[i] + dealii::transpose(s[i])) / volume;
+      }
+    return s;
+  }
+
+  template <int dim>
+  std::size_t
+  BondedAssembly<dim>::memory_consumption() const
+  {
+    return particles.size() * ParticleStore<dim>::bytes_per_particle() + bonds.capacity() * sizeof(Bond<dim>) +
+           bond_force_.capacity() * sizeof(PairForce) + bond_flags_.capacity() +
+           bond_entries_.capacity() * sizeof(std::uint32_t) + bond_offsets_.capacity() * sizeof(std::uint32_t) +
+           contact_pairs_.capacity() * (sizeof(ParticlePair) + sizeof(PointContactState<dim>) + sizeof(PairForce)) +
+           contact_entries_.capacity() * sizeof(std::uint32_t) + contact_offsets_.capacity() * sizeof(std::uint32_t) +
+           neighbors_.memory_consumption();
+  }
+
+  template class BondedAssembly<2>;
+  template class BondedAssembly<3>;
+} // namespace DEM

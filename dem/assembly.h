@@ -1,0 +1,275 @@
+/**
+ * @file assembly.h
+ * A bonded-particle assembly and its explicit time integration.
+ *
+ * Owns the particles, bonds, walls and the persistent contact list, and
+ * advances them with velocity Verlet (PHYSICS.md §3.1) under PFC-style local
+ * damping (§3.4).  One step:
+ *   1. half kick with the forces of the previous step;
+ *   2. drift particles and walls;
+ *   3. neighbour-list update (cell list + Verlet skin) when some particle or
+ *      wall has moved more than half the skin; contact history carried over;
+ *   4. forces: point contacts and bonds computed per pair in parallel into
+ *      per-pair buffers, then gathered per particle through a CSR adjacency in
+ *      a fixed order, so the result does not depend on the number of threads;
+ *      then particle–wall contacts (serial, few);
+ *   5. second half kick.
+ * Energies are accumulated in fixed-size chunks summed in a fixed order, for
+ * the same reason.  Stability is watched every few steps (NaN, a particle
+ * moving a sizeable part of its radius in one step, a prescribed time step
+ * above the current stable one) and a violation throws with a diagnostic.
+ */
+#pragma once
+
+#include <dem/bonds.h>
+#include <dem/contact_law.h>
+#include <dem/material.h>
+#include <dem/neighbor_list.h>
+#include <dem/particles.h>
+#include <dem/walls.h>
+
+#include <deal.II/base/tensor.h>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace DEM
+{
+  /** One entry of the bond-event log (PHYSICS.md §4.5). */
+  template <int dim>
+  struct BondEvent
+  {
+    std::uint64_t step = 0;
+    double        time = 0.;           ///< s
+    std::uint32_t bond = 0;            ///< index in the bond list
+    BondEventType type = BondEventType::soft_onset;
+    Vector<dim>   position;            ///< contact point, m
+    Vector<dim>   normal;              ///< unit normal a -> b
+    double        radius = 0.;         ///< bond radius R_bar, m
+    std::uint64_t id_a = 0, id_b = 0;  ///< global particle ids
+  };
+
+  /** Energy budget since the start, J (PHYSICS.md: balance check). */
+  struct EnergyBudget
+  {
+    double kinetic          = 0.; ///< translational + rotational, now
+    double stored_contacts  = 0.; ///< elastic energy in point contacts (incl. walls), now
+    double stored_bonds     = 0.; ///< recoverable elastic energy in bonds, now
+    double boundary_work    = 0.; ///< work done by the walls and prescribed particles on the assembly
+    double local_damping    = 0.; ///< dissipated by local damping
+    double viscous_damping  = 0.; ///< dissipated by contact dashpots
+    double friction         = 0.; ///< dissipated by sliding (and shear force released at separation)
+    double bond_damage      = 0.; ///< dissipated by softening and released at breaks
+    double initial          = 0.; ///< kinetic + stored at the start of the accounting
+
+    double
+    total_dissipated() const
+    {
+      return local_damping + viscous_damping + friction + bond_damage;
+    }
+    /** |initial + work - (kinetic + stored + dissipated)| / scale, scale = the largest term. */
+    double
+    balance_error() const;
+  };
+
+  struct BondCounts
+  {
+    std::size_t intact = 0, softening = 0, broken = 0;
+  };
+
+  template <int dim>
+  class BondedAssembly
+  {
+  public:
+    struct Settings
+    {
+      double       thickness          = 1.;  ///< 2D out-of-plane thickness t, m (ignored in 3D)
+      double       local_damping      = 0.7; ///< alpha of PFC local damping, [0, 1)
+      double       time_step_safety   = 0.8; ///< f_s in dt = f_s min sqrt(m/k), (0, 1]
+      double       skin_fraction      = 0.2; ///< Verlet skin / mean particle radius
+      unsigned int check_interval     = 50;  ///< steps between stability checks and dt updates
+    };
+
+    BondedAssembly(const Settings &settings, const std::vector<Material> &materials);
+
+    ParticleStore<dim>     particles;
+    BondStore<dim>         bonds;
+    std::vector<Wall<dim>> walls;
+
+    const Settings &
+    settings() const
+    {
+      return settings_;
+    }
+    std::vector<Material> &
+    materials()
+    {
+      return materials_;
+    }
+    const std::vector<Material> &
+    materials() const
+    {
+      return materials_;
+    }
+
+    /** Set up contact search and forces for the current particles (call after
+     *  adding or moving particles by hand, or changing radii). */
+    void
+    initialize();
+
+    /** Bond every pair whose gap is below @p gap_tolerance times the smaller
+     *  radius (new bonds carry no force: reference state = now); returns the
+     *  number of bonds.  Replaces existing bonds. */
+    std::size_t
+    install_bonds(const double gap_tolerance);
+
+    /** f_s * min over particles of sqrt(m/k_tran), sqrt(I/k_rot), with k summed over
+     *  the bonds and all candidate contacts (PHYSICS.md §3.2), s. */
+    double
+    stable_time_step() const;
+
+    /** Use a prescribed time step (s); it is checked against the stable step
+     *  now and at every stability check.  0 selects the automatic step. */
+    void
+    set_time_step(const double dt);
+    double
+    time_step() const
+    {
+      return dt_;
+    }
+    bool
+    automatic_time_step() const
+    {
+      return automatic_dt_;
+    }
+
+    /** Advance one step. */
+    void
+    step();
+
+    double
+    time() const
+    {
+      return time_;
+    }
+    std::uint64_t
+    step_number() const
+    {
+      return step_;
+    }
+
+    /** Current energies (computes the stored energies, O(N)). */
+    EnergyBudget
+    energy() const;
+    /** Start the energy accounting afresh from the current state. */
+    void
+    reset_energy_accounting();
+
+    const std::vector<BondEvent<dim>> &
+    events() const
+    {
+      return events_;
+    }
+    BondCounts
+    bond_counts() const;
+
+    /** Number of touching contacts (particle–particle and particle–wall) of each particle. */
+    std::vector<unsigned int>
+    coordination() const;
+    /** Mean number of touching contacts per particle. */
+    double
+    mean_coordination() const;
+    /** Touching particle–particle contacts. */
+    std::size_t
+    n_contacts() const;
+    /** Candidate pairs in the neighbour list. */
+    std::size_t
+    n_candidate_pairs() const
+    {
+      return contact_pairs_.size();
+    }
+    std::size_t
+    n_neighbor_builds() const
+    {
+      return neighbors_.n_builds();
+    }
+
+    /** Average stress (tension positive) in the circle (2D, thickness t) or sphere
+     *  of @p radius around @p center: -(1/V) sum F (x) L over contacts and bonds
+     *  whose contact point lies inside (PHYSICS.md §4.1), symmetric part, Pa. */
+    dealii::Tensor<2, dim>
+    average_stress(const Vector<dim> &center, const double radius) const;
+    /** Per-particle (Love–Weber) stress, symmetric part, Pa (PHYSICS.md §4.2). */
+    std::vector<dealii::Tensor<2, dim>>
+    particle_stress() const;
+
+    /** Contact history, aligned with the candidate pairs (for checkpoints). */
+    const std::vector<ParticlePair> &
+    contact_pairs() const
+    {
+      return contact_pairs_;
+    }
+    std::vector<PointContactState<dim>> &
+    contact_states()
+    {
+      return contact_state_;
+    }
+
+    /** Bytes held per particle and per bond by the engine. */
+    std::size_t
+    memory_consumption() const;
+
+  private:
+    struct PairForce
+    {
+      Vector<dim>        force;     ///< on b
+      AngularVector<dim> torque_a{}; ///< total torque on a
+      AngularVector<dim> torque_b{}; ///< total torque on b
+    };
+    struct WallCandidate
+    {
+      std::uint32_t wall, particle;
+    };
+
+    void
+    kick(const double h);
+    void
+    drift(const double h);
+    void
+    update_neighbors(const bool force_rebuild);
+    void
+    build_csr(const std::vector<std::uint32_t> &first, const std::vector<std::uint32_t> &second,
+              std::vector<std::uint32_t> &offsets, std::vector<std::uint32_t> &entries) const;
+    void
+    compute_forces();
+    void
+    check_stability();
+
+    Settings              settings_;
+    std::vector<Material> materials_;
+    double                dt_           = 0.;
+    bool                  automatic_dt_ = true;
+    double                time_         = 0.;
+    std::uint64_t         step_         = 0;
+
+    NeighborList<dim>                   neighbors_;
+    std::vector<ParticlePair>           contact_pairs_;
+    std::vector<PointContactState<dim>> contact_state_;
+    std::vector<PairForce>              contact_force_, bond_force_;
+    std::vector<std::uint32_t>          contact_offsets_, contact_entries_;
+    std::vector<std::uint32_t>          bond_offsets_, bond_entries_;
+    std::vector<std::uint8_t>           bond_flags_;
+
+    std::vector<WallCandidate>          wall_candidates_;
+    std::vector<PointContactState<dim>> wall_state_;
+    std::vector<Vector<dim>>            wall_reference_point_;
+
+    std::vector<std::array<double, 4>>  chunk_sums_;
+    std::vector<double>                 bond_chunk_sums_;
+    std::vector<std::uint32_t>          chunk_events_;
+
+    EnergyBudget                energy_;
+    std::vector<BondEvent<dim>> events_;
+  };
+} // namespace DEM

@@ -1,0 +1,384 @@
+#include <dem/packing.h>
+
+#include <deal.II/base/exceptions.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <sstream>
+
+namespace DEM
+{
+  namespace
+  {
+    template <int dim>
+    double
+    solid_volume(const double r, const double thickness)
+    {
+      return dim == 2 ? M_PI * r * r * thickness : 4. / 3. * M_PI * r * r * r;
+    }
+
+    std::string
+    str(const double v)
+    {
+      std::ostringstream s;
+      s << v;
+      return s.str();
+    }
+
+    void
+    check(const PackingParameters &p, const int dim)
+    {
+      using dealii::ExcMessage;
+      AssertThrow(p.min_radius > 0., ExcMessage("Packing/Minimum radius = " + str(p.min_radius) + " m: must be > 0."));
+      AssertThrow(p.radius_ratio >= 1. && p.radius_ratio <= 10.,
+                  ExcMessage("Packing/Radius ratio = " + str(p.radius_ratio) + ": allowed range is [1, 10]."));
+      const double lo = dim == 2 ? 0.12 : 0.30;
+      AssertThrow(p.porosity >= lo && p.porosity <= 0.6,
+                  ExcMessage("Packing/Porosity = " + str(p.porosity) + ": allowed range for " + std::to_string(dim) +
+                             "D is [" + str(lo) + ", 0.6] (random packings cannot be denser without large overlaps)."));
+      AssertThrow(p.isotropic_stress >= 0.,
+                  ExcMessage("Packing/Isotropic stress = " + str(p.isotropic_stress) + " Pa: must be >= 0."));
+      AssertThrow(p.max_floater_fraction >= 0. && p.max_floater_fraction <= 1.,
+                  ExcMessage("Packing/Maximum floater fraction = " + str(p.max_floater_fraction) +
+                             ": allowed range is [0, 1]."));
+      AssertThrow(p.bond_gap_tolerance >= 0. && p.bond_gap_tolerance <= 1.,
+                  ExcMessage("Packing/Bond gap tolerance = " + str(p.bond_gap_tolerance) +
+                             ": allowed range is [0, 1] (fraction of the smaller radius)."));
+      const double rmax = p.min_radius * p.radius_ratio;
+      if (p.shape == PackingParameters::Shape::disk)
+        {
+          AssertThrow(p.diameter >= 8. * rmax,
+                      ExcMessage("Disk/Diameter = " + str(p.diameter) + " m is less than 4 particle diameters (" +
+                                 str(8. * rmax) + " m); enlarge the disk or lower Packing/Minimum radius."));
+          if (dim == 3)
+            AssertThrow(p.thickness >= 2. * rmax,
+                        ExcMessage("Disk/Thickness = " + str(p.thickness) + " m is less than one particle diameter (" +
+                                   str(2. * rmax) + " m)."));
+        }
+      else
+        for (int d = 0; d < dim; ++d)
+          AssertThrow(p.box_size[d] >= 4. * rmax,
+                      ExcMessage("Packing/Box size[" + std::to_string(d) + "] = " + str(p.box_size[d]) +
+                                 " m is less than 2 particle diameters (" + str(4. * rmax) + " m)."));
+    }
+
+    /** Vessel walls (frictionless). */
+    template <int dim>
+    std::vector<Wall<dim>>
+    vessel(const PackingParameters &p)
+    {
+      std::vector<Wall<dim>> walls;
+      if (p.shape == PackingParameters::Shape::disk)
+        {
+          Wall<dim> c;
+          c.name   = "vessel";
+          c.shape  = Wall<dim>::Shape::cylinder;
+          c.radius = 0.5 * p.diameter;
+          c.inside = true;
+          walls.push_back(c);
+          if (dim == 3)
+            for (int s = 0; s < 2; ++s)
+              {
+                Wall<dim> w;
+                w.name      = s == 0 ? "vessel bottom" : "vessel top";
+                w.point[2]  = (s == 0 ? -0.5 : 0.5) * p.thickness;
+                w.normal[2] = s == 0 ? 1. : -1.;
+                walls.push_back(w);
+              }
+        }
+      else
+        for (int d = 0; d < dim; ++d)
+          for (int s = 0; s < 2; ++s)
+            {
+              Wall<dim> w;
+              w.name      = "vessel";
+              w.point[d]  = s == 0 ? 0. : p.box_size[d];
+              w.normal[d] = s == 0 ? 1. : -1.;
+              walls.push_back(w);
+            }
+      return walls;
+    }
+
+    /** Random point where a particle of radius r fits inside the vessel. */
+    template <int dim>
+    Vector<dim>
+    random_point(const PackingParameters &p, const double r, std::mt19937_64 &rng)
+    {
+      std::uniform_real_distribution<double> u(0., 1.);
+      Vector<dim>                            x;
+      if (p.shape == PackingParameters::Shape::disk)
+        {
+          const double R = 0.5 * p.diameter - r;
+          do
+            {
+              x[0] = R * (2. * u(rng) - 1.);
+              x[1] = R * (2. * u(rng) - 1.);
+          } while (x[0] * x[0] + x[1] * x[1] > R * R);
+          if (dim == 3)
+            x[dim - 1] = (0.5 * p.thickness - r) * (2. * u(rng) - 1.);
+        }
+      else
+        for (int d = 0; d < dim; ++d)
+          x[d] = r + (p.box_size[d] - 2. * r) * u(rng);
+      return x;
+    }
+
+    /** Relax until the kinetic energy is a small fraction of the stored one
+     *  (or @p max_steps); returns the steps taken. */
+    template <int dim>
+    std::uint64_t
+    relax(BondedAssembly<dim> &a, const std::uint64_t max_steps, const double ratio = 1e-4)
+    {
+      std::uint64_t s = 0;
+      while (s < max_steps)
+        {
+          for (unsigned int k = 0; k < 50; ++k)
+            a.step();
+          s += 50;
+          const auto e = a.energy();
+          if (e.kinetic <= ratio * (e.stored_contacts + e.stored_bonds))
+            break;
+        }
+      return s;
+    }
+
+    template <int dim>
+    void
+    calm(BondedAssembly<dim> &a)
+    {
+      for (std::size_t i = 0; i < a.particles.size(); ++i)
+        {
+          a.particles.velocity[i]         = Vector<dim>();
+          a.particles.angular_velocity[i] = angular_zero<dim>();
+        }
+    }
+
+    /** Mean compressive stress inside the vessel, measured in a central region. */
+    template <int dim>
+    double
+    mean_pressure(const PackingParameters &p, const BondedAssembly<dim> &a)
+    {
+      Vector<dim> c;
+      double      rad;
+      if (p.shape == PackingParameters::Shape::disk)
+        {
+          rad = 0.4 * p.diameter;
+          if (dim == 3)
+            rad = std::min(rad, 0.5 * p.thickness);
+        }
+      else
+        {
+          rad = 1e300;
+          for (int d = 0; d < dim; ++d)
+            {
+              c[d] = 0.5 * p.box_size[d];
+              rad  = std::min(rad, 0.4 * p.box_size[d]);
+            }
+        }
+      const auto s = a.average_stress(c, rad);
+      return -dealii::trace(s) / dim;
+    }
+  } // namespace
+
+  template <int dim>
+  double
+  vessel_volume(const PackingParameters &p)
+  {
+    if (p.shape == PackingParameters::Shape::disk)
+      return M_PI * 0.25 * p.diameter * p.diameter * p.thickness;
+    double v = dim == 2 ? p.thickness : 1.;
+    for (int d = 0; d < dim; ++d)
+      v *= p.box_size[d];
+    return v;
+  }
+
+  template <int dim>
+  PackingReport
+  generate_packing(const PackingParameters &p, BondedAssembly<dim> &a)
+  {
+    check(p, dim);
+    const double t = a.settings().thickness;
+    if (dim == 2)
+      AssertThrow(std::abs(t - p.thickness) <= 1e-12 * p.thickness,
+                  dealii::ExcMessage("The DEM thickness (" + str(t) + " m) differs from the packing thickness (" +
+                                     str(p.thickness) + " m); they must be the same in 2D."));
+    std::mt19937_64                        rng(p.seed);
+    std::uniform_real_distribution<double> radius_dist(p.min_radius, p.min_radius * p.radius_ratio);
+    const double                           volume = vessel_volume<dim>(p);
+
+    // 1. radii for the target porosity (largest first, for the placement)
+    std::vector<double> radii;
+    double              solid = 0.;
+    while (solid < (1. - p.porosity) * volume)
+      {
+        radii.push_back(radius_dist(rng));
+        solid += solid_volume<dim>(radii.back(), t);
+      }
+    // the last particle overshoots: drop it if that is closer to the target
+    if (radii.size() > 1 &&
+        std::abs(solid - solid_volume<dim>(radii.back(), t) - (1. - p.porosity) * volume) <
+          std::abs(solid - (1. - p.porosity) * volume))
+      radii.pop_back();
+    std::sort(radii.begin(), radii.end(), std::greater<double>());
+
+    // 2. random sequential addition at a reduced radius, with a cell grid
+    const double scale0 = 0.7;
+    const double rmax   = p.min_radius * p.radius_ratio;
+    const double h      = 2. * scale0 * rmax;
+    Vector<dim>  lo, hi;
+    if (p.shape == PackingParameters::Shape::disk)
+      {
+        for (int d = 0; d < 2; ++d)
+          {
+            lo[d] = -0.5 * p.diameter;
+            hi[d] = 0.5 * p.diameter;
+          }
+        if (dim == 3)
+          {
+            lo[dim - 1] = -0.5 * p.thickness;
+            hi[dim - 1] = 0.5 * p.thickness;
+          }
+      }
+    else
+      for (int d = 0; d < dim; ++d)
+        hi[d] = p.box_size[d];
+    unsigned int nc[3] = {1, 1, 1};
+    for (int d = 0; d < dim; ++d)
+      nc[d] = std::max(1u, static_cast<unsigned int>((hi[d] - lo[d]) / h));
+    std::vector<std::vector<std::uint32_t>> cells(nc[0] * nc[1] * nc[2]);
+    auto cell_of = [&](const Vector<dim> &x, int *idx) {
+      for (int d = 0; d < 3; ++d)
+        idx[d] = 0;
+      for (int d = 0; d < dim; ++d)
+        idx[d] = std::min<int>(nc[d] - 1, std::max(0, static_cast<int>((x[d] - lo[d]) / (hi[d] - lo[d]) * nc[d])));
+    };
+
+    ParticleStore<dim> &P = a.particles;
+    P.clear();
+    P.reserve(radii.size());
+    const double density = a.materials()[0].density;
+    for (const double r : radii)
+      {
+        const double rs = scale0 * r;
+        bool         placed = false;
+        for (unsigned int attempt = 0; attempt < 5000 && !placed; ++attempt)
+          {
+            const Vector<dim> x = random_point<dim>(p, rs, rng);
+            int               c[3];
+            cell_of(x, c);
+            bool ok = true;
+            for (int i = std::max(0, c[0] - 1); ok && i <= std::min<int>(nc[0] - 1, c[0] + 1); ++i)
+              for (int j = std::max(0, c[1] - 1); ok && j <= std::min<int>(nc[1] - 1, c[1] + 1); ++j)
+                for (int k = std::max(0, c[2] - 1); ok && k <= std::min<int>(nc[2] - 1, c[2] + 1); ++k)
+                  for (const auto q : cells[(k * nc[1] + j) * nc[0] + i])
+                    if ((P.position[q] - x).norm_square() < (P.radius[q] + rs) * (P.radius[q] + rs))
+                      {
+                        ok = false;
+                        break;
+                      }
+            if (ok)
+              {
+                cells[(c[2] * nc[1] + c[1]) * nc[0] + c[0]].push_back(P.size());
+                P.add(x, rs, density, t);
+                placed = true;
+              }
+          }
+        AssertThrow(placed, dealii::ExcMessage("Packing: could not place particle " + std::to_string(P.size()) +
+                                               " of " + std::to_string(radii.size()) +
+                                               " without overlap; raise Packing/Porosity (now " + str(p.porosity) +
+                                               ")."));
+      }
+
+    // 3. frictionless growth to full size, relaxing in between
+    std::vector<double> friction;
+    for (auto &m : a.materials())
+      {
+        friction.push_back(m.contact.friction);
+        m.contact.friction = 0.;
+      }
+    a.bonds.clear();
+    a.walls = vessel<dim>(p);
+    PackingReport report;
+    const unsigned int stages = 20;
+    for (unsigned int s = 1; s <= stages; ++s)
+      {
+        const double f = scale0 + (1. - scale0) * s / stages;
+        for (std::size_t i = 0; i < P.size(); ++i)
+          P.radius[i] = f * radii[i];
+        P.update_mass(density, t);
+        calm(a);
+        a.initialize();
+        report.steps += relax(a, s == stages ? 20000 : 400);
+      }
+
+    // 4. servo the mean stress to the target by a uniform radius scaling
+    if (p.isotropic_stress > 0.)
+      {
+        double stiffness = a.materials()[0].contact.contact_modulus; // d(pressure)/d(strain), first guess
+        double pressure  = mean_pressure(p, a);
+        for (unsigned int it = 0; it < 40 && std::abs(pressure - p.isotropic_stress) > 0.1 * p.isotropic_stress; ++it)
+          {
+            double strain = (p.isotropic_stress - pressure) / stiffness;
+            strain        = std::max(-0.005, std::min(0.005, strain));
+            for (std::size_t i = 0; i < P.size(); ++i)
+              P.radius[i] *= 1. + strain;
+            P.update_mass(density, t);
+            calm(a);
+            a.initialize();
+            report.steps += relax(a, 5000);
+            const double new_pressure = mean_pressure(p, a);
+            if (std::abs(new_pressure - pressure) > 1e-3 * p.isotropic_stress && std::abs(strain) > 0.)
+              stiffness = std::max(1e-3 * a.materials()[0].contact.contact_modulus,
+                                   std::abs((new_pressure - pressure) / strain));
+            pressure = new_pressure;
+          }
+      }
+
+    // 5. floaters: grow them a little and relax, until few are left
+    for (unsigned int it = 0; it < 20; ++it)
+      {
+        const auto  z = a.coordination();
+        std::size_t n_float = 0;
+        for (std::size_t i = 0; i < P.size(); ++i)
+          if (z[i] < p.min_contacts)
+            ++n_float;
+        report.floater_fraction = double(n_float) / P.size();
+        if (report.floater_fraction <= p.max_floater_fraction)
+          break;
+        for (std::size_t i = 0; i < P.size(); ++i)
+          if (z[i] < p.min_contacts)
+            P.radius[i] *= 1.01;
+        P.update_mass(density, t);
+        calm(a);
+        a.initialize();
+        report.steps += relax(a, 3000);
+      }
+
+    report.mean_stress       = mean_pressure(p, a);
+    report.mean_coordination = a.mean_coordination();
+    double solid_now         = 0.;
+    for (std::size_t i = 0; i < P.size(); ++i)
+      solid_now += solid_volume<dim>(P.radius[i], t);
+    report.porosity    = 1. - solid_now / volume;
+    report.volume      = volume;
+    report.n_particles = P.size();
+
+    // 6. bond, remove the vessel, restore friction, let locked-in forces relax
+    for (std::size_t m = 0; m < a.materials().size(); ++m)
+      a.materials()[m].contact.friction = friction[m];
+    calm(a);
+    report.n_bonds = a.install_bonds(p.bond_gap_tolerance);
+    a.walls.clear();
+    a.initialize();
+    report.steps += relax(a, 5000);
+    calm(a);
+    a.initialize();
+    return report;
+  }
+
+  template PackingReport generate_packing<2>(const PackingParameters &, BondedAssembly<2> &);
+  template PackingReport generate_packing<3>(const PackingParameters &, BondedAssembly<3> &);
+  template double vessel_volume<2>(const PackingParameters &);
+  template double vessel_volume<3>(const PackingParameters &);
+} // namespace DEM

@@ -1,0 +1,75 @@
+/**
+ * @file packing.h
+ * Specimen genesis (PHYSICS.md §3.6): a dense random packing of particles with
+ * radii uniform in [R_min, R_max] inside a vessel of rigid frictionless walls —
+ * a circle (2D disk), a cylinder with end planes (3D disk/cylinder) or a box
+ * (rectangle/prism) — at a target porosity under a small isotropic stress,
+ * with floaters (particles with fewer than 3 contacts) reduced below a
+ * threshold, then bonded.
+ *
+ * Steps: radii are drawn until the solid volume reaches (1 - n) V; particles
+ * are placed by random sequential addition at a reduced radius (no overlap);
+ * the radii are grown back in stages with frictionless relaxation in between;
+ * a uniform radius servo then brings the mean stress to the target; floaters
+ * are grown slightly and relaxed again; finally bonds are installed at every
+ * pair closer than the gap tolerance and the vessel is removed.
+ */
+#pragma once
+
+#include <dem/assembly.h>
+#include <dem/bonds.h>
+#include <dem/material.h>
+#include <dem/particles.h>
+
+#include <cstdint>
+#include <string>
+
+namespace DEM
+{
+  struct PackingParameters
+  {
+    enum class Shape
+    {
+      disk, ///< 2D: circle of diameter D; 3D: cylinder of diameter D, height = thickness, axis z
+      box   ///< 2D: rectangle; 3D: rectangular prism; lower corner at the origin
+    };
+    Shape  shape        = Shape::disk;
+    double diameter     = 0.05;  ///< disk/cylinder diameter D, m
+    double thickness    = 0.025; ///< 2D: out-of-plane thickness t; 3D disk: cylinder height, m
+    double box_size[3]  = {0.05, 0.1, 0.05}; ///< box edge lengths, m
+    double min_radius   = 0.5e-3; ///< R_min, m
+    double radius_ratio = 1.66;   ///< R_max/R_min, >= 1
+    double porosity     = 0.16;   ///< target porosity n (solid volume of the particles, overlaps ignored)
+    double isotropic_stress   = 0.1e6; ///< target mean compressive stress before bonding, Pa (>= 0)
+    unsigned int min_contacts = 3;     ///< floater threshold n_f
+    double max_floater_fraction = 0.05;  ///< accepted fraction of floaters
+    double bond_gap_tolerance   = 0.05;  ///< bond pairs with gap < tol * min(R_a, R_b)
+    std::uint64_t seed = 1;
+  };
+
+  /** What the genesis achieved. */
+  struct PackingReport
+  {
+    std::size_t  n_particles = 0, n_bonds = 0;
+    double       porosity = 0.;          ///< final porosity (overlaps ignored, as in PFC)
+    double       mean_stress = 0.;       ///< mean compressive stress before bonding, Pa
+    double       mean_coordination = 0.; ///< contacts per particle before bonding
+    double       floater_fraction = 0.;
+    double       volume = 0.;            ///< vessel volume, m^3
+    std::uint64_t steps = 0;             ///< relaxation steps used
+  };
+
+  /**
+   * Generate a bonded packing into @p assembly (its particles, bonds and walls
+   * are replaced; the walls are removed at the end).  The assembly's first
+   * material is used; friction is switched off during genesis and restored.
+   */
+  template <int dim>
+  PackingReport
+  generate_packing(const PackingParameters &parameters, BondedAssembly<dim> &assembly);
+
+  /** Volume of the vessel (2D: area times thickness), m^3. */
+  template <int dim>
+  double
+  vessel_volume(const PackingParameters &parameters);
+} // namespace DEM

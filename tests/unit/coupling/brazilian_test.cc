@@ -1,0 +1,100 @@
+// The first end-to-end scene: a small bonded disk between rigid flat platens.
+#include <coupling/brazilian_test.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+using namespace Coupling;
+
+namespace
+{
+  std::string
+  temp_dir(const std::string &name)
+  {
+    const auto d = std::filesystem::temp_directory_path() / ("carneiro_test_" + name);
+    std::filesystem::remove_all(d);
+    std::filesystem::create_directories(d);
+    return d.string();
+  }
+
+  BrazilianParameters
+  small_disk(const std::string &dir)
+  {
+    BrazilianParameters p;
+    p.dimension            = 2;
+    p.diameter             = 0.025;
+    p.thickness            = 0.01;
+    p.packing.min_radius   = 0.4e-3;
+    p.packing.seed         = 3;
+    p.output_directory     = dir;
+    p.write_vtu            = false;
+    p.quiet                = true;
+    p.statistics_interval  = 20;
+    p.platen_speed         = 0.05;
+    p.stop_load_fraction   = 0.4;
+    return p;
+  }
+
+  double
+  load_at(const BrazilianRecord &r)
+  {
+    return 0.5 * (r.load_top + r.load_bottom);
+  }
+} // namespace
+
+TEST(BrazilianTest2D, SplitsAtPeakAndPeakIsRateIndependent)
+{
+  const std::string dir = temp_dir("brazilian_small");
+  // generate once, save, and reuse the same packing for both speeds
+  BrazilianParameters p = small_disk(dir + "/fast");
+  p.save_packing_file   = dir + "/packing.h5";
+  BrazilianTest<2> fast(p);
+  const auto       r1 = fast.run();
+  ASSERT_LE(r1.n_particles, 2000u);
+  ASSERT_GT(r1.n_particles, 200u);
+  ASSERT_TRUE(std::filesystem::exists(p.save_packing_file));
+
+  // elastic before the peak: secant stiffness at 20 % and 40 % of the peak agree,
+  // and (almost) no bond has broken below half the peak
+  const double pmax = r1.peak_load;
+  ASSERT_GT(pmax, 0.);
+  double k20 = 0., k40 = 0.;
+  for (const auto &r : r1.records)
+    {
+      const double d = r.displacement_top + r.displacement_bottom;
+      if (k20 == 0. && load_at(r) > 0.2 * pmax)
+        k20 = load_at(r) / d;
+      if (k40 == 0. && load_at(r) > 0.4 * pmax)
+        {
+          k40 = load_at(r) / d;
+          EXPECT_LE(r.broken, r1.n_bonds / 500 + 1) << "bonds broke in the elastic range";
+        }
+    }
+  EXPECT_NEAR(k40 / k20, 1., 0.1);
+
+  // the disk splits: the load drops below the stop fraction and the broken-bond
+  // count after the peak is several times the count at the peak
+  EXPECT_TRUE(r1.failed);
+  EXPECT_GT(r1.broken_at_end, 3 * r1.broken_at_peak + 10);
+
+  // quasi-static: halving the platen speed changes the peak by less than 2 %
+  BrazilianParameters q = small_disk(dir + "/slow");
+  q.packing_source      = BrazilianParameters::PackingSource::hdf5;
+  q.packing_file        = p.save_packing_file;
+  q.platen_speed        = 0.5 * p.platen_speed;
+  BrazilianTest<2> slow(q);
+  const auto       r2 = slow.run();
+  EXPECT_EQ(r2.n_particles, r1.n_particles);
+  EXPECT_NEAR(r2.peak_load / r1.peak_load, 1., 0.02)
+    << "peak " << r1.peak_load << " N at v, " << r2.peak_load << " N at v/2";
+
+  // both platens carry the same load before the peak (quasi-static)
+  EXPECT_LT(r1.max_platen_imbalance_before_peak, 0.05);
+  // outputs exist
+  for (const char *f : {"statistics.csv", "events.csv", "summary.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/fast/" + f)) << f;
+  std::filesystem::remove_all(dir);
+}

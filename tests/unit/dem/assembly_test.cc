@@ -1,0 +1,298 @@
+// Integrator, time step, stability watch, energy balance, walls and
+// determinism of the bonded assembly (dem/assembly.h).
+#include <dem/assembly.h>
+#include <dem/packing.h>
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <limits>
+
+using namespace DEM;
+
+namespace
+{
+  Material
+  test_material()
+  {
+    Material m;
+    m.density                  = 2500.;
+    m.contact.contact_modulus  = 10e9;
+    m.contact.friction         = 0.5;
+    m.bond.modulus             = 20e9;
+    m.bond.tensile_strength    = 1e12; // stays elastic
+    m.bond.shear_strength      = 1e12;
+    return m;
+  }
+
+  /** Two equal particles with a surface gap, bonded, moving apart at +-v0. */
+  template <int dim>
+  BondedAssembly<dim>
+  oscillator(const double damping, const double v0)
+  {
+    typename BondedAssembly<dim>::Settings s;
+    s.thickness     = 0.01;
+    s.local_damping = damping;
+    BondedAssembly<dim> a(s, {test_material()});
+    const double        r = 1e-3;
+    Vector<dim>         x;
+    a.particles.add(x, r, 2500., s.thickness);
+    x[0] = 2. * r + 0.2 * r; // gap 0.2 r: the point contact never closes
+    a.particles.add(x, r, 2500., s.thickness);
+    a.install_bonds(0.5);
+    EXPECT_EQ(a.bonds.size(), 1u);
+    a.particles.velocity[0][0] = -v0;
+    a.particles.velocity[1][0] = v0;
+    return a;
+  }
+} // namespace
+
+template <typename T>
+class AssemblyTest : public ::testing::Test
+{};
+using Dimensions = ::testing::Types<std::integral_constant<int, 2>, std::integral_constant<int, 3>>;
+TYPED_TEST_SUITE(AssemblyTest, Dimensions);
+
+// Velocity Verlet on the bonded pair: the opening is u(t) = (2 v0/omega) sin(omega t),
+// omega = sqrt(2 k_l/m) (reduced mass m/2).  Error at a fixed time falls as dt^2.
+TYPED_TEST(AssemblyTest, IntegratorIsSecondOrder)
+{
+  constexpr int dim = TypeParam::value;
+  const double  v0  = 1e-4;
+  auto          ref = oscillator<dim>(0., v0);
+  const auto    g   = bond_geometry<dim>(ref.materials()[0].bond, 1e-3, 1e-3, 0.01);
+  const double  m   = ref.particles.mass[0];
+  const double  w   = std::sqrt(2. * g.k_normal / m);
+  const double  T   = 1.3 * 2. * M_PI / w;
+  double        err[3];
+  for (int level = 0; level < 3; ++level)
+    {
+      auto               a  = oscillator<dim>(0., v0);
+      const unsigned int n  = 200u << level;
+      a.set_time_step(T / n);
+      for (unsigned int k = 0; k < n; ++k)
+        a.step();
+      const double u     = (a.particles.position[1] - a.particles.position[0]).norm() - 2.2e-3;
+      const double exact = 2. * v0 / w * std::sin(w * T);
+      err[level]         = std::abs(u - exact);
+    }
+  const double order1 = std::log2(err[0] / err[1]);
+  const double order2 = std::log2(err[1] / err[2]);
+  EXPECT_NEAR(order1, 2.0, 0.05);
+  EXPECT_NEAR(order2, 2.0, 0.05);
+}
+
+// Symplectic integration: no secular energy drift over 1e5 undamped steps.
+TYPED_TEST(AssemblyTest, EnergyDriftBelow1e6)
+{
+  constexpr int dim = TypeParam::value;
+  auto          a   = oscillator<dim>(0., 1e-4);
+  const auto    g   = bond_geometry<dim>(a.materials()[0].bond, 1e-3, 1e-3, 0.01);
+  const double  w   = std::sqrt(2. * g.k_normal / a.particles.mass[0]);
+  const unsigned int per_period = 500;
+  a.set_time_step(2. * M_PI / w / per_period);
+  a.reset_energy_accounting();
+  const double e0 = a.energy().initial;
+  ASSERT_GT(e0, 0.);
+  auto mean_energy = [&]() {
+    double s = 0.;
+    for (unsigned int k = 0; k < per_period; ++k)
+      {
+        a.step();
+        const auto e = a.energy();
+        s += e.kinetic + e.stored_bonds + e.stored_contacts;
+      }
+    return s / per_period;
+  };
+  const double first = mean_energy();
+  for (unsigned int k = 0; k < 100000 - 2 * per_period; ++k)
+    a.step();
+  const double last = mean_energy();
+  EXPECT_LT(std::abs(last - first) / e0, 1e-6);
+  EXPECT_LT(a.energy().balance_error(), 1e-4); // instantaneous fluctuation ~ (omega dt)^2
+  EXPECT_EQ(a.step_number(), 100000u);
+}
+
+// A prescribed step above the stable one is refused, and one that becomes
+// unstable because the assembly stiffened is stopped with a message.
+TYPED_TEST(AssemblyTest, UnstableTimeStepIsStopped)
+{
+  constexpr int dim    = TypeParam::value;
+  auto          a      = oscillator<dim>(0., 1e-4);
+  const double  stable = a.stable_time_step() / a.settings().time_step_safety;
+  EXPECT_THROW(a.set_time_step(1.5 * stable), std::exception);
+  try
+    {
+      a.set_time_step(1.5 * stable);
+    }
+  catch (const std::exception &e)
+    {
+      EXPECT_NE(std::string(e.what()).find("DEM/Time step"), std::string::npos);
+    }
+  a.set_time_step(0.9 * stable);
+  a.materials()[0].bond.modulus *= 100.; // the same step is now 9x too large
+  EXPECT_THROW(
+    {
+      for (int k = 0; k < 1000; ++k)
+        a.step();
+    },
+    std::exception);
+}
+
+// The automatic step follows sqrt(m/k): for the bonded pair (no contact)
+// k_tran = max(k_n, k_s) of the bond, k_rot = k_s R^2 + k_bending (+ k_twist).
+TYPED_TEST(AssemblyTest, StableTimeStepFormula)
+{
+  constexpr int dim = TypeParam::value;
+  auto          a   = oscillator<dim>(0., 0.);
+  const auto    g   = bond_geometry<dim>(a.materials()[0].bond, 1e-3, 1e-3, 0.01);
+  // candidate contact (within the skin? gap 0.2 r > skin 0.2 r -> not a candidate)
+  const double kt = std::max(g.k_normal, g.k_shear);
+  const double kr = g.k_shear * 1e-6 + g.k_bending + g.k_twist;
+  const double expected =
+    0.8 * std::min(std::sqrt(a.particles.mass[0] / kt), std::sqrt(a.particles.inertia[0] / kr));
+  EXPECT_NEAR(a.stable_time_step(), expected, 1e-12 * expected);
+}
+
+// A particle squeezed between two plane walls by delta comes to rest with an
+// overlap delta/2 on each side: wall force K_n delta/2 with the wall stiffness
+// (R_b -> infinity).  The energy balance (work of the walls = stored +
+// dissipated + kinetic) closes.
+TYPED_TEST(AssemblyTest, ParticleBetweenWallsAndEnergyBalance)
+{
+  constexpr int dim = TypeParam::value;
+  typename BondedAssembly<dim>::Settings s;
+  s.thickness = 0.01;
+  const Material      mat = test_material();
+  BondedAssembly<dim> a(s, {mat});
+  const double        r = 1e-3, delta = 2e-6;
+  Vector<dim>         x;
+  x[1] = r;
+  a.particles.add(x, r, 2500., s.thickness);
+  Wall<dim> bottom, top;
+  bottom.normal[1] = 1.;
+  top.point[1]     = 2. * r;
+  top.normal[1]    = -1.;
+  top.velocity[1]  = -1e-3;
+  a.walls          = {bottom, top};
+  a.initialize();
+  a.reset_energy_accounting();
+  for (int k = 0; k < 40000; ++k)
+    {
+      if (-a.walls[1].displacement[1] >= delta)
+        a.walls[1].velocity = Vector<dim>();
+      a.step();
+    }
+  const double moved = -a.walls[1].displacement[1];
+  const double kn    = contact_stiffness<dim>(mat.contact, r, std::numeric_limits<double>::infinity(), 0.01).normal;
+  EXPECT_NEAR(a.walls[1].force[1], kn * moved / 2., 1e-3 * kn * moved);
+  EXPECT_NEAR(a.walls[0].force[1], -kn * moved / 2., 1e-3 * kn * moved);
+  const auto e = a.energy();
+  EXPECT_NEAR(e.stored_contacts, 2. * 0.5 * kn * (moved / 2.) * (moved / 2.), 1e-2 * e.stored_contacts);
+  EXPECT_GT(e.local_damping, 0.);
+  EXPECT_LT(e.balance_error(), 1e-2);
+}
+
+// Arcs: a particle outside the solid angular range of a cylinder wall feels nothing.
+TYPED_TEST(AssemblyTest, ArcWallRange)
+{
+  constexpr int dim = TypeParam::value;
+  Wall<dim>     w;
+  w.shape             = Wall<dim>::Shape::cylinder;
+  w.radius            = 0.01;
+  w.inside            = true;
+  w.arc_direction[1]  = 1.;
+  w.arc_half_angle    = 0.3;
+  double      gap;
+  Vector<dim> n;
+  Vector<dim> x;
+  x[1] = 0.0095;
+  ASSERT_TRUE(w.gap_and_normal(x, 1e-3, gap, n));
+  EXPECT_NEAR(gap, 0.01 - 0.0095 - 1e-3, 1e-15);
+  EXPECT_NEAR(n[1], 1., 1e-15);
+  x[1] = 0.;
+  x[0] = 0.0095; // 90 degrees off the arc centre
+  EXPECT_FALSE(w.gap_and_normal(x, 1e-3, gap, n));
+}
+
+namespace
+{
+  template <int dim>
+  BondedAssembly<dim>
+  small_box(const std::uint64_t seed)
+  {
+    typename BondedAssembly<dim>::Settings s;
+    s.thickness = 0.004;
+    Material m  = test_material();
+    m.bond.tensile_strength = 5e6;
+    m.bond.shear_strength   = 20e6;
+    BondedAssembly<dim> a(s, {m});
+    PackingParameters   p;
+    p.shape       = PackingParameters::Shape::box;
+    p.box_size[0] = p.box_size[1] = p.box_size[2] = dim == 2 ? 0.012 : 0.006;
+    p.thickness   = s.thickness;
+    p.min_radius  = 0.4e-3;
+    p.porosity    = dim == 2 ? 0.17 : 0.40;
+    p.seed        = seed;
+    generate_packing<dim>(p, a);
+    return a;
+  }
+
+  template <int dim>
+  std::vector<double>
+  strain_and_record(BondedAssembly<dim> &a, const int threads)
+  {
+    const int old = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    // squeeze between two platens
+    double ymax = -1e9, ymin = 1e9;
+    for (std::size_t i = 0; i < a.particles.size(); ++i)
+      {
+        ymax = std::max(ymax, a.particles.position[i][1] + a.particles.radius[i]);
+        ymin = std::min(ymin, a.particles.position[i][1] - a.particles.radius[i]);
+      }
+    Wall<dim> top, bottom;
+    top.point[1] = ymax;
+    top.normal[1] = -1.;
+    top.velocity[1] = -0.2;
+    bottom.point[1] = ymin;
+    bottom.normal[1] = 1.;
+    bottom.velocity[1] = 0.2;
+    a.walls = {top, bottom};
+    a.initialize();
+    for (int k = 0; k < 3000; ++k)
+      a.step();
+    omp_set_num_threads(old);
+    std::vector<double> out;
+    for (std::size_t i = 0; i < a.particles.size(); ++i)
+      for (int d = 0; d < dim; ++d)
+        out.push_back(a.particles.position[i][d]);
+    out.push_back(a.walls[0].force[1]);
+    out.push_back(a.energy().bond_damage);
+    out.push_back(a.bond_counts().broken);
+    return out;
+  }
+} // namespace
+
+// Forces are computed per pair and gathered per particle in a fixed order:
+// bit-identical results for 1 and 2 threads, and for two runs with one seed.
+TYPED_TEST(AssemblyTest, DeterministicAcrossThreadsAndRuns)
+{
+  constexpr int dim = TypeParam::value;
+  auto          a1  = small_box<dim>(7);
+  auto          a2  = small_box<dim>(7);
+  auto          a3  = small_box<dim>(7);
+  ASSERT_GT(a1.particles.size(), 100u);
+  const auto r1 = strain_and_record(a1, 1);
+  const auto r2 = strain_and_record(a2, 2);
+  const auto r3 = strain_and_record(a3, 2);
+  ASSERT_EQ(r1.size(), r2.size());
+  for (std::size_t k = 0; k < r1.size(); ++k)
+    {
+      ASSERT_EQ(r1[k], r2[k]) << "entry " << k;
+      ASSERT_EQ(r2[k], r3[k]) << "entry " << k;
+    }
+  auto b = small_box<dim>(8);
+  EXPECT_NE(b.particles.position[0][0], a1.particles.position[0][0]);
+}
