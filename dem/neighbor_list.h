@@ -75,6 +75,19 @@ namespace DEM
     std::vector<Vector<dim>>  reference_position_;
     std::vector<std::uint32_t> cell_start_, cell_particles_, particle_cell_;
     std::size_t               n_builds_ = 0;
+
+    /** True until the first build and after set_skin(): the next update() rebuilds. */
+    bool needs_rebuild_ = true;
+    /** Positions and radii in cell order (aligned with cell_particles_), so
+     *  the scan of a cell reads contiguous memory.  particle_cell_[i] is the
+     *  cell of i during the counting sort, then its slot in cell order. */
+    std::vector<Vector<dim>> cell_position_;
+    std::vector<double>      cell_radius_;
+    /** Partners j > i of the particle in each slot, sorted, slot after slot;
+     *  slot k's run starts at slot_partner_start_[k].  The cells are scanned
+     *  in order (for locality), the pairs emitted in particle order from these. */
+    std::vector<std::uint32_t> slot_partners_;
+    std::vector<std::size_t>   slot_partner_start_;
   };
 
   /**
