@@ -78,7 +78,7 @@ namespace DEM
     Vector<dim>        force;     ///< bond force on B, N (A gets the negative)
     AngularVector<dim> moment{};  ///< bond moment on B, N m (A gets the negative), lever-arm torques excluded
     double             tension = 0.; ///< T, tension positive, N
-    bool               soft_onset = false;  ///< softening started this step
+    bool               soft_onset = false;  ///< softening started this step (never for a brittle bond)
     bool               broke      = false;  ///< the bond broke this step
     BondEventType      break_type = BondEventType::break_tensile;
     /** Energy dissipated by damage this step (softening, unloading along the
@@ -88,7 +88,9 @@ namespace DEM
 
   /**
    * Update one bond.  The stored shear force and moment must already be rotated
-   * into the current contact plane (rotate_into_plane() in contact_law.h).
+   * into the current contact plane (rotate_into_plane() in contact_law.h); in 3D
+   * rotate only the bending part M - (M.n_old) n_old and put the twist M.n_old
+   * back along the new normal (rotate_into_plane() drops the normal component).
    * A broken bond returns a zero response and stays broken.
    */
   template <int dim>
@@ -98,12 +100,23 @@ namespace DEM
                 const BondKinematics<dim> & kinematics,
                 BondState<dim> &            state);
 
-  /** Envelope tension T_env(w) >= 0 at opening w (PHYSICS.md §2.5), N. */
+  /** Envelope tension T_env(w) >= 0 at opening w >= 0 (PHYSICS.md §2.5), N. */
   double
   envelope_tension(const BondMaterial &material, const BondGeometry &geometry, const double opening);
 
-  /** Recoverable elastic energy stored in a bond, J (normal, shear, bending, twist). */
+  /** Recoverable elastic energy stored in a bond, J (normal, shear, bending, twist).
+   *  3D: the state keeps no normal, so the moment cannot be split into bending and
+   *  twist here and all of it is counted as bending (exact without twist); the
+   *  overload below, given the current unit normal A -> B, is exact. */
   template <int dim>
   double
   stored_energy(const BondMaterial &material, const BondGeometry &geometry, const BondState<dim> &state);
+
+  /** As above, with the moment split into bending and twist about @p normal. */
+  template <int dim>
+  double
+  stored_energy(const BondMaterial &   material,
+                const BondGeometry &   geometry,
+                const BondState<dim> & state,
+                const Vector<dim> &    normal);
 } // namespace DEM

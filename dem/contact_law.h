@@ -11,8 +11,9 @@
  *  - 3D: K_n = 4 R_A R_B/(R_A+R_B) E_c (Ma & Huang 2018 eq. 2, PFC 4 style);
  *  - 2D: K_n = 2 min(R_A,R_B) t E_c/(R_A+R_B) (PFC 5 deformability form,
  *    size independent), t = out-of-plane thickness.
- *  K_s = K_n/kappa.  A rigid wall is the limit R_B -> infinity
- *  (3D: 4 R_A E_c; 2D: 2 t E_c).
+ *  K_s = K_n/kappa.  A rigid wall is radius_b = +infinity: 3D 4 R_A E_c (the
+ *  limit R_B -> infinity); 2D 2 t E_c (PFC 5 ball-facet rule r = L = R_A, not
+ *  the limit of the 2D formula, which would be 0).
  */
 #pragma once
 

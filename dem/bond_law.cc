@@ -1,0 +1,301 @@
+#include <deal.II/base/exceptions.h>
+
+#include <dem/bond_law.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace DEM
+{
+  namespace
+  {
+    /** |M_b| and M_t of a bond moment about the unit normal n. */
+    struct MomentParts
+    {
+      double bending = 0.; ///< |M_b|, N m
+      double twist   = 0.; ///< M_t = M.n, N m (0 in 2D)
+    };
+
+    /** 2D: the scalar moment is a bending moment, there is no twist. */
+    inline MomentParts
+    split_moment(const double moment, const Vector<2> &)
+    {
+      return {std::abs(moment), 0.};
+    }
+
+    inline MomentParts
+    split_moment(const Vector<3> &moment, const Vector<3> &n)
+    {
+      const double twist = moment * n;
+      return {(moment - twist * n).norm(), twist};
+    }
+
+    /** PHYSICS.md §1.4: M_b -= k_bar_n I dθ_b (and M_t -= k_bar_s J dθ_t in 3D). */
+    inline void
+    increment_moment(const BondGeometry &geometry, const Vector<2> &, const double d_theta, double &moment)
+    {
+      moment -= geometry.k_bending * d_theta;
+    }
+
+    inline void
+    increment_moment(const BondGeometry &geometry, const Vector<3> &n, const Vector<3> &d_theta,
+                     Vector<3> &moment)
+    {
+      const double    d_twist = d_theta * n;
+      const double    twist   = moment * n - geometry.k_twist * d_twist;
+      const Vector<3> bending = moment - (moment * n) * n - geometry.k_bending * (d_theta - d_twist * n);
+      moment                  = bending + twist * n;
+    }
+
+    /** x^2/(2k), 0 for a missing spring (k = 0, e.g. twist in 2D). */
+    inline double
+    spring_energy(const double x, const double k)
+    {
+      return k > 0. ? 0.5 * x * x / k : 0.;
+    }
+
+    /** Normal tension T at opening u with largest opening umax (PHYSICS.md §2.5). */
+    inline double
+    normal_tension(const BondMaterial &material, const BondGeometry &geometry, const double u,
+                   const double umax)
+    {
+      if (!(umax > geometry.opening_at_onset))
+        return geometry.k_normal * u;
+      const double t_env = envelope_tension(material, geometry, umax);
+      if (material.unloading == UnloadingRule::secant)
+        return u > 0. ? t_env * (u / umax) : geometry.k_normal * u; // closed crack: undamaged k_l
+      // k_l (u - u_p) with u_p = umax - T_env(umax)/k_l, written so that u = umax gives T_env exactly
+      return geometry.k_normal * (u - umax) + t_env;
+    }
+
+    /** Recoverable normal energy at tension T and opening u: the secant rule
+     *  unloads along T = s u (s = k_l in compression), the elastic rule along k_l. */
+    inline double
+    normal_energy(const BondMaterial &material, const BondGeometry &geometry, const double u, const double tension)
+    {
+      return material.unloading == UnloadingRule::secant ? 0.5 * tension * u :
+                                                           spring_energy(tension, geometry.k_normal);
+    }
+
+    /**
+     * Energy dissipated by damage once the largest opening has reached w < u_f:
+     * work along the envelope up to w minus the energy recovered by unloading
+     * from there.  Exact for any sequence of increments, because unloading and
+     * reloading below the envelope are reversible under both rules.
+     *  secant:  int_0^w T_env - T_env(w) w/2          = (T_max w - T_env(w) u_c)/2
+     *  elastic: int_0^w T_env - T_env(w)^2/(2 k_l)    = (T_max + T_env(w)) [(T_max - T_env(w))/k_l + w - u_c]/2
+     * Both equal W_b = T_max u_f/2 at w = u_f and are 0 for w <= u_c.
+     */
+    inline double
+    damage_energy(const BondMaterial &material, const BondGeometry &geometry, const double w)
+    {
+      if (!(w > geometry.opening_at_onset))
+        return 0.;
+      const double t_max = geometry.max_tension;
+      const double t_env = envelope_tension(material, geometry, w);
+      if (material.unloading == UnloadingRule::secant)
+        return 0.5 * (t_max * w - t_env * geometry.opening_at_onset);
+      return 0.5 * (t_max + t_env) *
+             ((t_max - t_env) / geometry.k_normal + w - geometry.opening_at_onset);
+    }
+
+    inline double
+    shear_and_moment_energy(const BondGeometry &geometry, const double shear_force_sq, const MomentParts &parts)
+    {
+      return (geometry.k_shear > 0. ? 0.5 * shear_force_sq / geometry.k_shear : 0.) +
+             spring_energy(parts.bending, geometry.k_bending) + spring_energy(parts.twist, geometry.k_twist);
+    }
+
+    template <int dim>
+    inline double
+    bond_energy(const BondMaterial &material, const BondGeometry &geometry, const BondState<dim> &state,
+                const MomentParts &parts)
+    {
+      if (state.status == BondStatus::broken)
+        return 0.;
+      const double tension = normal_tension(material, geometry, state.opening, state.max_opening);
+      return normal_energy(material, geometry, state.opening, tension) +
+             shear_and_moment_energy(geometry, state.shear_force.norm_square(), parts);
+    }
+
+    /** Remove the bond: from now on it carries nothing. */
+    template <int dim>
+    inline void
+    break_bond(const BondEventType type, const double dissipated, BondState<dim> &state,
+               BondResponse<dim> &response)
+    {
+      state.status        = BondStatus::broken;
+      state.shear_force   = Vector<dim>();
+      state.moment        = angular_zero<dim>();
+      response.broke      = true;
+      response.break_type = type;
+      response.dissipated = dissipated;
+    }
+  } // namespace
+
+
+  template <int dim>
+  BondGeometry
+  bond_geometry(const BondMaterial &material, const double radius_a, const double radius_b, const double thickness)
+  {
+    Assert(radius_a > 0. && radius_b > 0. && std::isfinite(radius_a) && std::isfinite(radius_b),
+           dealii::ExcMessage("A bond needs two particles of finite, positive radius."));
+    Assert(material.softening >= BondMaterial::min_softening,
+           dealii::ExcMessage("Bond softening coefficient below BondMaterial::min_softening."));
+
+    BondGeometry g;
+    const double r = material.radius_multiplier * std::min(radius_a, radius_b);
+    g.radius       = r;
+    if constexpr (dim == 2)
+      {
+        // rectangular section 2 R_bar x t
+        g.area    = 2. * r * thickness;
+        g.inertia = 2. / 3. * r * r * r * thickness;
+        g.polar   = 0.;
+      }
+    else
+      {
+        (void)thickness;
+        g.area    = M_PI * r * r;
+        g.inertia = 0.25 * M_PI * r * r * r * r;
+        g.polar   = 0.5 * M_PI * r * r * r * r;
+      }
+    const double kn_bar = material.modulus / (radius_a + radius_b); // Pa/m
+    const double ks_bar = kn_bar / material.stiffness_ratio;
+    g.k_normal          = kn_bar * g.area;
+    g.k_shear           = ks_bar * g.area;
+    g.k_bending         = kn_bar * g.inertia;
+    g.k_twist           = ks_bar * g.polar;
+    g.opening_at_onset  = material.tensile_strength / kn_bar;
+    // 1/beta = 0 for the brittle bond (beta = +inf): u_f = u_c
+    g.opening_at_break = g.opening_at_onset * (1. + 1. / material.softening);
+    g.max_tension      = material.tensile_strength * g.area;
+    return g;
+  }
+
+
+  double
+  envelope_tension(const BondMaterial &material, const BondGeometry &geometry, const double opening)
+  {
+    if (opening <= geometry.opening_at_onset)
+      return geometry.k_normal * opening;
+    // T_max [1 - beta (w - u_c)/u_c] with T_max/u_c = k_l; beta = inf gives -inf -> 0
+    return std::max(0., geometry.max_tension -
+                          material.softening * geometry.k_normal * (opening - geometry.opening_at_onset));
+  }
+
+
+  template <int dim>
+  BondResponse<dim>
+  evaluate_bond(const BondMaterial &        material,
+                const BondGeometry &        geometry,
+                const BondKinematics<dim> & kinematics,
+                BondState<dim> &            state)
+  {
+    BondResponse<dim> response;
+    if (state.status == BondStatus::broken)
+      return response;
+
+    // --- normal part (PHYSICS.md §2.5), normal opening alone drives softening
+    const double old_max_opening = state.max_opening;
+    state.opening += kinematics.normal_increment;
+    if (state.opening > state.max_opening)
+      {
+        state.max_opening = state.opening;
+        if (state.status == BondStatus::intact && state.max_opening > geometry.opening_at_onset)
+          {
+            state.status = BondStatus::softening;
+            // a brittle bond has no softening branch: it breaks right below
+            response.soft_onset = !material.brittle();
+          }
+      }
+    const double old_damage = damage_energy(material, geometry, old_max_opening);
+
+    if (state.max_opening >= geometry.opening_at_break)
+      {
+        // Envelope down to zero: everything the normal part ever received is
+        // dissipated (W_b in total); the shear and moment energy is released.
+        const double released = shear_and_moment_energy(geometry, state.shear_force.norm_square(),
+                                                         split_moment(state.moment, kinematics.normal));
+        const double w_b      = 0.5 * geometry.max_tension * geometry.opening_at_break;
+        break_bond(BondEventType::break_tensile, std::max(0., w_b - old_damage) + released, state, response);
+        return response;
+      }
+
+    const double tension = normal_tension(material, geometry, state.opening, state.max_opening);
+    const double damage =
+      state.max_opening > old_max_opening ?
+        std::max(0., damage_energy(material, geometry, state.max_opening) - old_damage) :
+        0.;
+
+    // --- shear and moments (PHYSICS.md §1.4), elastic until the bond breaks
+    state.shear_force -= geometry.k_shear * kinematics.shear_increment;
+    increment_moment(geometry, kinematics.normal, kinematics.rotation_increment, state.moment);
+    const MomentParts parts = split_moment(state.moment, kinematics.normal);
+
+    // --- brittle tensile check with the peripheral stress (PHYSICS.md §1.5)
+    if (material.brittle() &&
+        tension / geometry.area + material.moment_factor * parts.bending * geometry.radius / geometry.inertia >=
+          material.tensile_strength)
+      {
+        break_bond(BondEventType::break_tensile, damage + bond_energy(material, geometry, state, parts), state,
+                   response);
+        return response;
+      }
+
+    // --- shear check, also while softening; no twist term in 2D (J = 0)
+    const double twist_stress =
+      geometry.polar > 0. ? material.moment_factor * std::abs(parts.twist) * geometry.radius / geometry.polar : 0.;
+    if (state.shear_force.norm() / geometry.area + twist_stress >= material.shear_strength)
+      {
+        break_bond(BondEventType::break_shear, damage + bond_energy(material, geometry, state, parts), state,
+                   response);
+        return response;
+      }
+
+    // tension-positive T pulls B back toward A
+    response.tension    = tension;
+    response.force      = -tension * kinematics.normal + state.shear_force;
+    response.moment     = state.moment;
+    response.dissipated = damage;
+    return response;
+  }
+
+
+  template <int dim>
+  double
+  stored_energy(const BondMaterial &material, const BondGeometry &geometry, const BondState<dim> &state)
+  {
+    // without the normal the whole moment counts as bending (exact in 2D)
+    return bond_energy(material, geometry, state, MomentParts{angular_norm(state.moment), 0.});
+  }
+
+
+  template <int dim>
+  double
+  stored_energy(const BondMaterial &   material,
+                const BondGeometry &   geometry,
+                const BondState<dim> & state,
+                const Vector<dim> &    normal)
+  {
+    return bond_energy(material, geometry, state, split_moment(state.moment, normal));
+  }
+
+
+  template BondGeometry
+  bond_geometry<2>(const BondMaterial &, const double, const double, const double);
+  template BondGeometry
+  bond_geometry<3>(const BondMaterial &, const double, const double, const double);
+  template BondResponse<2>
+  evaluate_bond<2>(const BondMaterial &, const BondGeometry &, const BondKinematics<2> &, BondState<2> &);
+  template BondResponse<3>
+  evaluate_bond<3>(const BondMaterial &, const BondGeometry &, const BondKinematics<3> &, BondState<3> &);
+  template double
+  stored_energy<2>(const BondMaterial &, const BondGeometry &, const BondState<2> &);
+  template double
+  stored_energy<3>(const BondMaterial &, const BondGeometry &, const BondState<3> &);
+  template double
+  stored_energy<2>(const BondMaterial &, const BondGeometry &, const BondState<2> &, const Vector<2> &);
+  template double
+  stored_energy<3>(const BondMaterial &, const BondGeometry &, const BondState<3> &, const Vector<3> &);
+} // namespace DEM

@@ -1,0 +1,163 @@
+#include <dem/contact_law.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace DEM
+{
+  namespace
+  {
+    /** 3D spin about the unit normal (Rodrigues); v is already normal to n,
+     *  so the (n.v) n (1 - cos) term vanishes.  2D: in-plane vectors have no
+     *  spin about the out-of-plane axis to follow (PHYSICS.md §1.1). */
+    inline Vector<2>
+    spin_about_normal(const Vector<2> &v, const Vector<2> &, const double)
+    {
+      return v;
+    }
+
+    inline Vector<3>
+    spin_about_normal(const Vector<3> &v, const Vector<3> &n, const double angle)
+    {
+      return std::cos(angle) * v + std::sin(angle) * cross(n, v);
+    }
+  } // namespace
+
+
+  template <int dim>
+  const char *
+  contact_stiffness_convention()
+  {
+    if constexpr (dim == 2)
+      return "2D linear contact: K_n = 2 min(R_A,R_B) t E_c/(R_A+R_B) (PFC 5 deformability form), "
+             "wall: K_n = 2 t E_c; K_s = K_n/kappa";
+    else
+      return "3D linear contact: K_n = 4 R_A R_B/(R_A+R_B) E_c (Ma & Huang 2018 eq. 2), "
+             "wall: K_n = 4 R_A E_c; K_s = K_n/kappa";
+  }
+
+
+  template <int dim>
+  ContactStiffness
+  contact_stiffness(const ContactMaterial &material,
+                    const double           radius_a,
+                    const double           radius_b,
+                    const double           thickness)
+  {
+    ContactStiffness k;
+    if constexpr (dim == 3)
+      {
+        (void)thickness;
+        // 4 R_A R_B/(R_A+R_B) = 4 R_A/(1 + R_A/R_B): finite (-> 4 R_A) for a wall, R_B = inf.
+        k.normal = 4. * material.contact_modulus * radius_a / (1. + radius_a / radius_b);
+      }
+    else
+      {
+        // PFC 5 deformability form A E/L with A = 2 r t.  Ball-facet: r = L = R_A
+        // (this is not the R_B -> inf limit of the particle formula, which is 0).
+        const double r = std::min(radius_a, radius_b);
+        const double L = std::isinf(radius_b) ? radius_a : radius_a + radius_b;
+        k.normal       = 2. * r * thickness * material.contact_modulus / L;
+      }
+    k.shear = k.normal / material.stiffness_ratio;
+    return k;
+  }
+
+
+  template <int dim>
+  Vector<dim>
+  rotate_into_plane(const Vector<dim> &v, const Vector<dim> &normal, const double spin_angle)
+  {
+    const double old_norm = v.norm();
+    Vector<dim>  p        = v - (v * normal) * normal;
+    const double new_norm = p.norm();
+    // A vector (almost) along the new normal has no meaningful in-plane
+    // direction: drop it rather than blow rounding noise up to |v|.
+    if (!(new_norm > 1e-12 * old_norm))
+      return Vector<dim>();
+    p *= old_norm / new_norm;
+    return spin_about_normal(p, normal, spin_angle);
+  }
+
+
+  template <int dim>
+  PointContactResponse<dim>
+  evaluate_point_contact(const ContactStiffness &stiffness,
+                         const double            friction,
+                         const double            gap,
+                         const Vector<dim> &     normal,
+                         const Vector<dim> &     shear_increment,
+                         PointContactState<dim> &state)
+  {
+    PointContactResponse<dim> response;
+    if (!(gap < 0.))
+      {
+        // No tension: an open contact carries nothing and forgets its history.
+        state.shear_force = Vector<dim>();
+        return response;
+      }
+
+    const double      normal_force = stiffness.normal * gap; // tension positive, < 0
+    const double      limit        = -friction * normal_force; // Coulomb limit, >= 0
+    const double      old_norm     = state.shear_force.norm();
+    const Vector<dim> trial        = state.shear_force - stiffness.shear * shear_increment;
+    const double      trial_norm   = trial.norm();
+
+    if (trial_norm > limit)
+      {
+        // Sliding: return to the Coulomb cone.  trial_norm > limit >= 0, so the
+        // division is safe.
+        state.shear_force = (limit / trial_norm) * trial;
+        response.sliding  = true;
+        // Slip displacement times the mean friction force during the slip.  The
+        // force at the end of the slip is the current limit; at its start it is
+        // the current limit too if the contact was below it (exact for a constant
+        // normal force), or the old force if the limit dropped below it this step
+        // (the state keeps no old normal force), never more than the trial force.
+        const double slip  = (trial_norm - limit) / stiffness.shear;
+        const double start = std::min(std::max(old_norm, limit), trial_norm);
+        response.slip_work = slip * 0.5 * (start + limit);
+      }
+    else
+      state.shear_force = trial;
+
+    response.normal_force = normal_force;
+    response.force        = -normal_force * normal + state.shear_force;
+    return response;
+  }
+
+
+  template <int dim>
+  double
+  stored_energy(const ContactStiffness &stiffness, const double normal_force, const PointContactState<dim> &state)
+  {
+    const double normal = stiffness.normal > 0. ? 0.5 * normal_force * normal_force / stiffness.normal : 0.;
+    const double shear =
+      stiffness.shear > 0. ? 0.5 * state.shear_force.norm_square() / stiffness.shear : 0.;
+    return normal + shear;
+  }
+
+
+  template const char *
+  contact_stiffness_convention<2>();
+  template const char *
+  contact_stiffness_convention<3>();
+  template ContactStiffness
+  contact_stiffness<2>(const ContactMaterial &, const double, const double, const double);
+  template ContactStiffness
+  contact_stiffness<3>(const ContactMaterial &, const double, const double, const double);
+  template Vector<2>
+  rotate_into_plane<2>(const Vector<2> &, const Vector<2> &, const double);
+  template Vector<3>
+  rotate_into_plane<3>(const Vector<3> &, const Vector<3> &, const double);
+  template PointContactResponse<2>
+  evaluate_point_contact<2>(const ContactStiffness &, const double, const double, const Vector<2> &,
+                            const Vector<2> &, PointContactState<2> &);
+  template PointContactResponse<3>
+  evaluate_point_contact<3>(const ContactStiffness &, const double, const double, const Vector<3> &,
+                            const Vector<3> &, PointContactState<3> &);
+  template double
+  stored_energy<2>(const ContactStiffness &, const double, const PointContactState<2> &);
+  template double
+  stored_energy<3>(const ContactStiffness &, const double, const PointContactState<3> &);
+} // namespace DEM
