@@ -1,0 +1,120 @@
+/**
+ * @file failure_classifier.h
+ * Automated failure-scenario classification of a Brazilian test from its
+ * bond events (PHYSICS.md §4.5, a project choice; §5.6 explains why failure
+ * may start at the centre or under the platens).
+ *
+ * Pure data in, verdict out: no particles, bonds or meshes are needed, only
+ * the positions and times of the crack events, the disk radius, the mean
+ * particle diameter and the time of the peak load.
+ *
+ * Thresholds (PHYSICS.md §4.5; each is a named constant in the .cc):
+ * - centre zone C: \f$|x|\le w\f$, \f$|y|\le0.5R\f$, with \f$w=\max(0.1R,\,3d_{50})\f$;
+ * - platen zones \f$P_\pm\f$: within \f$r_p=\max(0.2R,\,2b+3d_{50})\f$ of the contact points
+ *   \f$(0,\pm R)\f$; where zones overlap, \f$P_\pm\f$ wins over C and the nearer contact point
+ *   wins between \f$P_+\f$ and \f$P_-\f$, so no break is counted twice;
+ * - link distance: two breaks within \f$1.5d_{50}\f$ belong to one cluster (crack);
+ * - nucleus: the first cluster with \f$N_n\f$ breaks or a bounding-box diagonal \f$\ge0.2R\f$
+ *   (the diagonal is the length of a straight crack of any orientation);
+ * - pre-peak: event time \f$\le\f$ peak time;
+ * - Scenario I: nucleus centroid in C and more pre-peak breaks in C than in \f$P_+\cup P_-\f$;
+ * - Scenario II: nucleus centroid in \f$P_\pm\f$ and more than half of all pre-peak breaks in
+ *   \f$P_+\cup P_-\f$ ("most pre-peak damage");
+ * - disk spanned: one cluster holds a break in \f$P_+\f$ or at \f$y>0.8R\f$ and one in \f$P_-\f$
+ *   or at \f$y<-0.8R\f$;
+ * - front direction: the mean \f$|y|/R\f$ of the last fifth of the main cluster's breaks (in
+ *   time order) minus that of the first fifth; \f$\ge0.2\f$ is centre to platens,
+ *   \f$\le-0.2\f$ platens to centre, anything between is unclear;
+ * - input domain: events within \f$1.05R\f$ of the centre.
+ */
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace Coupling
+{
+  /**
+   * One bond event in the plane of the disk (3D callers pass the projection
+   * onto the mid-plane).  Coordinates: origin at the disk centre, @p y along
+   * the load axis (top platen at y = +R), @p x across it.
+   */
+  struct CrackEvent
+  {
+    double time; ///< s
+    double x;    ///< across the load, m
+    double y;    ///< along the load axis, m
+    int    type; ///< 0 soft_onset, 1 tensile break, 2 shear break
+  };
+
+  /** What classify_failure() needs to know about one run. */
+  struct FailureClassifierInput
+  {
+    double radius;                  ///< disk radius R, m (> 0)
+    double d50;                     ///< mean particle diameter, m (> 1e-8 R)
+    double contact_half_width = 0;  ///< b: platen contact half-width, m (>= 0; 0 if unknown)
+    double peak_time;               ///< time of the peak load, s (> 0)
+    std::vector<CrackEvent> events; ///< in non-decreasing time order
+    unsigned int nucleus_size = 10; ///< N_n: breaks that make a cluster the nucleus (>= 1)
+  };
+
+  /** The verdict of classify_failure() and the numbers behind it. */
+  struct FailureClassification
+  {
+    std::string scenario; ///< "I", "II", "mixed" or "none"
+    std::string reason;   ///< one readable sentence: why this verdict
+    /** "centre", "platen_top", "platen_bottom", "elsewhere", or "" without nucleus. */
+    std::string nucleus_zone;
+    double      nucleus_x    = 0; ///< centroid of the nucleus when it became the nucleus, m
+    double      nucleus_y    = 0; ///< same, along the load axis, m
+    double      nucleus_time = 0; ///< time of the break that made the nucleus, s
+
+    std::size_t n_breaks             = 0; ///< all break events (types 1 and 2)
+    std::size_t n_soft_onsets        = 0; ///< all soft_onset events (type 0; never clustered)
+    std::size_t largest_cluster_size = 0; ///< breaks in the largest cluster after the last event
+
+    std::size_t prepeak_breaks         = 0; ///< breaks with time <= peak time
+    std::size_t prepeak_breaks_centre  = 0; ///< of those, in C
+    std::size_t prepeak_breaks_platens = 0; ///< of those, in P+ or P-
+    /** prepeak_breaks_platens / prepeak_breaks (0 without pre-peak breaks). */
+    double fraction_prepeak_breaks_near_platens = 0;
+    /** Time of the first break in C over the peak time; -1 if no break in C. */
+    double first_centre_break_time_over_peak_time = -1;
+
+    /** A connected cluster of breaks reached both platens (P+ or y > 0.8 R,
+     *  and P- or y < -0.8 R) at or before the peak time. */
+    bool crack_spans_disk_before_peak = false;
+    /** Time a cluster first reached both platens (before or after the peak), s; -1 if never. */
+    double crack_span_time = -1;
+
+    /** "centre_to_platens", "platens_to_centre" or "unclear": how |y| of the
+     *  breaks joining the main cluster (the one holding the nucleus after the
+     *  last event) evolves in time. */
+    std::string front_direction = "unclear";
+  };
+
+  /**
+   * Classify the failure of a Brazilian test (PHYSICS.md §4.5).
+   *
+   * Only break events (types 1 and 2) are cracks; soft onsets are counted
+   * and otherwise ignored.  Breaks are clustered incrementally in time order
+   * (union–find over a hash grid of cell 1.5 d50, linking breaks within
+   * 1.5 d50 of each other); the cost is O(N) for N events of bounded local
+   * density.  The nucleus is the first cluster to reach N_n breaks or a
+   * bounding-box diagonal of 0.2 R; its zone is that of its centroid at that
+   * moment.  Scenario I: nucleus in C and more pre-peak breaks in C than in
+   * P+ ∪ P-.  Scenario II: nucleus in P± and more than half of the pre-peak
+   * breaks in P±.  Otherwise "mixed"; "none" without breaks or without a
+   * nucleus.  The front direction is reported, not used in the verdict (a
+   * crack may reach the platens only after the peak).
+   *
+   * @param[in] input radius, d50, contact half-width, peak time and events;
+   *   validated with AssertThrow (R > 0, d50 > 1e-8 R, b >= 0, peak time > 0,
+   *   N_n >= 1, finite values, types 0–2, events within 1.05 R of the centre,
+   *   times non-decreasing).
+   * @return the verdict, its reason and the counts behind it.
+   */
+  FailureClassification
+  classify_failure(const FailureClassifierInput &input);
+} // namespace Coupling
