@@ -87,6 +87,9 @@ namespace
               << "  broken bonds         " << r.broken_at_peak << " at peak, " << r.broken_at_end << " at end\n"
               << "  failed               " << (r.failed ? "yes" : "no (stopped by a limit)") << "\n"
               << "  steps                " << r.steps << " (dt = " << r.time_step << " s)\n"
+              << "  packing              porosity " << r.packing.porosity << ", mean coordination "
+              << r.packing.mean_coordination << ", floaters " << r.packing.floater_fraction << ", "
+              << r.packing.steps << " genesis steps\n"
               << "  wall time            " << r.genesis_wall_time << " s genesis, " << r.wall_time
               << " s loading\n"
               << "  energy balance error " << r.energy_balance_error << "\n"

@@ -239,6 +239,7 @@ namespace Coupling
     std::size_t  n_events_done = 0, broken_now = 0;
     double       peak = 0., disp_at_peak = 0.;
     std::uint64_t peak_step = 0;
+    double        peak_time = 0.;
     frame();
     auto record = [&](const double disp_top, const double disp_bot, const double pt, const double pb) {
       const auto      e = a.energy();
@@ -281,6 +282,7 @@ namespace Coupling
             peak           = load;
             disp_at_peak   = disp;
             peak_step      = a.step_number();
+            peak_time      = a.time();
             result.broken_at_peak = broken_now;
           }
         if (a.step_number() % prm_.statistics_interval == 0)
@@ -319,10 +321,21 @@ namespace Coupling
     result.broken_at_end        = broken_now;
     result.energy_balance_error = a.energy().balance_error();
     result.time_step            = a.time_step();
-    for (const auto &r : result.records)
-      if (r.step <= peak_step && 0.5 * (r.load_top + r.load_bottom) > 0.5 * peak)
-        result.max_platen_imbalance_before_peak =
-          std::max(result.max_platen_imbalance_before_peak, std::abs(r.load_top - r.load_bottom) / peak);
+    {
+      std::size_t n_pre = 0;
+      for (const auto &r : result.records)
+        if (r.step <= peak_step && 0.5 * (r.load_top + r.load_bottom) > 0.5 * peak)
+          {
+            const double imbalance = std::abs(r.load_top - r.load_bottom) / peak;
+            result.max_platen_imbalance_before_peak = std::max(result.max_platen_imbalance_before_peak, imbalance);
+            result.mean_platen_imbalance_before_peak += imbalance;
+            ++n_pre;
+          }
+      if (n_pre > 0)
+        result.mean_platen_imbalance_before_peak /= n_pre;
+      const double wave_speed = std::sqrt(prm_.material.bond.modulus / prm_.material.density);
+      result.peak_time_over_transit_time = peak_time / (D / wave_speed);
+    }
 
     // statistics.csv
     {
@@ -370,7 +383,9 @@ namespace Coupling
         << "  \"broken_bonds_at_peak\": " << result.broken_at_peak << ",\n"
         << "  \"broken_bonds_at_end\": " << result.broken_at_end << ",\n"
         << "  \"failed\": " << (result.failed ? "true" : "false") << ",\n"
+        << "  \"mean_platen_imbalance_before_peak\": " << result.mean_platen_imbalance_before_peak << ",\n"
         << "  \"max_platen_imbalance_before_peak\": " << result.max_platen_imbalance_before_peak << ",\n"
+        << "  \"peak_time_over_wave_transit_time\": " << result.peak_time_over_transit_time << ",\n"
         << "  \"energy_balance_error\": " << result.energy_balance_error << "\n"
         << "}\n";
     }

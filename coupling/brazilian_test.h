@@ -107,7 +107,13 @@ namespace Coupling
     std::size_t   broken_at_peak = 0, broken_at_end = 0;
     bool          failed = false;                     ///< the load dropped below the stop fraction after the peak
     double        energy_balance_error = 0.;
-    double        max_platen_imbalance_before_peak = 0.; ///< max |P_top - P_bottom|/P_max for P > 0.5 P_max
+    /** |P_top - P_bottom|/P_max over the records before the peak with P > 0.5 P_max:
+     *  mean (quasi-static check) and max (transients at bond breaks). */
+    double        mean_platen_imbalance_before_peak = 0.;
+    double        max_platen_imbalance_before_peak  = 0.;
+    /** Time to the peak over the elastic wave transit time D/c, c = sqrt(E_bar/rho):
+     *  PHYSICS.md 3.5 asks for >~ 100 for a quasi-static test. */
+    double        peak_time_over_transit_time = 0.;
     std::vector<BrazilianRecord> records;
     DEM::PackingReport           packing;
   };

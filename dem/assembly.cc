@@ -253,7 +253,13 @@ namespace DEM
                 dealii::ExcMessage("Bond gap tolerance = " + std::to_string(gap_tolerance) + ": must be >= 0."));
     update_neighbors(true);
     bonds.clear();
-    for (const auto &pr : contact_pairs_)
+    // pairs up to the tolerance: the contact list only reaches the skin
+    double r_max = 0.;
+    for (const double r : particles.radius)
+      r_max = std::max(r_max, r);
+    NeighborList<dim> wide(std::max(neighbors_.skin(), 1.001 * gap_tolerance * r_max));
+    wide.rebuild(particles.position, particles.radius);
+    for (const auto &pr : wide.pairs())
       {
         const double d   = (particles.position[pr.second] - particles.position[pr.first]).norm();
         const double ra  = particles.radius[pr.first], rb = particles.radius[pr.second];
@@ -361,7 +367,7 @@ namespace DEM
     const double      alpha = settings_.local_damping;
     const std::size_t nc    = n_chunks(n);
     chunk_sums_.assign(nc, {{0., 0., 0., 0.}});
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nc > 3)
     for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(nc); ++c)
       {
         double            dissipated = 0.;
@@ -397,7 +403,7 @@ namespace DEM
   BondedAssembly<dim>::drift(const double h)
   {
     const std::size_t n = particles.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > 4 * chunk_size)
     for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i)
       particles.position[i] += h * particles.velocity[i];
     for (auto &w : walls)
@@ -427,7 +433,7 @@ namespace DEM
     const std::size_t ncc = n_chunks(ncp);
     auto &sums = chunk_sums_;
     sums.assign(ncc, {{0., 0., 0., 0.}});
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (ncc > 3)
     for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(ncc); ++c)
       {
         double            slip = 0., viscous = 0.;
@@ -493,7 +499,7 @@ namespace DEM
     bond_chunk_sums_.assign(nbc, 0.);
     auto &bond_diss = bond_chunk_sums_;
     chunk_events_.assign(nbc, 0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nbc > 3)
     for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(nbc); ++c)
       {
         double            diss = 0.;
@@ -576,7 +582,7 @@ namespace DEM
       }
 
     // --- gather per particle ------------------------------------------------------
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > 4 * chunk_size)
     for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i)
       {
         Vector<dim>        f;

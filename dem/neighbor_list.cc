@@ -122,6 +122,33 @@ namespace DEM
     double                  cell_size = cut_off * (1. + cell_size_margin);
     const double            max_cells = max_cells_per_particle * n_particles;
     std::array<double, dim> n_cells_real;
+    // A few particles far from the rest (fragments or floaters thrown off after
+    // failure) must not blow the grid up: if the bounding box needs too many
+    // cells, the grid covers the 1st-99th percentile box (plus a cell) and the
+    // outliers are clamped into the edge cells.  Clamping never increases the
+    // distance between two points along an axis, so every pair closer than the
+    // cut-off still lands in the same or adjacent cells: the result is exact.
+    {
+      double n_total = 1.;
+      for (unsigned int d = 0; d < dim; ++d)
+        n_total *= std::max(1., std::ceil((upper[d] - lower[d]) / cell_size));
+      if (n_total > max_cells && n_particles >= 100)
+        {
+          coordinate_buffer_.resize(n_particles);
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              for (std::uint32_t i = 0; i < n_particles; ++i)
+                coordinate_buffer_[i] = position[i][d];
+              const std::size_t lo_k = n_particles / 100, hi_k = n_particles - 1 - n_particles / 100;
+              std::nth_element(coordinate_buffer_.begin(), coordinate_buffer_.begin() + lo_k, coordinate_buffer_.end());
+              const double q_lo = coordinate_buffer_[lo_k];
+              std::nth_element(coordinate_buffer_.begin(), coordinate_buffer_.begin() + hi_k, coordinate_buffer_.end());
+              const double q_hi = coordinate_buffer_[hi_k];
+              lower[d]          = std::max(lower[d], q_lo - cell_size);
+              upper[d]          = std::min(upper[d], q_hi + cell_size);
+            }
+        }
+    }
     for (;;)
       {
         double n_total = 1.;
@@ -151,9 +178,10 @@ namespace DEM
         std::uint32_t cell = 0, stride = 1;
         for (unsigned int d = 0; d < dim; ++d)
           {
-            // x >= lower, so the truncation is a floor; the top face goes to the last cell.
-            const auto c = std::min(static_cast<std::uint32_t>((position[i][d] - lower[d]) * inverse_cell_size),
-                                    n_cells[d] - 1);
+            // clamp into the grid (outliers, see above); the top face goes to the last cell
+            const double        s = std::floor((position[i][d] - lower[d]) * inverse_cell_size);
+            const std::uint32_t c =
+              s <= 0. ? 0u : static_cast<std::uint32_t>(std::min(s, static_cast<double>(n_cells[d] - 1)));
             cell += c * stride;
             stride *= n_cells[d];
           }

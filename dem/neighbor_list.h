@@ -75,6 +75,7 @@ namespace DEM
     std::vector<Vector<dim>>  reference_position_;
     std::vector<std::uint32_t> cell_start_, cell_particles_, particle_cell_;
     std::size_t               n_builds_ = 0;
+    std::vector<double>       coordinate_buffer_; ///< percentile search for the grid box
 
     /** True until the first build and after set_skin(): the next update() rebuilds. */
     bool needs_rebuild_ = true;

@@ -364,6 +364,29 @@ namespace DEM
     report.volume      = volume;
     report.n_particles = P.size();
 
+    // spatial order (cells of one mean diameter, row by row): neighbours sit
+    // close in memory, which the force loops need to be cache friendly
+    {
+      const double cell = 2. * p.min_radius * 0.5 * (1. + p.radius_ratio);
+      std::vector<std::pair<std::uint64_t, std::uint32_t>> key(P.size());
+      std::uint64_t n_cells[3] = {1, 1, 1};
+      for (int d = 0; d < dim; ++d)
+        n_cells[d] = static_cast<std::uint64_t>((hi[d] - lo[d]) / cell) + 2;
+      for (std::size_t i = 0; i < P.size(); ++i)
+        {
+          std::uint64_t c[3] = {0, 0, 0};
+          for (int d = 0; d < dim; ++d)
+            c[d] = static_cast<std::uint64_t>(std::max(0., (P.position[i][d] - lo[d]) / cell));
+          key[i] = {(c[2] * n_cells[1] + c[1]) * n_cells[0] + c[0], static_cast<std::uint32_t>(i)};
+        }
+      std::sort(key.begin(), key.end());
+      ParticleStore<dim> sorted;
+      sorted.reserve(P.size());
+      for (const auto &k : key)
+        sorted.add(P.position[k.second], P.radius[k.second], density, t);
+      P = std::move(sorted);
+    }
+
     // 6. bond, remove the vessel, restore friction, let locked-in forces relax
     for (std::size_t m = 0; m < a.materials().size(); ++m)
       a.materials()[m].contact.friction = friction[m];

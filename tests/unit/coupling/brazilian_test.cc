@@ -33,7 +33,7 @@ namespace
     p.write_vtu            = false;
     p.quiet                = true;
     p.statistics_interval  = 20;
-    p.platen_speed         = 0.05;
+    p.platen_speed         = 0.0125; // time to peak ~400 wave transits (PHYSICS.md 3.5)
     p.stop_load_fraction   = 0.4;
     return p;
   }
@@ -57,23 +57,25 @@ TEST(BrazilianTest2D, SplitsAtPeakAndPeakIsRateIndependent)
   ASSERT_GT(r1.n_particles, 200u);
   ASSERT_TRUE(std::filesystem::exists(p.save_packing_file));
 
-  // elastic before the peak: secant stiffness at 20 % and 40 % of the peak agree,
-  // and (almost) no bond has broken below half the peak
+  // elastic before the peak: after the platens have seated, the tangent
+  // stiffness between 30 % and 55 % of the peak equals that between 55 % and
+  // 80 %, and no bond has broken below 55 % of the peak
   const double pmax = r1.peak_load;
   ASSERT_GT(pmax, 0.);
-  double k20 = 0., k40 = 0.;
-  for (const auto &r : r1.records)
-    {
-      const double d = r.displacement_top + r.displacement_bottom;
-      if (k20 == 0. && load_at(r) > 0.2 * pmax)
-        k20 = load_at(r) / d;
-      if (k40 == 0. && load_at(r) > 0.4 * pmax)
-        {
-          k40 = load_at(r) / d;
-          EXPECT_LE(r.broken, r1.n_bonds / 500 + 1) << "bonds broke in the elastic range";
-        }
-    }
-  EXPECT_NEAR(k40 / k20, 1., 0.1);
+  auto first_above = [&](const double fraction) {
+    for (const auto &r : r1.records)
+      if (load_at(r) > fraction * pmax)
+        return r;
+    return r1.records.back();
+  };
+  auto slope = [&](const BrazilianRecord &a, const BrazilianRecord &b) {
+    return (load_at(b) - load_at(a)) / ((b.displacement_top + b.displacement_bottom) -
+                                        (a.displacement_top + a.displacement_bottom));
+  };
+  const auto r30 = first_above(0.3), r55 = first_above(0.55), r80 = first_above(0.8);
+  EXPECT_NEAR(slope(r55, r80) / slope(r30, r55), 1., 0.1);
+  EXPECT_EQ(r55.broken, 0u) << "bonds broke in the elastic range";
+  EXPECT_GT(r1.peak_time_over_transit_time, 200.);
 
   // the disk splits: the load drops below the stop fraction and the broken-bond
   // count after the peak is several times the count at the peak
@@ -92,7 +94,7 @@ TEST(BrazilianTest2D, SplitsAtPeakAndPeakIsRateIndependent)
     << "peak " << r1.peak_load << " N at v, " << r2.peak_load << " N at v/2";
 
   // both platens carry the same load before the peak (quasi-static)
-  EXPECT_LT(r1.max_platen_imbalance_before_peak, 0.05);
+  EXPECT_LT(r1.mean_platen_imbalance_before_peak, 0.02);
   // outputs exist
   for (const char *f : {"statistics.csv", "events.csv", "summary.json"})
     EXPECT_TRUE(std::filesystem::exists(dir + "/fast/" + f)) << f;

@@ -38,7 +38,7 @@ namespace
     const double        r = 1e-3;
     Vector<dim>         x;
     a.particles.add(x, r, 2500., s.thickness);
-    x[0] = 2. * r + 0.2 * r; // gap 0.2 r: the point contact never closes
+    x[0] = 2.3 * r; // gap 0.3 r: the point contact never closes, no candidate pair
     a.particles.add(x, r, 2500., s.thickness);
     a.install_bonds(0.5);
     EXPECT_EQ(a.bonds.size(), 1u);
@@ -73,7 +73,7 @@ TYPED_TEST(AssemblyTest, IntegratorIsSecondOrder)
       a.set_time_step(T / n);
       for (unsigned int k = 0; k < n; ++k)
         a.step();
-      const double u     = (a.particles.position[1] - a.particles.position[0]).norm() - 2.2e-3;
+      const double u     = (a.particles.position[1] - a.particles.position[0]).norm() - 2.3e-3;
       const double exact = 2. * v0 / w * std::sin(w * T);
       err[level]         = std::abs(u - exact);
     }
@@ -147,7 +147,7 @@ TYPED_TEST(AssemblyTest, StableTimeStepFormula)
   constexpr int dim = TypeParam::value;
   auto          a   = oscillator<dim>(0., 0.);
   const auto    g   = bond_geometry<dim>(a.materials()[0].bond, 1e-3, 1e-3, 0.01);
-  // candidate contact (within the skin? gap 0.2 r > skin 0.2 r -> not a candidate)
+  // the gap (0.3 r) exceeds the skin (0.2 r): no candidate contact, only the bond
   const double kt = std::max(g.k_normal, g.k_shear);
   const double kr = g.k_shear * 1e-6 + g.k_bending + g.k_twist;
   const double expected =

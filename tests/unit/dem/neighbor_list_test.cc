@@ -403,3 +403,30 @@ TYPED_TEST(NeighborListTest, NegativeSkinThrows)
   NeighborList<dim> list(1e-6);
   EXPECT_THROW(list.set_skin(-1e-6), dealii::ExceptionBase);
 }
+
+// A dense packing plus a few particles thrown far away (fragments after
+// failure), two of them touching each other: the grid covers the bulk and
+// clamps the outliers into its edge cells; the list is still exact and the
+// bulk is not collapsed into a few huge cells (the search stays O(N)).
+TYPED_TEST(NeighborListTest, FarOutliersAreClampedExactly)
+{
+  constexpr int dim  = TypeParam::value;
+  const double  skin = 0.2 * r_min;
+  auto          p    = random_packing<dim>(2000, 0.6, 21);
+  Vector<dim>   far;
+  far[0] = 1e6 * r_min;
+  for (int k = 0; k < 3; ++k)
+    {
+      Vector<dim> x = far;
+      x[1] += 1.9 * r_min * k; // neighbours of each other
+      x[dim - 1] -= 3e5 * r_min * (k == 2);
+      p.position.push_back(x);
+      p.radius.push_back(r_min);
+    }
+  NeighborList<dim> list(skin);
+  list.update(p.position, p.radius);
+  EXPECT_EQ(list.pairs(), brute_force(p, skin));
+  // bulk cells stay near the cut-off size: the pair list of the bulk is not
+  // polluted and memory is O(N)
+  EXPECT_LT(list.memory_consumption(), 2003u * 400u);
+}

@@ -1,0 +1,136 @@
+/**
+ * DEM throughput benchmark (not a test): particle-steps per second,
+ * contact and bond updates per second and bytes per particle for
+ *  - bonded assemblies (2D and 3D, 1e4 and 1e5 particles, ~5 bonds per particle),
+ *  - an unbonded dense granular box of spheres (2e4 and 1e5, ~1.3 contacts per particle),
+ * on 1 and 2 threads.  Specimens are perturbed cubic lattices, built in
+ * milliseconds (genesis would dominate at 1e5 particles); the lattice spacing
+ * and radius spread set the contact numbers.  A constant strain rate keeps the
+ * contact set changing slowly, as in a quasi-static test.
+ *
+ *   dem_benchmark [--quick] [--threads N]   prints a Markdown table
+ */
+#include <dem/assembly.h>
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace DEM;
+
+namespace
+{
+  struct Case
+  {
+    std::string name;
+    int         dim;
+    std::size_t n;
+    bool        bonded;
+  };
+
+  struct Result
+  {
+    double particle_steps_per_s, pair_updates_per_s, bond_updates_per_s, bytes_per_particle;
+    double pairs_per_particle, contacts_per_particle, bonds_per_particle;
+  };
+
+  template <int dim>
+  Result
+  run_case(const Case &c, const int threads, const unsigned int steps)
+  {
+    omp_set_num_threads(threads);
+    typename BondedAssembly<dim>::Settings s;
+    s.thickness     = 1e-3;
+    s.local_damping = 0.7;
+    Material m;
+    m.contact.contact_modulus = 30e9;
+    m.bond.modulus            = 30e9;
+    m.bond.tensile_strength   = 1e9;
+    m.bond.shear_strength     = 1e9;
+    BondedAssembly<dim> a(s, {m});
+    const double        r0   = 0.5e-3;
+    const auto          side = static_cast<std::size_t>(std::ceil(std::pow(double(c.n), 1. / dim)));
+    std::mt19937_64     rng(42);
+    // bonded: spacing slightly below 2 r so ~5 of the 2*dim lattice neighbours get bonded;
+    // granular: spacing and radius spread give ~1.3 touching contacts per particle
+    const double spacing = c.bonded ? 2. * r0 : 2. * r0 * 1.02;
+    std::uniform_real_distribution<double> radius(c.bonded ? 0.985 * r0 : 0.985 * r0, c.bonded ? 1.01 * r0 : 1.035 * r0);
+    std::uniform_real_distribution<double> jitter(-0.002 * r0, 0.002 * r0);
+    std::size_t                            count = 0;
+    for (std::size_t k = 0; k < (dim == 3 ? side : 1) && count < c.n; ++k)
+      for (std::size_t j = 0; j < side && count < c.n; ++j)
+        for (std::size_t i = 0; i < side && count < c.n; ++i, ++count)
+          {
+            Vector<dim> x;
+            x[0] = i * spacing + jitter(rng);
+            x[1] = j * spacing + jitter(rng);
+            if (dim == 3)
+              x[2] = k * spacing + jitter(rng);
+            a.particles.add(x, radius(rng), m.density, s.thickness);
+          }
+    // lattice order = spatial order, as generate_packing() leaves a packing
+    if (c.bonded)
+      a.install_bonds(0.);
+    else
+      a.initialize();
+    // uniform compression at a constant rate
+    const double rate = 2.;
+    for (std::size_t i = 0; i < a.particles.size(); ++i)
+      a.particles.velocity[i] = -rate * (a.particles.position[i] - a.particles.position[0]) * 1e-3;
+    for (int w = 0; w < 20; ++w)
+      a.step();
+    const auto   t0 = std::chrono::steady_clock::now();
+    for (unsigned int k = 0; k < steps; ++k)
+      a.step();
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    Result       res;
+    const double N            = a.particles.size();
+    res.particle_steps_per_s  = N * steps / dt;
+    res.pair_updates_per_s    = double(a.n_candidate_pairs()) * steps / dt;
+    res.bond_updates_per_s    = double(a.bonds.size()) * steps / dt;
+    res.bytes_per_particle    = a.memory_consumption() / N;
+    res.pairs_per_particle    = a.n_candidate_pairs() / N;
+    res.contacts_per_particle = a.n_contacts() / N;
+    res.bonds_per_particle    = 2. * a.bonds.size() / N;
+    return res;
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  bool quick       = false;
+  int  max_threads = 2;
+  for (int i = 1; i < argc; ++i)
+    {
+      if (std::strcmp(argv[i], "--quick") == 0)
+        quick = true;
+      else if (std::strcmp(argv[i], "--threads") == 0 && i + 1 < argc)
+        max_threads = std::atoi(argv[++i]);
+    }
+  std::vector<Case> cases = {{"bonded 2D", 2, 10000, true},  {"bonded 2D", 2, 100000, true},
+                             {"bonded 3D", 3, 10000, true},  {"bonded 3D", 3, 100000, true},
+                             {"granular 3D", 3, 20000, false}, {"granular 3D", 3, 100000, false}};
+  if (quick)
+    cases = {{"bonded 3D", 3, 10000, true}, {"granular 3D", 3, 20000, false}};
+  std::printf("| case | N | threads | particle-steps/s | pair updates/s | bond updates/s | pairs/particle | "
+              "contacts/particle | bonds/particle (coordination) | bytes/particle |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto &c : cases)
+    for (int t = 1; t <= max_threads; ++t)
+      {
+        const unsigned int steps = static_cast<unsigned int>(std::max(50., 2e7 / c.n));
+        const Result       r = c.dim == 2 ? run_case<2>(c, t, steps) : run_case<3>(c, t, steps);
+        std::printf("| %s | %zu | %d | %.3g | %.3g | %.3g | %.2f | %.2f | %.2f | %.0f |\n", c.name.c_str(), c.n, t,
+                    r.particle_steps_per_s, r.pair_updates_per_s, r.bond_updates_per_s, r.pairs_per_particle,
+                    r.contacts_per_particle, r.bonds_per_particle, r.bytes_per_particle);
+        std::fflush(stdout);
+      }
+  return 0;
+}
