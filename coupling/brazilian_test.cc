@@ -189,6 +189,7 @@ namespace Coupling
     auto &a = assembly_;
     if (prm_.time_step > 0.)
       a.set_time_step(prm_.time_step);
+    a.reset_clock();
     a.reset_energy_accounting();
     result.time_step = a.time_step();
 

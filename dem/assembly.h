@@ -159,6 +159,16 @@ namespace DEM
       return step_;
     }
 
+    /** Start a new stage: time and step count back to zero, event log emptied
+     *  (e.g. after genesis, before loading). */
+    void
+    reset_clock()
+    {
+      time_ = 0.;
+      step_ = 0;
+      events_.clear();
+    }
+
     /** Current energies (computes the stored energies, O(N)). */
     EnergyBudget
     energy() const;

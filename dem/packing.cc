@@ -312,7 +312,28 @@ namespace DEM
         report.steps += relax(a, s == stages ? 20000 : 400);
       }
 
-    // 4. servo the mean stress to the target by a uniform radius scaling
+    // 4. floaters: grow them a little and relax, until few are left (before the
+    //    servo: growing them adds stress that the servo then takes out)
+    for (unsigned int it = 0; it < 20; ++it)
+      {
+        const auto  z = a.coordination();
+        std::size_t n_float = 0;
+        for (std::size_t i = 0; i < P.size(); ++i)
+          if (z[i] < p.min_contacts)
+            ++n_float;
+        report.floater_fraction = double(n_float) / P.size();
+        if (report.floater_fraction <= p.max_floater_fraction)
+          break;
+        for (std::size_t i = 0; i < P.size(); ++i)
+          if (z[i] < p.min_contacts)
+            P.radius[i] *= 1.01;
+        P.update_mass(density, t);
+        calm(a);
+        a.initialize();
+        report.steps += relax(a, 3000);
+      }
+
+    // 5. servo the mean stress to the target by a uniform radius scaling
     if (p.isotropic_stress > 0.)
       {
         double stiffness = a.materials()[0].contact.contact_modulus; // d(pressure)/d(strain), first guess
@@ -333,26 +354,6 @@ namespace DEM
                                    std::abs((new_pressure - pressure) / strain));
             pressure = new_pressure;
           }
-      }
-
-    // 5. floaters: grow them a little and relax, until few are left
-    for (unsigned int it = 0; it < 20; ++it)
-      {
-        const auto  z = a.coordination();
-        std::size_t n_float = 0;
-        for (std::size_t i = 0; i < P.size(); ++i)
-          if (z[i] < p.min_contacts)
-            ++n_float;
-        report.floater_fraction = double(n_float) / P.size();
-        if (report.floater_fraction <= p.max_floater_fraction)
-          break;
-        for (std::size_t i = 0; i < P.size(); ++i)
-          if (z[i] < p.min_contacts)
-            P.radius[i] *= 1.01;
-        P.update_mass(density, t);
-        calm(a);
-        a.initialize();
-        report.steps += relax(a, 3000);
       }
 
     report.mean_stress       = mean_pressure(p, a);

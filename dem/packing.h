@@ -39,7 +39,12 @@ namespace DEM
     double box_size[3]  = {0.05, 0.1, 0.05}; ///< box edge lengths, m
     double min_radius   = 0.5e-3; ///< R_min, m
     double radius_ratio = 1.66;   ///< R_max/R_min, >= 1
-    double porosity     = 0.16;   ///< target porosity n (solid volume of the particles, overlaps ignored)
+    /** Target porosity n (solid volume of the particles, overlaps ignored): it
+     *  sets the number of particles.  The final porosity is where the packing
+     *  jams under the isotropic stress, so a target far from the jamming
+     *  porosity of the vessel (about 0.16 for 2D disks, 0.36-0.42 for spheres
+     *  depending on wall effects) is not reached; the report gives the value. */
+    double porosity     = 0.16;
     double isotropic_stress   = 0.1e6; ///< target mean compressive stress before bonding, Pa (>= 0)
     unsigned int min_contacts = 3;     ///< floater threshold n_f
     double max_floater_fraction = 0.05;  ///< accepted fraction of floaters
