@@ -57,6 +57,13 @@ target_include_directories(project_options INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}
 file(GLOB DEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dem/*.cc)
 add_library(carneiro_dem STATIC ${DEM_SOURCES})
 target_link_libraries(carneiro_dem PUBLIC dealii_config project_options OpenMP::OpenMP_CXX)
+# Link-time optimisation of the DEM library: the per-contact law functions live
+# in their own files (one per law) but must inline into the force loops.
+include(CheckIPOSupported)
+check_ipo_supported(RESULT CARNEIRO_IPO OUTPUT _ipo_msg LANGUAGES CXX)
+if(CARNEIRO_IPO AND CMAKE_BUILD_TYPE STREQUAL "Release")
+  set_property(TARGET carneiro_dem PROPERTY INTERPROCEDURAL_OPTIMIZATION TRUE)
+endif()
 
 file(GLOB FEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fem/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/fem/analytical/*.cc)

@@ -3,6 +3,8 @@
 
 #include <deal.II/base/exceptions.h>
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -139,22 +141,13 @@ namespace DEM
       mean_r += particles.radius[i];
     mean_r = n > 0 ? mean_r / n : 1.;
     neighbors_.set_skin(settings_.skin_fraction * mean_r);
-    contact_pairs_.clear();
-    contact_state_.clear();
+    contact_state_.clear(); // history of a new configuration starts afresh
     wall_candidates_.clear();
     wall_state_.clear();
     update_neighbors(true);
-    bond_force_.assign(bonds.size(), PairForce());
+    bond_tension_.assign(bonds.size(), 0.);
     bond_flags_.assign(bonds.size(), 0);
-    {
-      std::vector<std::uint32_t> first(bonds.size()), second(bonds.size());
-      for (std::size_t m = 0; m < bonds.size(); ++m)
-        {
-          first[m]  = bonds[m].a;
-          second[m] = bonds[m].b;
-        }
-      build_csr(first, second, bond_offsets_, bond_entries_);
-    }
+    csr_valid_ = false;
     compute_forces();
     if (automatic_dt_)
       dt_ = stable_time_step();
@@ -186,6 +179,28 @@ namespace DEM
 
   template <int dim>
   void
+  BondedAssembly<dim>::build_all_csr()
+  {
+    std::vector<std::uint32_t> first(neighbors_.pairs().size()), second(neighbors_.pairs().size());
+    for (std::size_t k = 0; k < neighbors_.pairs().size(); ++k)
+      {
+        first[k]  = neighbors_.pairs()[k].first;
+        second[k] = neighbors_.pairs()[k].second;
+      }
+    build_csr(first, second, contact_offsets_, contact_entries_);
+    first.resize(bonds.size());
+    second.resize(bonds.size());
+    for (std::size_t m = 0; m < bonds.size(); ++m)
+      {
+        first[m]  = bonds[m].a;
+        second[m] = bonds[m].b;
+      }
+    build_csr(first, second, bond_offsets_, bond_entries_);
+    csr_valid_ = true;
+  }
+
+  template <int dim>
+  void
   BondedAssembly<dim>::update_neighbors(const bool force_rebuild)
   {
     bool walls_moved = force_rebuild || wall_reference_point_.size() != walls.size();
@@ -206,16 +221,12 @@ namespace DEM
 
     if (rebuilt)
       {
-        contact_state_ = transfer_history(contact_pairs_, contact_state_, neighbors_.pairs());
-        contact_pairs_ = neighbors_.pairs();
-        contact_force_.resize(contact_pairs_.size());
-        std::vector<std::uint32_t> first(contact_pairs_.size()), second(contact_pairs_.size());
-        for (std::size_t k = 0; k < contact_pairs_.size(); ++k)
-          {
-            first[k]  = contact_pairs_[k].first;
-            second[k] = contact_pairs_[k].second;
-          }
-        build_csr(first, second, contact_offsets_, contact_entries_);
+        if (contact_state_.size() == neighbors_.previous_pairs().size())
+          contact_state_ = transfer_history(neighbors_.previous_pairs(), contact_state_, neighbors_.pairs());
+        else
+          contact_state_.assign(neighbors_.pairs().size(), PointContactState<dim>());
+        neighbors_.release_previous_pairs();
+        csr_valid_ = false;
       }
 
     if (rebuilt || walls_moved)
@@ -283,9 +294,9 @@ namespace DEM
     const std::size_t n = particles.size();
     const double      t = settings_.thickness;
     std::vector<double> k_tran(n, 0.), k_rot(n, 0.);
-    for (std::size_t k = 0; k < contact_pairs_.size(); ++k)
+    for (std::size_t k = 0; k < neighbors_.pairs().size(); ++k)
       {
-        const auto   a = contact_pairs_[k].first, b = contact_pairs_[k].second;
+        const auto   a = neighbors_.pairs()[k].first, b = neighbors_.pairs()[k].second;
         const auto  &m = materials_[particles.material[a]];
         const auto   s = contact_stiffness<dim>(m.contact, particles.radius[a], particles.radius[b], t);
         const double kt = std::max(s.normal, s.shear);
@@ -367,7 +378,7 @@ namespace DEM
     const double      alpha = settings_.local_damping;
     const std::size_t nc    = n_chunks(n);
     chunk_sums_.assign(nc, {{0., 0., 0., 0.}});
-#pragma omp parallel for schedule(static) if (nc > 3)
+#pragma omp parallel for schedule(static) if (n >= settings_.min_parallel_size)
     for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(nc); ++c)
       {
         double            dissipated = 0.;
@@ -403,7 +414,7 @@ namespace DEM
   BondedAssembly<dim>::drift(const double h)
   {
     const std::size_t n = particles.size();
-#pragma omp parallel for schedule(static) if (n > 4 * chunk_size)
+#pragma omp parallel for schedule(static) if (n >= settings_.min_parallel_size)
     for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i)
       particles.position[i] += h * particles.velocity[i];
     for (auto &w : walls)
@@ -429,22 +440,44 @@ namespace DEM
     const auto &      r  = particles.radius;
 
     // --- point contacts, per pair -------------------------------------------------
-    const std::size_t ncp = contact_pairs_.size();
+    const std::size_t ncp = neighbors_.pairs().size();
     const std::size_t ncc = n_chunks(ncp);
+    const std::size_t nb  = bonds.size();
+    const std::size_t nbc = n_chunks(nb);
+    // One thread (or a small system): scatter each pair's force straight onto
+    // its two particles, in pair order.  Several threads: per-pair buffers and a
+    // gather per particle in the same order.  Both add, for every particle, the
+    // same terms in the same order (contacts by pair index, then bonds), so the
+    // results are bit-identical whatever the thread count.
+    const std::size_t small = settings_.min_parallel_size;
+    const bool scatter = omp_get_max_threads() == 1 || (ncp < small && nb < small && n < small);
+    if (scatter)
+      {
+        std::fill(particles.force.begin(), particles.force.end(), Vector<dim>());
+        std::fill(particles.torque.begin(), particles.torque.end(), AngularVector<dim>());
+      }
+    else
+      {
+        contact_force_.resize(ncp);
+        bond_force_.resize(nb);
+        contact_torque_.resize(ncp);
+        bond_torque_.resize(nb);
+        if (!csr_valid_)
+          build_all_csr();
+      }
     auto &sums = chunk_sums_;
     sums.assign(ncc, {{0., 0., 0., 0.}});
-#pragma omp parallel for schedule(static) if (ncc > 3)
+#pragma omp parallel for schedule(static) if (!scatter)
     for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(ncc); ++c)
       {
         double            slip = 0., viscous = 0.;
         const std::size_t end  = std::min(ncp, (c + 1) * chunk_size);
         for (std::size_t k = c * chunk_size; k < end; ++k)
           {
-            const std::uint32_t a = contact_pairs_[k].first, b = contact_pairs_[k].second;
+            const std::uint32_t a = neighbors_.pairs()[k].first, b = neighbors_.pairs()[k].second;
             const Vector<dim>   dx   = x[b] - x[a];
             const double        rsum = r[a] + r[b];
             const double        d2   = dx.norm_square();
-            PairForce &         out  = contact_force_[k];
             auto &              st   = contact_state_[k];
             if (d2 >= rsum * rsum)
               {
@@ -455,7 +488,11 @@ namespace DEM
                             contact_stiffness<dim>(m.contact, r[a], r[b], t).shear;
                     st.shear_force = Vector<dim>();
                   }
-                out = PairForce();
+                if (!scatter)
+                  {
+                    contact_force_[k]  = Vector<dim>();
+                    contact_torque_[k] = {};
+                  }
                 continue;
               }
             const double      d       = std::sqrt(d2);
@@ -480,9 +517,20 @@ namespace DEM
                 f += fd;
                 viscous -= (fd * vrel) * dt;
               }
-            out.force    = f;
-            out.torque_a = cross(lever_a * nrm, -f);
-            out.torque_b = cross((-lever_b) * nrm, f);
+            const AngularVector<dim> torque_a = cross(lever_a * nrm, -f);
+            const AngularVector<dim> torque_b = cross((-lever_b) * nrm, f);
+            if (scatter)
+              {
+                particles.force[a] -= f;
+                particles.torque[a] += torque_a;
+                particles.force[b] += f;
+                particles.torque[b] += torque_b;
+              }
+            else
+              {
+                contact_force_[k]  = f;
+                contact_torque_[k] = {{torque_a, torque_b}};
+              }
           }
         sums[c][0] = slip;
         sums[c][1] = viscous;
@@ -494,12 +542,10 @@ namespace DEM
       }
 
     // --- bonds, per bond -----------------------------------------------------------
-    const std::size_t nb  = bonds.size();
-    const std::size_t nbc = n_chunks(nb);
     bond_chunk_sums_.assign(nbc, 0.);
     auto &bond_diss = bond_chunk_sums_;
     chunk_events_.assign(nbc, 0);
-#pragma omp parallel for schedule(static) if (nbc > 3)
+#pragma omp parallel for schedule(static) if (!scatter)
     for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(nbc); ++c)
       {
         double            diss = 0.;
@@ -507,11 +553,15 @@ namespace DEM
         const std::size_t end  = std::min(nb, (c + 1) * chunk_size);
         for (std::size_t k = c * chunk_size; k < end; ++k)
           {
-            Bond<dim> &bd  = bonds[k];
-            PairForce &out = bond_force_[k];
+            Bond<dim> &bd = bonds[k];
             if (bd.state.status == BondStatus::broken)
               {
-                out = PairForce();
+                bond_tension_[k] = 0.;
+                if (!scatter)
+                  {
+                    bond_force_[k]  = Vector<dim>();
+                    bond_torque_[k] = {};
+                  }
                 continue;
               }
             const std::uint32_t a = bd.a, b = bd.b;
@@ -535,9 +585,21 @@ namespace DEM
             kin.rotation_increment = (w[b] - w[a]) * dt;
             const auto resp        = evaluate_bond<dim>(m.bond, g, kin, bd.state);
             diss += resp.dissipated;
-            out.force    = resp.force;
-            out.torque_a = cross(lever_a * nrm, -resp.force) - resp.moment;
-            out.torque_b = cross((-lever_b) * nrm, resp.force) + resp.moment;
+            bond_tension_[k]                  = resp.tension;
+            const AngularVector<dim> torque_a = cross(lever_a * nrm, -resp.force) - resp.moment;
+            const AngularVector<dim> torque_b = cross((-lever_b) * nrm, resp.force) + resp.moment;
+            if (scatter)
+              {
+                particles.force[a] -= resp.force;
+                particles.torque[a] += torque_a;
+                particles.force[b] += resp.force;
+                particles.torque[b] += torque_b;
+              }
+            else
+              {
+                bond_force_[k]  = resp.force;
+                bond_torque_[k] = {{torque_a, torque_b}};
+              }
             const std::uint8_t flags = (resp.soft_onset ? 1 : 0) | (resp.broke ? 2 : 0) |
                                        (resp.broke && resp.break_type == BondEventType::break_shear ? 4 : 0);
             bond_flags_[k] = flags;
@@ -581,42 +643,35 @@ namespace DEM
             }
       }
 
-    // --- gather per particle ------------------------------------------------------
-#pragma omp parallel for schedule(static) if (n > 4 * chunk_size)
-    for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i)
+    // --- gather per particle (several threads) ---------------------------------------
+    if (!scatter)
       {
-        Vector<dim>        f;
-        AngularVector<dim> m{};
-        for (std::uint32_t e = contact_offsets_[i]; e < contact_offsets_[i + 1]; ++e)
+#pragma omp parallel for schedule(static) if (n >= settings_.min_parallel_size)
+        for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i)
           {
-            const PairForce &pf = contact_force_[contact_entries_[e] >> 1];
-            if (contact_entries_[e] & 1)
+            Vector<dim>        f;
+            AngularVector<dim> m{};
+            for (std::uint32_t e = contact_offsets_[i]; e < contact_offsets_[i + 1]; ++e)
               {
-                f += pf.force;
-                m += pf.torque_b;
+                const std::uint32_t k = contact_entries_[e] >> 1, role = contact_entries_[e] & 1;
+                if (role)
+                  f += contact_force_[k];
+                else
+                  f -= contact_force_[k];
+                m += contact_torque_[k][role];
               }
-            else
+            for (std::uint32_t e = bond_offsets_[i]; e < bond_offsets_[i + 1]; ++e)
               {
-                f -= pf.force;
-                m += pf.torque_a;
+                const std::uint32_t k = bond_entries_[e] >> 1, role = bond_entries_[e] & 1;
+                if (role)
+                  f += bond_force_[k];
+                else
+                  f -= bond_force_[k];
+                m += bond_torque_[k][role];
               }
+            particles.force[i]  = f;
+            particles.torque[i] = m;
           }
-        for (std::uint32_t e = bond_offsets_[i]; e < bond_offsets_[i + 1]; ++e)
-          {
-            const PairForce &pf = bond_force_[bond_entries_[e] >> 1];
-            if (bond_entries_[e] & 1)
-              {
-                f += pf.force;
-                m += pf.torque_b;
-              }
-            else
-              {
-                f -= pf.force;
-                m += pf.torque_a;
-              }
-          }
-        particles.force[i]  = f;
-        particles.torque[i] = m;
       }
 
     // --- walls (serial: few contacts, fixed order) -----------------------------------
@@ -742,9 +797,9 @@ namespace DEM
     for (std::size_t i = 0; i < particles.size(); ++i)
       e.kinetic += 0.5 * particles.mass[i] * particles.velocity[i].norm_square() +
                    0.5 * particles.inertia[i] * sq(particles.angular_velocity[i]);
-    for (std::size_t k = 0; k < contact_pairs_.size(); ++k)
+    for (std::size_t k = 0; k < neighbors_.pairs().size(); ++k)
       {
-        const auto   a = contact_pairs_[k].first, b = contact_pairs_[k].second;
+        const auto   a = neighbors_.pairs()[k].first, b = neighbors_.pairs()[k].second;
         const double gap = (particles.position[b] - particles.position[a]).norm() - particles.radius[a] -
                            particles.radius[b];
         if (gap >= 0.)
@@ -807,7 +862,7 @@ namespace DEM
   BondedAssembly<dim>::coordination() const
   {
     std::vector<unsigned int> z(particles.size(), 0);
-    for (const auto &pr : contact_pairs_)
+    for (const auto &pr : neighbors_.pairs())
       {
         const double d = (particles.position[pr.second] - particles.position[pr.first]).norm();
         if (d < particles.radius[pr.first] + particles.radius[pr.second])
@@ -843,11 +898,39 @@ namespace DEM
   BondedAssembly<dim>::n_contacts() const
   {
     std::size_t n = 0;
-    for (const auto &pr : contact_pairs_)
+    for (const auto &pr : neighbors_.pairs())
       if ((particles.position[pr.second] - particles.position[pr.first]).norm() <
           particles.radius[pr.first] + particles.radius[pr.second])
         ++n;
     return n;
+  }
+
+  template <int dim>
+  template <typename F>
+  void
+  BondedAssembly<dim>::for_each_pair_force(F &&f) const
+  {
+    // forces rebuilt from the states (the per-pair buffers exist only with
+    // several threads): contact -F_n n + F_s with F_n = K_n g (dashpots left
+    // out), bond -T n + F_s_bar; all as force on b.
+    const double t = settings_.thickness;
+    const auto & P = particles;
+    for (std::size_t k = 0; k < neighbors_.pairs().size(); ++k)
+      {
+        const auto        a = neighbors_.pairs()[k].first, b = neighbors_.pairs()[k].second;
+        const Vector<dim> L = P.position[b] - P.position[a];
+        const double      d = L.norm(), gap = d - P.radius[a] - P.radius[b];
+        if (gap >= 0.)
+          continue;
+        const auto s = contact_stiffness<dim>(materials_[P.material[a]].contact, P.radius[a], P.radius[b], t);
+        f(a, b, (-(s.normal * gap) / d) * L + contact_state_[k].shear_force);
+      }
+    for (std::size_t k = 0; k < bonds.size(); ++k)
+      if (bonds[k].state.status != BondStatus::broken)
+        {
+          const Vector<dim> L = P.position[bonds[k].b] - P.position[bonds[k].a];
+          f(bonds[k].a, bonds[k].b, (-bond_tension_[k] / L.norm()) * L + bonds[k].state.shear_force);
+        }
   }
 
   template <int dim>
@@ -863,12 +946,7 @@ namespace DEM
       if ((xc - center).norm_square() <= radius * radius)
         s -= dealii::outer_product(f, L);
     };
-    for (std::size_t k = 0; k < contact_pairs_.size(); ++k)
-      if (contact_force_[k].force.norm_square() > 0.)
-        add(contact_pairs_[k].first, contact_pairs_[k].second, contact_force_[k].force);
-    for (std::size_t k = 0; k < bonds.size(); ++k)
-      if (bonds[k].state.status != BondStatus::broken)
-        add(bonds[k].a, bonds[k].b, bond_force_[k].force);
+    for_each_pair_force(add);
     const double volume =
       dim == 2 ? M_PI * radius * radius * settings_.thickness : 4. / 3. * M_PI * radius * radius * radius;
     s /= volume;
@@ -890,12 +968,7 @@ namespace DEM
       s[a] += dealii::outer_product((particles.radius[a] + 0.5 * g) * nn, -f);
       s[b] += dealii::outer_product(-(particles.radius[b] + 0.5 * g) * nn, f);
     };
-    for (std::size_t k = 0; k < contact_pairs_.size(); ++k)
-      if (contact_force_[k].force.norm_square() > 0.)
-        add(contact_pairs_[k].first, contact_pairs_[k].second, contact_force_[k].force);
-    for (std::size_t k = 0; k < bonds.size(); ++k)
-      if (bonds[k].state.status != BondStatus::broken)
-        add(bonds[k].a, bonds[k].b, bond_force_[k].force);
+    for_each_pair_force(add);
     for (std::size_t c = 0; c < wall_candidates_.size(); ++c)
       {
         const auto  i = wall_candidates_[c].particle;
@@ -924,9 +997,11 @@ namespace DEM
   BondedAssembly<dim>::memory_consumption() const
   {
     return particles.size() * ParticleStore<dim>::bytes_per_particle() + bonds.capacity() * sizeof(Bond<dim>) +
-           bond_force_.capacity() * sizeof(PairForce) + bond_flags_.capacity() +
+           bond_force_.capacity() * sizeof(Vector<dim>) + bond_tension_.capacity() * sizeof(double) + bond_torque_.capacity() * sizeof(bond_torque_[0]) +
+           bond_flags_.capacity() +
            bond_entries_.capacity() * sizeof(std::uint32_t) + bond_offsets_.capacity() * sizeof(std::uint32_t) +
-           contact_pairs_.capacity() * (sizeof(ParticlePair) + sizeof(PointContactState<dim>) + sizeof(PairForce)) +
+           contact_state_.capacity() * sizeof(PointContactState<dim>) +
+           contact_force_.capacity() * sizeof(Vector<dim>) + contact_torque_.capacity() * sizeof(contact_torque_[0]) +
            contact_entries_.capacity() * sizeof(std::uint32_t) + contact_offsets_.capacity() * sizeof(std::uint32_t) +
            neighbors_.memory_consumption();
   }

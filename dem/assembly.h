@@ -89,6 +89,9 @@ namespace DEM
       double       time_step_safety   = 0.8; ///< f_s in dt = f_s min sqrt(m/k), (0, 1]
       double       skin_fraction      = 0.2; ///< Verlet skin / mean particle radius
       unsigned int check_interval     = 50;  ///< steps between stability checks and dt updates
+      /** Below this many particles, pairs and bonds the loops run on one thread
+       *  (thread start-up costs more than the work); results do not depend on it. */
+      std::size_t  min_parallel_size  = 4096;
     };
 
     BondedAssembly(const Settings &settings, const std::vector<Material> &materials);
@@ -197,7 +200,7 @@ namespace DEM
     std::size_t
     n_candidate_pairs() const
     {
-      return contact_pairs_.size();
+      return neighbors_.pairs().size();
     }
     std::size_t
     n_neighbor_builds() const
@@ -218,7 +221,7 @@ namespace DEM
     const std::vector<ParticlePair> &
     contact_pairs() const
     {
-      return contact_pairs_;
+      return neighbors_.pairs();
     }
     std::vector<PointContactState<dim>> &
     contact_states()
@@ -231,12 +234,6 @@ namespace DEM
     memory_consumption() const;
 
   private:
-    struct PairForce
-    {
-      Vector<dim>        force;     ///< on b
-      AngularVector<dim> torque_a{}; ///< total torque on a
-      AngularVector<dim> torque_b{}; ///< total torque on b
-    };
     struct WallCandidate
     {
       std::uint32_t wall, particle;
@@ -252,6 +249,12 @@ namespace DEM
     build_csr(const std::vector<std::uint32_t> &first, const std::vector<std::uint32_t> &second,
               std::vector<std::uint32_t> &offsets, std::vector<std::uint32_t> &entries) const;
     void
+    build_all_csr();
+    /** Call f(a, b, force on b) for every touching contact and intact bond. */
+    template <typename F>
+    void
+    for_each_pair_force(F &&f) const;
+    void
     compute_forces();
     void
     check_stability();
@@ -264,9 +267,13 @@ namespace DEM
     std::uint64_t         step_         = 0;
 
     NeighborList<dim>                   neighbors_;
-    std::vector<ParticlePair>           contact_pairs_;
     std::vector<PointContactState<dim>> contact_state_;
-    std::vector<PairForce>              contact_force_, bond_force_;
+    /** Per-pair force on b and torques on a and b: only with several threads,
+     *  for the gather.  Measurements rebuild forces from the states instead. */
+    std::vector<Vector<dim>>                       contact_force_, bond_force_;
+    std::vector<std::array<AngularVector<dim>, 2>> contact_torque_, bond_torque_;
+    bool                                           csr_valid_ = false;
+    std::vector<double>                            bond_tension_; ///< T of each bond, last step
     std::vector<std::uint32_t>          contact_offsets_, contact_entries_;
     std::vector<std::uint32_t>          bond_offsets_, bond_entries_;
     std::vector<std::uint8_t>           bond_flags_;

@@ -19,7 +19,15 @@ namespace DEM
     inline Vector<3>
     spin_about_normal(const Vector<3> &v, const Vector<3> &n, const double angle)
     {
-      return std::cos(angle) * v + std::sin(angle) * cross(n, v);
+      if (angle == 0.)
+        return v;
+      // The spin per step is tiny (~1e-6 rad): Taylor series exact to rounding
+      // for |angle| < 1e-3 (next terms angle^4/24, angle^5/120), saving sincos
+      // in the hot loop.
+      const double a2 = angle * angle;
+      const double c  = std::abs(angle) < 1e-3 ? 1. - 0.5 * a2 : std::cos(angle);
+      const double s  = std::abs(angle) < 1e-3 ? angle * (1. - a2 / 6.) : std::sin(angle);
+      return c * v + s * cross(n, v);
     }
   } // namespace
 
@@ -68,14 +76,25 @@ namespace DEM
   Vector<dim>
   rotate_into_plane(const Vector<dim> &v, const Vector<dim> &normal, const double spin_angle)
   {
-    const double old_norm = v.norm();
-    Vector<dim>  p        = v - (v * normal) * normal;
-    const double new_norm = p.norm();
-    // A vector (almost) along the new normal has no meaningful in-plane
-    // direction: drop it rather than blow rounding noise up to |v|.
-    if (!(new_norm > 1e-12 * old_norm))
-      return Vector<dim>();
-    p *= old_norm / new_norm;
+    const double old_norm2 = v.norm_square();
+    if (old_norm2 == 0.)
+      return v; // no history: nothing to rotate (most candidate pairs)
+    const double vn        = v * normal;
+    Vector<dim>  p         = v - vn * normal;
+    const double tilt2     = vn * vn / old_norm2; // sin^2 of the plane's rotation
+    if (tilt2 < 1e-6)
+      // the plane turns by a tiny angle per step: 1/sqrt(1 - x) to O(x^3)
+      // (relative error < 1e-18), no sqrt or division in the hot loop
+      p *= 1. + tilt2 * (0.5 + 0.375 * tilt2);
+    else
+      {
+        const double new_norm2 = p.norm_square();
+        // A vector (almost) along the new normal has no meaningful in-plane
+        // direction: drop it rather than blow rounding noise up to |v|.
+        if (!(new_norm2 > 1e-24 * old_norm2))
+          return Vector<dim>();
+        p *= std::sqrt(old_norm2 / new_norm2);
+      }
     return spin_about_normal(p, normal, spin_angle);
   }
 

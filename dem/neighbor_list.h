@@ -59,6 +59,13 @@ namespace DEM
       return previous_pairs_;
     }
 
+    /** Free the previous pair list once its history has been carried over. */
+    void
+    release_previous_pairs()
+    {
+      std::vector<ParticlePair>().swap(previous_pairs_);
+    }
+
     std::size_t
     n_builds() const
     {

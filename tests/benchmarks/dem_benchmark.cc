@@ -40,6 +40,12 @@ namespace
     double pairs_per_particle, contacts_per_particle, bonds_per_particle;
   };
 
+  std::size_t
+  side_count(const std::size_t n, const int dim)
+  {
+    return static_cast<std::size_t>(std::ceil(std::pow(double(n), 1. / dim)));
+  }
+
   template <int dim>
   Result
   run_case(const Case &c, const int threads, const unsigned int steps)
@@ -55,12 +61,15 @@ namespace
     m.bond.shear_strength     = 1e9;
     BondedAssembly<dim> a(s, {m});
     const double        r0   = 0.5e-3;
-    const auto          side = static_cast<std::size_t>(std::ceil(std::pow(double(c.n), 1. / dim)));
+    const auto          side = side_count(c.n, dim);
     std::mt19937_64     rng(42);
     // bonded: spacing slightly below 2 r so ~5 of the 2*dim lattice neighbours get bonded;
     // granular: spacing and radius spread give ~1.3 touching contacts per particle
-    const double spacing = c.bonded ? 2. * r0 : 2. * r0 * 1.02;
-    std::uniform_real_distribution<double> radius(c.bonded ? 0.985 * r0 : 0.985 * r0, c.bonded ? 1.01 * r0 : 1.035 * r0);
+    // bonded: radii in [0.985, 1.01] r0 and a bond gap tolerance of 0.018 r bond
+    // ~5 of the 2 dim lattice neighbours in 3D; granular: radii in [0.97, 1.03] r0
+    // make about half the lattice neighbours touch (~1.3-1.5 contacts per particle)
+    const double spacing = 2. * r0;
+    std::uniform_real_distribution<double> radius(c.bonded ? 0.985 * r0 : 0.97 * r0, c.bonded ? 1.01 * r0 : 1.03 * r0);
     std::uniform_real_distribution<double> jitter(-0.002 * r0, 0.002 * r0);
     std::size_t                            count = 0;
     for (std::size_t k = 0; k < (dim == 3 ? side : 1) && count < c.n; ++k)
@@ -76,9 +85,20 @@ namespace
           }
     // lattice order = spatial order, as generate_packing() leaves a packing
     if (c.bonded)
-      a.install_bonds(0.);
+      a.install_bonds(0.018);
     else
-      a.initialize();
+      {
+        // confine the granular box with frictionless planes so that it stays dense
+        for (int d = 0; d < dim; ++d)
+          for (int side = 0; side < 2; ++side)
+            {
+              Wall<dim> w;
+              w.point[d]  = side == 0 ? -r0 : (side_count(c.n, dim) - 1) * spacing + r0;
+              w.normal[d] = side == 0 ? 1. : -1.;
+              a.walls.push_back(w);
+            }
+        a.initialize();
+      }
     // uniform compression at a constant rate
     const double rate = 2.;
     for (std::size_t i = 0; i < a.particles.size(); ++i)

@@ -223,8 +223,9 @@ namespace
   small_box(const std::uint64_t seed)
   {
     typename BondedAssembly<dim>::Settings s;
-    s.thickness = 0.004;
-    Material m  = test_material();
+    s.thickness         = 0.004;
+    s.min_parallel_size = 0; // threads even for this small box: tests the gather path
+    Material m          = test_material();
     m.bond.tensile_strength = 5e6;
     m.bond.shear_strength   = 20e6;
     BondedAssembly<dim> a(s, {m});
