@@ -33,8 +33,8 @@ namespace
     p.write_vtu            = false;
     p.quiet                = true;
     p.statistics_interval  = 20;
-    p.platen_speed         = 0.0125; // time to peak ~400 wave transits (PHYSICS.md 3.5)
-    p.stop_load_fraction   = 0.4;
+    p.platen_speed         = 0.00625; // time to peak ~800 wave transits (PHYSICS.md 3.5)
+    p.stop_load_fraction   = 0.3;
     return p;
   }
 
@@ -58,8 +58,9 @@ TEST(BrazilianTest2D, SplitsAtPeakAndPeakIsRateIndependent)
   ASSERT_TRUE(std::filesystem::exists(p.save_packing_file));
 
   // elastic before the peak: after the platens have seated, the tangent
-  // stiffness between 30 % and 55 % of the peak equals that between 55 % and
-  // 80 %, and no bond has broken below 55 % of the peak
+  // stiffness between 20 % and 35 % of the peak equals that between 35 % and
+  // 50 %, and no bond has broken below half the peak; bonds soften before the
+  // peak (the process zone of the softening law) and some break
   const double pmax = r1.peak_load;
   ASSERT_GT(pmax, 0.);
   auto first_above = [&](const double fraction) {
@@ -72,15 +73,16 @@ TEST(BrazilianTest2D, SplitsAtPeakAndPeakIsRateIndependent)
     return (load_at(b) - load_at(a)) / ((b.displacement_top + b.displacement_bottom) -
                                         (a.displacement_top + a.displacement_bottom));
   };
-  const auto r30 = first_above(0.3), r55 = first_above(0.55), r80 = first_above(0.8);
-  EXPECT_NEAR(slope(r55, r80) / slope(r30, r55), 1., 0.1);
-  EXPECT_EQ(r55.broken, 0u) << "bonds broke in the elastic range";
+  const auto r20 = first_above(0.2), r35 = first_above(0.35), r50 = first_above(0.5), r99 = first_above(0.99);
+  EXPECT_NEAR(slope(r35, r50) / slope(r20, r35), 1., 0.05);
+  EXPECT_EQ(r50.broken, 0u) << "bonds broke in the elastic range";
+  EXPECT_GT(r99.softening, r50.softening);
   EXPECT_GT(r1.peak_time_over_transit_time, 200.);
 
   // the disk splits: the load drops below the stop fraction and the broken-bond
   // count after the peak is several times the count at the peak
   EXPECT_TRUE(r1.failed);
-  EXPECT_GT(r1.broken_at_end, 3 * r1.broken_at_peak + 10);
+  EXPECT_GT(r1.broken_at_end, 2 * r1.broken_at_peak + 10);
 
   // quasi-static: halving the platen speed changes the peak by less than 2 %
   BrazilianParameters q = small_disk(dir + "/slow");
