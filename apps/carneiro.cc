@@ -32,48 +32,6 @@ namespace
     "  --version                     program version\n"
     "Exit codes: 0 success, 1 bad input, 2 the run failed.\n";
 
-  void
-  declare_all(dealii::ParameterHandler &prm)
-  {
-    prm.declare_entry("Dimension", "2", dealii::Patterns::Integer(2, 3), "2 (disks of thickness t) or 3 (spheres).");
-    prm.declare_entry("Scene", "brazilian", dealii::Patterns::Selection("brazilian"),
-                      "brazilian: a bonded disk between two rigid platens loaded to failure.");
-    Coupling::BrazilianParameters::declare(prm);
-  }
-
-  /** Apply "A/B/Entry=value". */
-  void
-  apply_override(dealii::ParameterHandler &prm, const std::string &assignment)
-  {
-    const auto eq = assignment.find('=');
-    AssertThrow(eq != std::string::npos && eq > 0,
-                dealii::ExcMessage("--set '" + assignment + "': expected Section/Entry=value."));
-    std::string              path  = assignment.substr(0, eq);
-    const std::string        value = assignment.substr(eq + 1);
-    std::vector<std::string> parts;
-    std::size_t              start = 0, slash;
-    while ((slash = path.find('/', start)) != std::string::npos)
-      {
-        parts.push_back(path.substr(start, slash - start));
-        start = slash + 1;
-      }
-    const std::string entry = path.substr(start);
-    for (const auto &s : parts)
-      prm.enter_subsection(s);
-    try
-      {
-        prm.set(entry, value);
-      }
-    catch (...)
-      {
-        for (std::size_t i = 0; i < parts.size(); ++i)
-          prm.leave_subsection();
-        throw;
-      }
-    for (std::size_t i = 0; i < parts.size(); ++i)
-      prm.leave_subsection();
-  }
-
   template <int dim>
   int
   run_brazilian(const Coupling::BrazilianParameters &p)
@@ -166,10 +124,11 @@ main(int argc, char **argv)
     }
 
   dealii::ParameterHandler prm;
-  declare_all(prm);
+  Coupling::declare_scene_parameters(prm);
   if (print)
     {
-      prm.print_parameters(std::cout, dealii::ParameterHandler::PRM);
+      prm.print_parameters(std::cout, dealii::ParameterHandler::OutputStyle(dealii::ParameterHandler::Description |
+                                                                               dealii::ParameterHandler::KeepDeclarationOrder));
       return 0;
     }
   if (file.empty())
@@ -185,7 +144,7 @@ main(int argc, char **argv)
       AssertThrow(in.good(), dealii::ExcMessage("Cannot open the parameter file '" + file + "'."));
       prm.parse_input(in, file);
       for (const auto &s : sets)
-        apply_override(prm, s);
+        Coupling::set_parameter(prm, s);
       if (!output.empty())
         {
           prm.enter_subsection("Output");
@@ -196,7 +155,7 @@ main(int argc, char **argv)
     }
   catch (const std::exception &e)
     {
-      std::cerr << "carneiro: bad input: " << e.what() << std::endl;
+      std::cerr << "carneiro: bad input: " << Coupling::readable_message(e.what()) << std::endl;
       return 1;
     }
   if (threads > 0)
@@ -220,13 +179,13 @@ main(int argc, char **argv)
     }
   catch (const Coupling::RunFailed &e)
     {
-      std::cerr << "carneiro: the run failed: " << e.what() << std::endl;
+      std::cerr << "carneiro: the run failed: " << Coupling::readable_message(e.what()) << std::endl;
       return 2;
     }
   catch (const std::exception &e)
     {
       // problems found while setting up (files, packing, ranges): nothing was run
-      std::cerr << "carneiro: bad input: " << e.what() << std::endl;
+      std::cerr << "carneiro: bad input: " << Coupling::readable_message(e.what()) << std::endl;
       return 1;
     }
 }

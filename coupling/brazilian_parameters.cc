@@ -4,6 +4,9 @@
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <string>
+#include <vector>
+
 namespace Coupling
 {
   using dealii::Patterns::Bool;
@@ -11,6 +14,79 @@ namespace Coupling
   using dealii::Patterns::FileName;
   using dealii::Patterns::Integer;
   using dealii::Patterns::Selection;
+
+  void
+  declare_scene_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.declare_entry("Dimension", "2", Integer(2, 3), "2 (disks of thickness t) or 3 (spheres).");
+    prm.declare_entry("Scene", "brazilian", Selection("brazilian"),
+                      "brazilian: a bonded disk between two rigid platens loaded to failure.");
+    BrazilianParameters::declare(prm);
+  }
+
+  std::string
+  readable_message(const std::string &what)
+  {
+    // deal.II frames its messages with file/line/condition; keep the innermost
+    // "Additional information" text, which names the entry, value and pattern
+    const std::string key = "Additional information:";
+    const auto        pos = what.rfind(key);
+    if (pos == std::string::npos)
+      return what;
+    std::string body = what.substr(pos + key.size());
+    const auto  end  = body.find("------");
+    if (end != std::string::npos)
+      body = body.substr(0, end);
+    std::string out;
+    bool        space = false;
+    for (const char ch : body)
+      {
+        const bool ws = ch == ' ' || ch == '\n' || ch == '\t';
+        if (ws)
+          space = !out.empty();
+        else
+          {
+            if (space)
+              out += ' ';
+            out += ch;
+            space = false;
+          }
+      }
+    return out;
+  }
+
+  void
+  set_parameter(dealii::ParameterHandler &prm, const std::string &assignment)
+  {
+    const auto eq = assignment.find('=');
+    AssertThrow(eq != std::string::npos && eq > 0,
+                dealii::ExcMessage("--set '" + assignment + "': expected Section/Entry=value."));
+    const std::string        path  = assignment.substr(0, eq);
+    const std::string        value = assignment.substr(eq + 1);
+    std::vector<std::string> parts;
+    std::size_t              start = 0, slash;
+    while ((slash = path.find('/', start)) != std::string::npos)
+      {
+        parts.push_back(path.substr(start, slash - start));
+        start = slash + 1;
+      }
+    const std::string entry = path.substr(start);
+    // through the file parser, whose messages name the entry, the value and the pattern
+    std::string text;
+    for (const auto &s : parts)
+      text += "subsection " + s + "\n";
+    text += "set " + entry + " = " + value + "\n";
+    for (std::size_t i = 0; i < parts.size(); ++i)
+      text += "end\n";
+    try
+      {
+        prm.parse_input_from_string(text, "--set " + assignment, false);
+      }
+    catch (const dealii::ExceptionBase &e)
+      {
+        AssertThrow(false, dealii::ExcMessage("--set " + assignment + ": " + readable_message(e.what())));
+      }
+  }
 
   void
   BrazilianParameters::declare(dealii::ParameterHandler &prm)

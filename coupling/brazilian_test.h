@@ -85,6 +85,20 @@ namespace Coupling
     parse(dealii::ParameterHandler &prm);
   };
 
+  /** Declare every entry of a scene file: Dimension, Scene and the Brazilian
+   *  test's subsections. */
+  void
+  declare_scene_parameters(dealii::ParameterHandler &prm);
+
+  /** Apply "Section/Subsection/Entry=value" to @p prm; an unknown entry or a
+   *  value outside its pattern throws with the entry, the value and what is allowed. */
+  void
+  set_parameter(dealii::ParameterHandler &prm, const std::string &assignment);
+
+  /** The essential text of an exception message (deal.II's framing removed). */
+  std::string
+  readable_message(const std::string &what);
+
   /** One row of the time series. */
   struct BrazilianRecord
   {

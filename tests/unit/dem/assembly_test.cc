@@ -297,3 +297,35 @@ TYPED_TEST(AssemblyTest, DeterministicAcrossThreadsAndRuns)
   auto b = small_box<dim>(8);
   EXPECT_NE(b.particles.position[0][0], a1.particles.position[0][0]);
 }
+
+// Average stress (Christoffersen): for the stretched bonded pair the only
+// force is the bond tension T along x, so sigma_xx = T d / V inside a circle
+// (sphere) holding the contact point and 0 outside it; the per-particle
+// (Love-Weber) stress of particle a is lever_a T / V_a.
+TYPED_TEST(AssemblyTest, AverageAndParticleStressOfABondedPair)
+{
+  constexpr int dim = TypeParam::value;
+  auto          a   = oscillator<dim>(0., 1e-4);
+  a.set_time_step(0.01 * a.stable_time_step());
+  for (int k = 0; k < 20; ++k)
+    a.step(); // opening, still elastic and positive (quarter period ~ 700 steps)
+  const double d = (a.particles.position[1] - a.particles.position[0]).norm();
+  const double u = d - 2.3e-3;
+  ASSERT_GT(u, 0.);
+  const auto   g = bond_geometry<dim>(a.materials()[0].bond, 1e-3, 1e-3, 0.01);
+  const double T = g.k_normal * a.bonds[0].state.opening;
+  EXPECT_NEAR(a.bonds[0].state.opening, u, 1e-6 * u); // positions ~1e-3 m round at 1e-19 m
+  Vector<dim> centre = 0.5 * (a.particles.position[0] + a.particles.position[1]);
+  const double radius = 2e-3;
+  const double V = dim == 2 ? M_PI * radius * radius * 0.01 : 4. / 3. * M_PI * std::pow(radius, 3);
+  const auto s = a.average_stress(centre, radius);
+  EXPECT_NEAR(s[0][0], T * d / V, 1e-6 * T * d / V);
+  EXPECT_NEAR(s[1][1], 0., 1e-9 * T * d / V);
+  centre[1] += 10e-3; // contact point outside
+  EXPECT_EQ(a.average_stress(centre, radius)[0][0], 0.);
+  const auto   ps      = a.particle_stress();
+  const double lever   = 1e-3 + 0.5 * (d - 2e-3);
+  const double Vp      = dim == 2 ? M_PI * 1e-6 * 0.01 : 4. / 3. * M_PI * 1e-9;
+  EXPECT_NEAR(ps[0][0][0], lever * T / Vp, 1e-6 * lever * T / Vp);
+  EXPECT_NEAR(ps[1][0][0], lever * T / Vp, 1e-6 * lever * T / Vp);
+}
