@@ -1,0 +1,17 @@
+# Example scenes, run by ctest at a small size: the run must succeed, the disk
+# must fail (the load drops after a peak) and summary.json must say so.
+function(carneiro_example name prm)
+  add_test(NAME example_${name}
+    COMMAND ${CMAKE_COMMAND}
+      -DCARNEIRO=$<TARGET_FILE:carneiro>
+      -DPRM=${CMAKE_CURRENT_SOURCE_DIR}/${prm}
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/examples/${name}
+      "-DARGS=${ARGN}"
+      -P ${PROJECT_SOURCE_DIR}/tests/run_example.cmake)
+  set_tests_properties(example_${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 900)
+endfunction()
+
+carneiro_example(brazilian_2d brazilian_2d.prm "Disk/Diameter=0.025;Output/VTU interval=0")
+carneiro_example(brazilian_isrm_2d brazilian_isrm_2d.prm "Disk/Diameter=0.025;Output/VTU interval=0")
+carneiro_example(brazilian_3d brazilian_3d.prm
+  "Disk/Diameter=0.012;Disk/Thickness=0.005;Packing/Porosity=0.42;Platens/Speed=0.025;Output/VTU interval=0")
