@@ -27,8 +27,10 @@ namespace DEM
     inline double
     damped(const double f, const double v, const double alpha)
     {
-      // PFC local damping: F_d = -alpha |F| sign(v), per component
-      return f - alpha * std::abs(f) * (v > 0. ? 1. : (v < 0. ? -1. : 0.));
+      // PFC local damping: F_d = -alpha |F| sign(v), per component; the sign is
+      // formed without branches (velocity signs are unpredictable)
+      const double sign = static_cast<double>((v > 0.) - (v < 0.));
+      return f - alpha * std::abs(f) * sign;
     }
     template <int d>
     inline Vector<d>

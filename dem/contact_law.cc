@@ -118,12 +118,14 @@ namespace DEM
 
     const double      normal_force = stiffness.normal * gap; // tension positive, < 0
     const double      limit        = -friction * normal_force; // Coulomb limit, >= 0
-    const double      old_norm     = state.shear_force.norm();
     const Vector<dim> trial        = state.shear_force - stiffness.shear * shear_increment;
-    const double      trial_norm   = trial.norm();
+    const double      trial_norm2  = trial.norm_square();
 
-    if (trial_norm > limit)
+    // compare squares: the square roots are needed only when sliding
+    if (trial_norm2 > limit * limit)
       {
+        const double old_norm   = state.shear_force.norm();
+        const double trial_norm = std::sqrt(trial_norm2);
         // Sliding: return to the Coulomb cone.  trial_norm > limit >= 0, so the
         // division is safe.
         state.shear_force = (limit / trial_norm) * trial;

@@ -122,15 +122,41 @@ namespace
   }
 } // namespace
 
+/** STREAM-like triad a = b + s c on arrays far larger than the caches, GB/s
+ *  (24 bytes moved per element), as a bound for memory-bound loops. */
+double
+triad_bandwidth(const int threads)
+{
+  omp_set_num_threads(threads);
+  const std::size_t   n = 1u << 25; // 3 x 256 MiB
+  std::vector<double> a(n, 0.), b(n, 1.), c(n, 2.);
+  double              best = 0.;
+  for (int rep = 0; rep < 5; ++rep)
+    {
+      const auto t0 = std::chrono::steady_clock::now();
+#pragma omp parallel for schedule(static)
+      for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i)
+        a[i] = b[i] + 3. * c[i];
+      const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      best            = std::max(best, 24. * n / dt / 1e9);
+    }
+  if (a[n / 2] != 7.)
+    std::printf("triad check failed\n");
+  return best;
+}
+
 int
 main(int argc, char **argv)
 {
   bool quick       = false;
+  bool granular_only = false;
   int  max_threads = 2;
   for (int i = 1; i < argc; ++i)
     {
       if (std::strcmp(argv[i], "--quick") == 0)
         quick = true;
+      else if (std::strcmp(argv[i], "--granular") == 0)
+        granular_only = true;
       else if (std::strcmp(argv[i], "--threads") == 0 && i + 1 < argc)
         max_threads = std::atoi(argv[++i]);
     }
@@ -139,7 +165,11 @@ main(int argc, char **argv)
                              {"granular 3D", 3, 20000, false}, {"granular 3D", 3, 100000, false}};
   if (quick)
     cases = {{"bonded 3D", 3, 10000, true}, {"granular 3D", 3, 20000, false}};
-  std::printf("| case | N | threads | particle-steps/s | pair updates/s | bond updates/s | pairs/particle | "
+  if (granular_only)
+    cases = {{"granular 3D", 3, 20000, false}};
+  for (int t = 1; t <= max_threads; ++t)
+    std::printf("memory bandwidth (triad), %d thread(s): %.1f GB/s\n", t, triad_bandwidth(t));
+  std::printf("\n| case | N | threads | particle-steps/s | pair updates/s | bond updates/s | pairs/particle | "
               "contacts/particle | bonds/particle (coordination) | bytes/particle |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto &c : cases)
