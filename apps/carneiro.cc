@@ -44,6 +44,7 @@ namespace
               << "  displacement at peak " << r.displacement_at_peak * 1e6 << " um\n"
               << "  broken bonds         " << r.broken_at_peak << " at peak, " << r.broken_at_end << " at end\n"
               << "  failed               " << (r.failed ? "yes" : "no (stopped by a limit)") << "\n"
+              << "  failure scenario     " << r.failure_scenario << " (see summary.json)\n"
               << "  steps                " << r.steps << " (dt = " << r.time_step << " s)\n"
               << "  packing              porosity " << r.packing.porosity << ", mean coordination "
               << r.packing.mean_coordination << ", floaters " << r.packing.floater_fraction << ", "

@@ -1,4 +1,5 @@
 #include <coupling/brazilian_test.h>
+#include <coupling/failure_classifier.h>
 #include <dem/particle_io.h>
 #include <dem/particle_output.h>
 #include <dem/vtu_writer.h>
@@ -12,6 +13,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 namespace Coupling
@@ -247,7 +249,7 @@ namespace Coupling
       const auto      c = a.bond_counts();
       BrazilianRecord r{a.step_number(), a.time(), disp_top, disp_bot, pt, pb, c.intact, c.softening, c.broken,
                         e.kinetic, e.stored_contacts + e.stored_bonds, e.boundary_work, e.total_dissipated(),
-                        e.balance_error()};
+                        e.local_damping, e.viscous_damping, e.friction, e.bond_damage, e.balance_error()};
       result.records.push_back(r);
     };
     double last_print = 0.;
@@ -338,13 +340,45 @@ namespace Coupling
       result.peak_time_over_transit_time = peak_time / (D / wave_speed);
     }
 
+    // failure scenario (PHYSICS.md 4.5) from the bond events
+    FailureClassification verdict;
+    {
+      FailureClassifierInput in;
+      in.radius = 0.5 * D;
+      double mean_r = 0.;
+      for (const double r : a.particles.radius)
+        mean_r += r;
+      in.d50       = 2. * mean_r / std::max<std::size_t>(1, a.particles.size());
+      in.peak_time = std::max(peak_time, std::numeric_limits<double>::min());
+      for (const auto &e : a.events())
+        {
+          const double x = e.position[0], y = e.position[1];
+          if (x * x + y * y > 1.05 * 1.05 * in.radius * in.radius)
+            continue; // a fragment thrown out of the disk after failure
+          in.events.push_back({e.time, x, y, static_cast<int>(e.type)});
+        }
+      verdict = classify_failure(in);
+      result.failure_scenario = verdict.scenario;
+    }
+    auto json_string = [](const std::string &s) {
+      std::string out = "\"";
+      for (const char ch : s)
+        {
+          if (ch == '"' || ch == '\\')
+            out += '\\';
+          out += ch;
+        }
+      return out + "\"";
+    };
+
     // statistics.csv
     {
       std::ofstream s(dir + "/statistics.csv");
       AssertThrow(s.good(), dealii::ExcMessage("Cannot write " + dir + "/statistics.csv"));
       s << "step,time_s,displacement_top_m,displacement_bottom_m,platen_displacement_m,load_top_N,load_bottom_N,"
            "load_N,nominal_stress_Pa,bonds_intact,bonds_softening,bonds_broken,kinetic_J,stored_J,"
-           "boundary_work_J,dissipated_J,energy_balance_error\n";
+           "boundary_work_J,dissipated_J,dissipated_local_damping_J,dissipated_viscous_J,dissipated_friction_J,"
+           "dissipated_bond_damage_J,energy_balance_error\n";
       s << std::setprecision(10);
       for (const auto &r : result.records)
         {
@@ -353,7 +387,8 @@ namespace Coupling
             << r.displacement_top + r.displacement_bottom << ',' << r.load_top << ',' << r.load_bottom << ','
             << load << ',' << 2. * load / (M_PI * D * t) << ',' << r.intact << ',' << r.softening << ','
             << r.broken << ',' << r.kinetic << ',' << r.stored << ',' << r.boundary_work << ',' << r.dissipated
-            << ',' << r.balance_error << '\n';
+            << ',' << r.local_damping << ',' << r.viscous << ',' << r.friction << ',' << r.bond_damage << ','
+            << r.balance_error << '\n';
         }
     }
     // summary.json
@@ -387,6 +422,17 @@ namespace Coupling
         << "  \"mean_platen_imbalance_before_peak\": " << result.mean_platen_imbalance_before_peak << ",\n"
         << "  \"max_platen_imbalance_before_peak\": " << result.max_platen_imbalance_before_peak << ",\n"
         << "  \"peak_time_over_wave_transit_time\": " << result.peak_time_over_transit_time << ",\n"
+        << "  \"failure_scenario\": " << json_string(verdict.scenario) << ",\n"
+        << "  \"failure_reason\": " << json_string(verdict.reason) << ",\n"
+        << "  \"failure_nucleus_zone\": " << json_string(verdict.nucleus_zone) << ",\n"
+        << "  \"failure_nucleus_m\": [" << verdict.nucleus_x << ", " << verdict.nucleus_y << "],\n"
+        << "  \"prepeak_breaks\": " << verdict.prepeak_breaks << ",\n"
+        << "  \"fraction_prepeak_breaks_near_platens\": " << verdict.fraction_prepeak_breaks_near_platens << ",\n"
+        << "  \"first_centre_break_time_over_peak_time\": " << verdict.first_centre_break_time_over_peak_time
+        << ",\n"
+        << "  \"crack_spans_disk_before_peak\": " << (verdict.crack_spans_disk_before_peak ? "true" : "false")
+        << ",\n"
+        << "  \"crack_front_direction\": " << json_string(verdict.front_direction) << ",\n"
         << "  \"energy_balance_error\": " << result.energy_balance_error << "\n"
         << "}\n";
     }

@@ -105,7 +105,8 @@ namespace Coupling
     std::uint64_t step;
     double        time, displacement_top, displacement_bottom, load_top, load_bottom;
     std::size_t   intact, softening, broken;
-    double        kinetic, stored, boundary_work, dissipated, balance_error;
+    double        kinetic, stored, boundary_work, dissipated;
+    double        local_damping, viscous, friction, bond_damage, balance_error;
   };
 
   struct BrazilianResult
@@ -130,6 +131,7 @@ namespace Coupling
     double        peak_time_over_transit_time = 0.;
     std::vector<BrazilianRecord> records;
     DEM::PackingReport           packing;
+    std::string                  failure_scenario; ///< "I", "II", "mixed" or "none" (PHYSICS.md 4.5)
   };
 
   template <int dim>

@@ -31,6 +31,8 @@
 #include <deal.II/base/tensor.h>
 
 #include <array>
+#include <map>
+#include <string>
 #include <cstdint>
 #include <vector>
 
@@ -228,6 +230,21 @@ namespace DEM
     {
       return contact_state_;
     }
+
+    /**
+     * Checkpoint: write everything needed to continue this run exactly —
+     * particles (with forces), bonds, walls, contact list and history, the
+     * neighbour list's reference, clock, time step, energy budget and event
+     * log — to @p filename (HDF5), plus named arrays @p extra of the caller
+     * (scene state).  Written to a temporary file and renamed, so an
+     * interrupted write leaves the previous checkpoint intact.
+     */
+    void
+    save_state(const std::string &filename, const std::map<std::string, std::vector<double>> &extra = {}) const;
+    /** Continue from a checkpoint written by save_state() with the same
+     *  materials and settings; returns the caller's arrays. */
+    std::map<std::string, std::vector<double>>
+    load_state(const std::string &filename);
 
     /** Bytes held per particle and per bond by the engine. */
     std::size_t

@@ -59,6 +59,24 @@ namespace DEM
       return previous_pairs_;
     }
 
+    /** Positions at the last build (the reference of the skin/2 criterion). */
+    const std::vector<Vector<dim>> &
+    reference_positions() const
+    {
+      return reference_position_;
+    }
+
+    /** Continue from a saved list (checkpoints): the pairs and the positions
+     *  of their build; the next update() decides on a rebuild as it would have. */
+    void
+    restore(const std::vector<ParticlePair> &pairs, const std::vector<Vector<dim>> &reference_positions)
+    {
+      pairs_              = pairs;
+      reference_position_ = reference_positions;
+      previous_pairs_.clear();
+      needs_rebuild_ = false;
+    }
+
     /** Free the previous pair list once its history has been carried over. */
     void
     release_previous_pairs()

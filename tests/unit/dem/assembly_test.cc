@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 
 using namespace DEM;
@@ -328,4 +329,59 @@ TYPED_TEST(AssemblyTest, AverageAndParticleStressOfABondedPair)
   const double Vp      = dim == 2 ? M_PI * 1e-6 * 0.01 : 4. / 3. * M_PI * 1e-9;
   EXPECT_NEAR(ps[0][0][0], lever * T / Vp, 1e-6 * lever * T / Vp);
   EXPECT_NEAR(ps[1][0][0], lever * T / Vp, 1e-6 * lever * T / Vp);
+}
+
+// A checkpoint taken mid-run and loaded into a fresh assembly continues the
+// run exactly: bit-identical positions, forces, energies and event log.
+TYPED_TEST(AssemblyTest, CheckpointResumesExactly)
+{
+  constexpr int dim = TypeParam::value;
+  auto          a   = small_box<dim>(5);
+  // squeeze between two platens (as in the determinism test) to get damage
+  double ymax = -1e9, ymin = 1e9;
+  for (std::size_t i = 0; i < a.particles.size(); ++i)
+    {
+      ymax = std::max(ymax, a.particles.position[i][1] + a.particles.radius[i]);
+      ymin = std::min(ymin, a.particles.position[i][1] - a.particles.radius[i]);
+    }
+  Wall<dim> top, bottom;
+  top.point[1]       = ymax;
+  top.normal[1]      = -1.;
+  top.velocity[1]    = -0.3;
+  top.ramp_time      = 1e-5;
+  bottom.point[1]    = ymin;
+  bottom.normal[1]   = 1.;
+  bottom.velocity[1] = 0.3;
+  a.walls            = {top, bottom};
+  a.initialize();
+  a.reset_energy_accounting();
+  for (int k = 0; k < 1500; ++k)
+    a.step();
+  const auto file = (std::filesystem::temp_directory_path() /
+                     ("carneiro_checkpoint_" + std::to_string(dim) + "d.h5")).string();
+  a.save_state(file, {{"scene_value", {1.5, 2.5}}});
+  const auto saved_step = a.step_number();
+  for (int k = 0; k < 1500; ++k)
+    a.step();
+
+  auto b = small_box<dim>(99); // other particles: everything must come from the file
+  const auto extra = b.load_state(file);
+  std::filesystem::remove(file);
+  ASSERT_EQ(extra.at("scene_value"), (std::vector<double>{1.5, 2.5}));
+  EXPECT_EQ(b.step_number(), saved_step);
+  for (int k = 0; k < 1500; ++k)
+    b.step();
+  ASSERT_EQ(a.particles.size(), b.particles.size());
+  for (std::size_t i = 0; i < a.particles.size(); ++i)
+    for (int d = 0; d < dim; ++d)
+      {
+        ASSERT_EQ(a.particles.position[i][d], b.particles.position[i][d]) << i;
+        ASSERT_EQ(a.particles.force[i][d], b.particles.force[i][d]) << i;
+      }
+  EXPECT_EQ(a.walls[0].force[1], b.walls[0].force[1]);
+  EXPECT_EQ(a.energy().bond_damage, b.energy().bond_damage);
+  EXPECT_EQ(a.energy().boundary_work, b.energy().boundary_work);
+  EXPECT_EQ(a.events().size(), b.events().size());
+  EXPECT_EQ(a.time(), b.time());
+  EXPECT_GT(a.bond_counts().softening + a.bond_counts().broken, 0u) << "the test should cross some damage";
 }
