@@ -111,6 +111,14 @@ add_test(NAME module_boundaries
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_includes.cmake)
 
+# Interrupt (SIGINT) and --resume give the same results as an uninterrupted run.
+if(TARGET carneiro)
+  add_test(NAME resume_after_interrupt
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/resume_test.sh $<TARGET_FILE:carneiro>
+            ${CMAKE_CURRENT_SOURCE_DIR}/tests/resume_small.prm ${CMAKE_CURRENT_BINARY_DIR}/resume_test)
+  set_tests_properties(resume_after_interrupt PROPERTIES TIMEOUT 600)
+endif()
+
 # --- benchmarks (not run by ctest) ----------------------------------------------
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/benchmarks/*.cc)
 if(BENCH_SOURCES)

@@ -14,6 +14,7 @@
 
 #include <omp.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -27,17 +28,29 @@ namespace
     "  --output DIR                  output directory (overrides Output/Directory)\n"
     "  --set Section/Entry=value     override an entry of the file (repeatable)\n"
     "  --threads N                   threads for the particle loops (default: all cores)\n"
+    "  --resume DIR                  continue the run in DIR from its checkpoint (DIR/parameters.prm\n"
+    "                                and DIR/checkpoint.h5; --set may change e.g. Loading/Maximum steps)\n"
     "  --print-parameters            print every entry with documentation, default and range\n"
     "  --help                        this text\n"
     "  --version                     program version\n"
     "Exit codes: 0 success, 1 bad input, 2 the run failed.\n";
 
+  /** Set by SIGINT/SIGTERM: the run writes a checkpoint and stops. */
+  volatile std::sig_atomic_t stop_requested = 0;
+
+  extern "C" void
+  on_stop_signal(int)
+  {
+    stop_requested = 1;
+  }
+
   template <int dim>
   int
-  run_brazilian(const Coupling::BrazilianParameters &p)
+  run_brazilian(const Coupling::BrazilianParameters &p, const std::string &resume_from)
   {
     Coupling::BrazilianTest<dim> scene(p);
-    const auto                   r = scene.run();
+    scene.set_interrupt_check([]() { return stop_requested != 0; });
+    const auto r = scene.run(resume_from);
     std::cout << "Brazilian test (" << dim << "D): " << r.n_particles << " particles, " << r.n_bonds << " bonds\n"
               << "  peak load            " << r.peak_load << " N\n"
               << "  nominal strength     " << r.nominal_strength / 1e6 << " MPa (2P/(pi D t))\n"
@@ -62,7 +75,7 @@ main(int argc, char **argv)
 {
   dealii::deal_II_exceptions::disable_abort_on_exception();
   dealii::deal_II_exceptions::suppress_stacktrace_in_exceptions();
-  std::string              file, output;
+  std::string              file, output, resume;
   std::vector<std::string> sets;
   int                      threads = 0;
   bool                     print   = false;
@@ -91,6 +104,8 @@ main(int argc, char **argv)
         print = true;
       else if (a == "--output")
         output = next();
+      else if (a == "--resume")
+        resume = next();
       else if (a == "--set")
         sets.push_back(next());
       else if (a == "--threads")
@@ -131,6 +146,17 @@ main(int argc, char **argv)
       prm.print_parameters(std::cout, dealii::ParameterHandler::OutputStyle(dealii::ParameterHandler::Description |
                                                                                dealii::ParameterHandler::KeepDeclarationOrder));
       return 0;
+    }
+  if (!resume.empty())
+    {
+      if (!file.empty() || !output.empty())
+        {
+          std::cerr << "carneiro: --resume DIR takes the parameters and the output directory from DIR; "
+                       "give no parameter file and no --output\n";
+          return 1;
+        }
+      file   = resume + "/parameters.prm";
+      output = resume;
     }
   if (file.empty())
     {
@@ -176,7 +202,10 @@ main(int argc, char **argv)
       // the values used, defaults included
       prm.print_parameters(used, dealii::ParameterHandler::PRM);
       used.close();
-      return p.dimension == 2 ? run_brazilian<2>(p) : run_brazilian<3>(p);
+      std::signal(SIGINT, on_stop_signal);
+      std::signal(SIGTERM, on_stop_signal);
+      const std::string checkpoint = resume.empty() ? std::string() : resume + "/checkpoint.h5";
+      return p.dimension == 2 ? run_brazilian<2>(p, checkpoint) : run_brazilian<3>(p, checkpoint);
     }
   catch (const Coupling::RunFailed &e)
     {

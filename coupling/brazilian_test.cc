@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <limits>
 #include <sstream>
 
@@ -179,20 +180,74 @@ namespace Coupling
 
   template <int dim>
   BrazilianResult
-  BrazilianTest<dim>::run()
+  BrazilianTest<dim>::run(const std::string &resume_from)
   {
     BrazilianResult result;
     const std::string &dir = prm_.output_directory;
     ensure_directory(dir);
-    const auto t_genesis = std::chrono::steady_clock::now();
-    build_specimen(result);
-    result.genesis_wall_time = seconds_since(t_genesis);
-    place_platens();
     auto &a = assembly_;
-    if (prm_.time_step > 0.)
-      a.set_time_step(prm_.time_step);
-    a.reset_clock();
-    a.reset_energy_accounting();
+    // the loop's own state, kept in checkpoints
+    std::size_t   n_events_done = 0, broken_now = 0;
+    double        peak = 0., disp_at_peak = 0., peak_time = 0., wall_time_before = 0.;
+    std::uint64_t peak_step = 0;
+    std::vector<int>    crack_type;
+    std::vector<double> event_annotation; // (displacement, load) per event
+    std::vector<double> frames;           // (time, step) per VTU frame
+    if (resume_from.empty())
+      {
+        const auto t_genesis = std::chrono::steady_clock::now();
+        build_specimen(result);
+        result.genesis_wall_time = seconds_since(t_genesis);
+        place_platens();
+        if (prm_.time_step > 0.)
+          a.set_time_step(prm_.time_step);
+        a.reset_clock();
+        a.reset_energy_accounting();
+        crack_type.assign(a.bonds.size(), -1);
+      }
+    else
+      {
+        AssertThrow(std::filesystem::exists(resume_from),
+                    dealii::ExcMessage("--resume: there is no checkpoint '" + resume_from +
+                                       "'; a run writes one every Output/Checkpoint interval steps, when it is "
+                                       "interrupted and when it reaches Loading/Maximum steps."));
+        auto x = a.load_state(resume_from);
+        AssertThrow(x.count("scene") && x.at("scene").size() == 15,
+                    dealii::ExcMessage("The checkpoint '" + resume_from + "' holds no Brazilian-test state."));
+        const auto &s            = x.at("scene");
+        peak                     = s[0];
+        disp_at_peak             = s[1];
+        peak_step                = static_cast<std::uint64_t>(s[2]);
+        peak_time                = s[3];
+        result.broken_at_peak    = static_cast<std::size_t>(s[4]);
+        broken_now               = static_cast<std::size_t>(s[5]);
+        n_events_done            = static_cast<std::size_t>(s[6]);
+        result.genesis_wall_time = s[7];
+        result.n_particles       = static_cast<std::size_t>(s[8]);
+        result.n_bonds           = static_cast<std::size_t>(s[9]);
+        result.packing.porosity          = s[10];
+        result.packing.mean_stress       = s[11];
+        result.packing.mean_coordination = s[12];
+        result.packing.floater_fraction  = s[13];
+        wall_time_before                 = s[14];
+        const auto &rec = x.at("records");
+        for (std::size_t k = 0; k + 18 <= rec.size(); k += 18)
+          {
+            const double *q = &rec[k];
+            result.records.push_back({static_cast<std::uint64_t>(q[0]), q[1], q[2], q[3], q[4], q[5],
+                                      static_cast<std::size_t>(q[6]), static_cast<std::size_t>(q[7]),
+                                      static_cast<std::size_t>(q[8]), q[9], q[10], q[11], q[12], q[13], q[14],
+                                      q[15], q[16], q[17]});
+          }
+        for (const double v : x.at("crack_type"))
+          crack_type.push_back(static_cast<int>(v));
+        event_annotation = x.at("event_annotation");
+        frames           = x.at("frames");
+        AssertThrow(crack_type.size() == a.bonds.size() && event_annotation.size() == 2 * n_events_done,
+                    dealii::ExcMessage("The checkpoint '" + resume_from + "' is inconsistent."));
+        top_    = 0;
+        bottom_ = 1;
+      }
     result.time_step = a.time_step();
 
     std::unique_ptr<DEM::PvdCollection> pvd_particles, pvd_bonds, pvd_cracks;
@@ -203,15 +258,27 @@ namespace Coupling
         pvd_bonds     = std::make_unique<DEM::PvdCollection>(dir + "/bonds.pvd");
         pvd_cracks    = std::make_unique<DEM::PvdCollection>(dir + "/cracks.pvd");
       }
-    std::vector<int> crack_type(a.bonds.size(), -1);
-    auto             frame = [&]() {
+    auto frame_name = [](const std::string &kind, const std::uint64_t step) {
+      char name[64];
+      std::snprintf(name, sizeof(name), "%08llu", static_cast<unsigned long long>(step));
+      return "vtu/" + kind + "_" + name + ".vtu";
+    };
+    if (prm_.write_vtu)
+      for (std::size_t k = 0; k + 1 < frames.size(); k += 2)
+        {
+          const auto step = static_cast<std::uint64_t>(frames[k + 1]);
+          pvd_particles->add(frames[k], frame_name("particles", step));
+          pvd_bonds->add(frames[k], frame_name("bonds", step));
+          pvd_cracks->add(frames[k], frame_name("cracks", step));
+        }
+    auto frame = [&]() {
       if (!prm_.write_vtu)
         return;
-      char name[64];
-      std::snprintf(name, sizeof(name), "%08llu", static_cast<unsigned long long>(a.step_number()));
-      const std::string p = std::string("vtu/particles_") + name + ".vtu";
-      const std::string b = std::string("vtu/bonds_") + name + ".vtu";
-      const std::string c = std::string("vtu/cracks_") + name + ".vtu";
+      const std::string p = frame_name("particles", a.step_number());
+      const std::string b = frame_name("bonds", a.step_number());
+      const std::string c = frame_name("cracks", a.step_number());
+      frames.push_back(a.time());
+      frames.push_back(static_cast<double>(a.step_number()));
       const auto        stress = a.particle_stress();
       DEM::VtuField     sf;
       sf.name         = "stress";
@@ -236,14 +303,42 @@ namespace Coupling
     events << "step,time_s,type,x_m,y_m" << (dim == 3 ? ",z_m" : "") << ",nx,ny" << (dim == 3 ? ",nz" : "")
            << ",bond_radius_m,id_a,id_b,platen_displacement_m,load_N\n";
     events << std::setprecision(10);
+    auto write_event = [&](const DEM::BondEvent<dim> &e, const double disp, const double load) {
+      events << e.step << ',' << e.time << ',' << DEM::to_string(e.type);
+      for (int d = 0; d < dim; ++d)
+        events << ',' << e.position[d];
+      for (int d = 0; d < dim; ++d)
+        events << ',' << e.normal[d];
+      events << ',' << e.radius << ',' << e.id_a << ',' << e.id_b << ',' << disp << ',' << load << '\n';
+    };
+    for (std::size_t k = 0; k < n_events_done; ++k)
+      write_event(a.events()[k], event_annotation[2 * k], event_annotation[2 * k + 1]);
 
     const double D = prm_.diameter, t = prm_.thickness;
     const auto   t_run = std::chrono::steady_clock::now();
-    std::size_t  n_events_done = 0, broken_now = 0;
-    double       peak = 0., disp_at_peak = 0.;
-    std::uint64_t peak_step = 0;
-    double        peak_time = 0.;
-    frame();
+    if (resume_from.empty())
+      frame();
+    auto checkpoint = [&]() {
+      std::map<std::string, std::vector<double>> x;
+      x["scene"] = {peak, disp_at_peak, static_cast<double>(peak_step), peak_time,
+                    static_cast<double>(result.broken_at_peak), static_cast<double>(broken_now),
+                    static_cast<double>(n_events_done), result.genesis_wall_time,
+                    static_cast<double>(result.n_particles), static_cast<double>(result.n_bonds),
+                    result.packing.porosity, result.packing.mean_stress, result.packing.mean_coordination,
+                    result.packing.floater_fraction, wall_time_before + seconds_since(t_run)};
+      auto &rec = x["records"];
+      for (const auto &r : result.records)
+        rec.insert(rec.end(), {static_cast<double>(r.step), r.time, r.displacement_top, r.displacement_bottom,
+                               r.load_top, r.load_bottom, static_cast<double>(r.intact),
+                               static_cast<double>(r.softening), static_cast<double>(r.broken), r.kinetic,
+                               r.stored, r.boundary_work, r.dissipated, r.local_damping, r.viscous, r.friction,
+                               r.bond_damage, r.balance_error});
+      x["crack_type"].assign(crack_type.begin(), crack_type.end());
+      x["event_annotation"] = event_annotation;
+      x["frames"]           = frames;
+      a.save_state(dir + "/checkpoint.h5", x);
+      events.flush();
+    };
     auto record = [&](const double disp_top, const double disp_bot, const double pt, const double pb) {
       const auto      e = a.energy();
       const auto      c = a.bond_counts();
@@ -273,12 +368,9 @@ namespace Coupling
                 ++broken_now;
                 crack_type[e.bond] = static_cast<int>(e.type);
               }
-            events << e.step << ',' << e.time << ',' << DEM::to_string(e.type);
-            for (int d = 0; d < dim; ++d)
-              events << ',' << e.position[d];
-            for (int d = 0; d < dim; ++d)
-              events << ',' << e.normal[d];
-            events << ',' << e.radius << ',' << e.id_a << ',' << e.id_b << ',' << disp << ',' << load << '\n';
+            write_event(e, disp, load);
+            event_annotation.push_back(disp);
+            event_annotation.push_back(load);
           }
         if (load > peak)
           {
@@ -303,10 +395,27 @@ namespace Coupling
                              a.step_number() > peak_step;
         if (dropped)
           result.failed = true;
-        if (dropped || disp > prm_.max_platen_strain * D || a.step_number() >= prm_.max_steps)
+        if (prm_.checkpoint_interval > 0 && a.step_number() % prm_.checkpoint_interval == 0)
+          checkpoint();
+        if (interrupted_ && interrupted_())
+          {
+            checkpoint();
+            throw RunInterrupted("interrupted at step " + std::to_string(a.step_number()) +
+                                 "; checkpoint written to " + dir + "/checkpoint.h5; continue with --resume " + dir);
+          }
+        if (!dropped && disp <= prm_.max_platen_strain * D && a.step_number() >= prm_.max_steps)
+          {
+            checkpoint(); // stopped by the step limit: can be continued
+            break;
+          }
+        if (dropped || disp > prm_.max_platen_strain * D)
           break;
       }
     }
+    catch (const RunInterrupted &)
+      {
+        throw;
+      }
     catch (const std::exception &e)
       {
         events.flush();
@@ -316,7 +425,7 @@ namespace Coupling
     record(-a.walls[top_].displacement[1], a.walls[bottom_].displacement[1], a.walls[top_].force[1],
            -a.walls[bottom_].force[1]);
     frame();
-    result.wall_time            = seconds_since(t_run);
+    result.wall_time            = wall_time_before + seconds_since(t_run);
     result.steps                = a.step_number();
     result.peak_load            = peak;
     result.nominal_strength     = 2. * peak / (M_PI * D * t);

@@ -16,6 +16,7 @@
 #include <dem/packing.h>
 
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -32,6 +33,12 @@ namespace Coupling
   struct RunFailed : std::runtime_error
   {
     using std::runtime_error::runtime_error;
+  };
+
+  /** Thrown when a run stopped on request (SIGINT/SIGTERM) after writing a checkpoint. */
+  struct RunInterrupted : RunFailed
+  {
+    using RunFailed::RunFailed;
   };
 
   struct BrazilianParameters
@@ -74,6 +81,7 @@ namespace Coupling
     std::uint64_t max_steps             = 10000000;
 
     std::string  output_directory = "output";
+    unsigned int checkpoint_interval = 0; ///< steps between checkpoints (0: only on interruption / step limit)
     unsigned int statistics_interval = 100; ///< steps between statistics rows
     unsigned int vtu_interval        = 0;   ///< steps between VTU files (0: start, peak and end only)
     bool         write_vtu           = true;
@@ -139,9 +147,19 @@ namespace Coupling
   {
   public:
     explicit BrazilianTest(const BrazilianParameters &parameters);
-    /** Build the specimen (generate or load the packing) and load it to failure. */
+    /** Build the specimen (generate or load the packing) and load it to failure;
+     *  or, with @p resume_from (a checkpoint.h5 written by an earlier run of
+     *  the same scene), continue that run exactly where it stopped. */
     BrazilianResult
-    run();
+    run(const std::string &resume_from = "");
+
+    /** A check called every step; when it returns true (SIGINT/SIGTERM) the run
+     *  writes a checkpoint and stops with RunInterrupted. */
+    void
+    set_interrupt_check(std::function<bool()> check)
+    {
+      interrupted_ = std::move(check);
+    }
 
     const DEM::BondedAssembly<dim> &
     assembly() const
@@ -156,6 +174,7 @@ namespace Coupling
     place_platens();
 
     BrazilianParameters      prm_;
+    std::function<bool()>    interrupted_;
     DEM::BondedAssembly<dim> assembly_;
     std::size_t              top_ = 0, bottom_ = 1;
   };

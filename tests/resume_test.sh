@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# A run interrupted by SIGINT and resumed with --resume gives the same
+# summary.json numbers, statistics.csv and events.csv as an uninterrupted run.
+# usage: resume_test.sh CARNEIRO PRM WORKDIR
+set -euo pipefail
+carneiro=$1 prm=$2 work=$3
+rm -rf "$work" && mkdir -p "$work"
+common=(--threads 1 --set "Output/Write VTU=false" --set "Output/Quiet=true" --set "Packing/Save to=")
+"$carneiro" "$prm" --output "$work/full" "${common[@]}" > "$work/full.log"
+"$carneiro" "$prm" --output "$work/cut" "${common[@]}" > "$work/cut.log" 2>&1 &
+pid=$!
+# interrupt during the loading stage (after genesis: the checkpoint needs a loop state)
+for i in $(seq 1 200); do
+  sleep 0.1
+  if [ -s "$work/cut/events.csv" ] || [ $i -eq 200 ]; then break; fi
+done
+sleep 1
+kill -INT $pid
+rc=0; wait $pid || rc=$?
+if [ $rc -ne 2 ]; then echo "interrupted run exited with $rc, expected 2"; cat "$work/cut.log"; exit 1; fi
+grep -q "interrupted at step" "$work/cut.log" || { echo "no interruption message"; cat "$work/cut.log"; exit 1; }
+test -f "$work/cut/checkpoint.h5" || { echo "no checkpoint written"; exit 1; }
+"$carneiro" --resume "$work/cut" --threads 1 > "$work/resume.log"
+strip() { grep -v -E 'wall_time' "$1"; }
+diff <(strip "$work/full/summary.json") <(strip "$work/cut/summary.json") || { echo "summary.json differs"; exit 1; }
+diff "$work/full/statistics.csv" "$work/cut/statistics.csv" > /dev/null || { echo "statistics.csv differs"; exit 1; }
+diff "$work/full/events.csv" "$work/cut/events.csv" > /dev/null || { echo "events.csv differs"; exit 1; }
+echo "interrupted at $(grep -o 'step [0-9]*' "$work/cut.log" | head -1), resumed: identical results"
