@@ -89,6 +89,8 @@ file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cc)
 if(APP_SOURCES)
   add_executable(carneiro ${APP_SOURCES})
   target_link_libraries(carneiro PRIVATE carneiro_coupling)
+  target_compile_definitions(carneiro PRIVATE
+    CARNEIRO_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/apps/plot_results.py")
 endif()
 
 # --- tests ----------------------------------------------------------------------

@@ -15,6 +15,7 @@
 #include <omp.h>
 
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -66,6 +67,14 @@ namespace
               << " s loading\n"
               << "  energy balance error " << r.energy_balance_error << "\n"
               << "  output               " << p.output_directory << "/\n";
+    if (p.plots)
+      {
+        // Debian's python3 has python3-matplotlib (a python3 earlier on PATH may not)
+        const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+        const std::string cmd    = python + " '" + CARNEIRO_PLOT_SCRIPT + "' '" + p.output_directory + "'";
+        if (std::system(cmd.c_str()) != 0)
+          std::cout << "  plots skipped: '" << cmd << "' failed (needs python3-matplotlib)\n";
+      }
     return 0;
   }
 } // namespace

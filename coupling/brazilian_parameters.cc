@@ -137,6 +137,9 @@ namespace Coupling
                       "Steps between VTU frames (particles, bonds, cracks); 0: first and last frame only.");
     prm.declare_entry("Write VTU", "true", Bool(), "Write ParaView files.");
     prm.declare_entry("Quiet", "false", Bool(), "No progress line on the terminal.");
+    prm.declare_entry("Plots", "true", Bool(),
+                      "Write PNG plots (load-displacement, crack map, energies) into plots/ at the end "
+                      "(apps/plot_results.py, needs python3-matplotlib).");
     prm.declare_entry("Checkpoint interval", "0", Integer(0),
                       "Steps between checkpoints (checkpoint.h5; --resume continues from it). A checkpoint is "
                       "also written when the run is interrupted (SIGINT/SIGTERM) or reaches Loading/Maximum steps.");
@@ -204,6 +207,7 @@ namespace Coupling
     vtu_interval        = prm.get_integer("VTU interval");
     write_vtu           = prm.get_bool("Write VTU");
     quiet               = prm.get_bool("Quiet");
+    plots               = prm.get_bool("Plots");
     checkpoint_interval = prm.get_integer("Checkpoint interval");
     prm.leave_subsection();
     AssertThrow(!output_directory.empty(), dealii::ExcMessage("Output/Directory is empty; name a directory."));

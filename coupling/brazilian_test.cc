@@ -313,6 +313,7 @@ namespace Coupling
     };
     for (std::size_t k = 0; k < n_events_done; ++k)
       write_event(a.events()[k], event_annotation[2 * k], event_annotation[2 * k + 1]);
+    events.flush(); // the loading stage has begun: the file shows it
 
     const double D = prm_.diameter, t = prm_.thickness;
     const auto   t_run = std::chrono::steady_clock::now();

@@ -86,6 +86,7 @@ namespace Coupling
     unsigned int vtu_interval        = 0;   ///< steps between VTU files (0: start, peak and end only)
     bool         write_vtu           = true;
     bool         quiet               = false; ///< no progress line
+    bool         plots               = true;  ///< PNG plots into plots/ at the end (python3-matplotlib)
 
     static void
     declare(dealii::ParameterHandler &prm);

@@ -5,7 +5,7 @@
 set -euo pipefail
 carneiro=$1 prm=$2 work=$3
 rm -rf "$work" && mkdir -p "$work"
-common=(--threads 1 --set "Output/Write VTU=false" --set "Output/Quiet=true" --set "Packing/Save to=")
+common=(--threads 1 --set "Output/Write VTU=false" --set "Output/Quiet=true" --set "Output/Plots=false" --set "Packing/Save to=")
 "$carneiro" "$prm" --output "$work/full" "${common[@]}" > "$work/full.log"
 "$carneiro" "$prm" --output "$work/cut" "${common[@]}" > "$work/cut.log" 2>&1 &
 pid=$!
