@@ -1,0 +1,275 @@
+/**
+ * @file elastic_solid.h
+ * Isotropic linear elastic solid on a distributed triangulation: quasi-static
+ * solves with a factorisation reused across load steps, explicit
+ * central-difference dynamics with lumped mass and PFC-style local damping,
+ * point queries (displacement, velocity, stress), reactions and VTU output.
+ *
+ * Only light deal.II base headers are included here; the finite-element
+ * machinery lives behind a pointer to an implementation (elastic_solid.cc),
+ * so modules including this header do not pay for deal.II's FE headers.
+ */
+#pragma once
+
+#include <mpi.h>
+#include <deal.II/base/point.h>
+#include <deal.II/base/symmetric_tensor.h>
+#include <deal.II/base/tensor.h>
+#include <deal.II/base/types.h>
+
+#include <fem/analytical/plane_model.h>
+
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace dealii
+{
+  template <int dim, int spacedim>
+  class Triangulation;
+}
+
+namespace FEM
+{
+  /**
+   * Material and discretisation of an ElasticSolid. All entries are checked by
+   * validate() (called by the ElasticSolid constructor).
+   */
+  struct ElasticSolidParameters
+  {
+    double       youngs_modulus = 30e9; ///< E, Pa, > 0
+    double       poisson_ratio  = 0.25; ///< nu, -, in (-1, 0.5)
+    double       density        = 2650.; ///< rho, kg/m^3, > 0
+    unsigned int degree         = 1;    ///< polynomial degree of FE_Q, 1 or 2
+    /** 2D idealisation (ignored in 3D). */
+    Analytical::PlaneModel plane_model = Analytical::PlaneModel::plane_strain;
+    /** Out-of-plane thickness t, m, > 0 (2D only; forces and energies are
+     *  per model, i.e. integrated over the thickness). */
+    double thickness = 1.;
+    /** PFC local damping coefficient alpha, -, in [0, 1) (dynamics only). */
+    double local_damping = 0.;
+    /** Fraction of the critical time step used by stable_time_step(), in (0, 1]. */
+    double time_step_safety = 0.5;
+
+    /** @throws dealii::ExceptionBase naming the entry, its value and the allowed range. */
+    void
+    validate() const;
+  };
+
+  /** Energies of the explicit dynamics since initialize_dynamics(), J (per model). */
+  struct EnergyBalance
+  {
+    double kinetic        = 0.; ///< 1/2 sum m v^2 over the free degrees of freedom, J
+    double strain         = 0.; ///< 1/2 u^T K u, J
+    double external_work  = 0.; ///< work of tractions, body and point forces and prescribed boundaries, J
+    double damping_work   = 0.; ///< energy removed by local damping (>= 0), J
+    /** kinetic + strain + damping - external work: zero for exact integration, J. */
+    double
+    error() const
+    {
+      return kinetic + strain + damping_work - external_work;
+    }
+  };
+
+  /**
+   * Isotropic linear elasticity, sigma = lambda tr(eps) I + 2 mu eps, with a
+   * vector FE_Q(degree) element on a parallel::distributed::Triangulation.
+   * In 2D, plane strain uses (lambda, mu) and plane stress
+   * lambda* = 2 lambda mu / (lambda + 2 mu); all volume integrals are multiplied
+   * by the thickness t, so forces (N), stiffness (N/m) and energies (J) are per
+   * model. Tractions are in Pa, body forces in N/m^3.
+   *
+   * Use: create, build the mesh in triangulation(), declare boundary
+   * conditions (by boundary id; faces with no condition are traction free),
+   * call setup(), then solve_static() (any number of times: the stiffness is
+   * assembled and factorised once) and/or initialize_dynamics() and advance().
+   *
+   * Linear solver: SparseDirectUMFPACK on the constrained stiffness, factorised
+   * once in the first solve_static() and reused; each solve checks the true
+   * residual ||b - K u|| / ||b|| (relative_residual()). For the mesh sizes of
+   * the FE far field of a Brazilian test (<= 1e5 DoFs) this is faster than an
+   * iterative solver over a load history; larger 3D meshes would need CG + AMG.
+   * The linear algebra is serial: the class runs on one MPI rank (it refuses
+   * more) and works in a program started without mpirun (MPI must be
+   * initialised, e.g. by dealii::Utilities::MPI::MPI_InitFinalize).
+   *
+   * Constraints: hanging nodes of locally refined meshes and prescribed
+   * displacements, both by dealii::AffineConstraints. A degree of freedom on
+   * two prescribed boundaries takes the value of the one declared last.
+   *
+   * @tparam dim 2 or 3
+   */
+  template <int dim>
+  class ElasticSolid
+  {
+  public:
+    /** Prescribed displacement u(x, t), m, of a boundary point x (m) at time t (s). */
+    using DisplacementFunction =
+        std::function<dealii::Tensor<1, dim>(const dealii::Point<dim> &, const double time)>;
+    /** Traction (force per area, Pa) at boundary point x (m) with outward unit
+     *  normal n, at time t (s). A pressure p is -p n. */
+    using TractionFunction = std::function<dealii::Tensor<1, dim>(
+        const dealii::Point<dim> &, const dealii::Tensor<1, dim> &normal, const double time)>;
+    /** Body force per volume, N/m^3, at point x (m). */
+    using BodyForceFunction = std::function<dealii::Tensor<1, dim>(const dealii::Point<dim> &)>;
+
+    /**
+     * @param[in] parameters material and discretisation (validated here)
+     * @param[in] communicator MPI communicator of the triangulation (one rank)
+     * @throws dealii::ExceptionBase for bad parameters or more than one rank.
+     */
+    explicit ElasticSolid(const ElasticSolidParameters &parameters,
+                          const MPI_Comm                communicator = MPI_COMM_WORLD);
+    ~ElasticSolid();
+    ElasticSolid(const ElasticSolid &) = delete;
+    ElasticSolid &
+    operator=(const ElasticSolid &) = delete;
+
+    /** The mesh (a parallel::distributed::Triangulation); build it before setup(). */
+    dealii::Triangulation<dim, dim> &
+    triangulation();
+    const dealii::Triangulation<dim, dim> &
+    triangulation() const;
+
+    const ElasticSolidParameters &
+    parameters() const;
+
+    /**
+     * Prescribe the displacement components selected by @p components
+     * (size dim) on faces with boundary id @p boundary.
+     */
+    void
+    prescribe_displacement(const dealii::types::boundary_id boundary,
+                           const std::vector<bool> &        components,
+                           const DisplacementFunction &     displacement);
+
+    /** Prescribe the traction on faces with boundary id @p boundary (added to any earlier one). */
+    void
+    prescribe_traction(const dealii::types::boundary_id boundary, const TractionFunction &traction);
+
+    /** Body force, N/m^3 (e.g. -div sigma of a manufactured solution, or gravity rho g). */
+    void
+    set_body_force(const BodyForceFunction &body_force);
+
+    /**
+     * Distribute the degrees of freedom and set up constraints, matrices and the
+     * point-location cache on the current mesh; resets displacement, velocity
+     * and time to zero. Call after the mesh and the boundary conditions are set.
+     */
+    void
+    setup();
+
+    /** Number of degrees of freedom. */
+    dealii::types::global_dof_index
+    n_dofs() const;
+
+    /**
+     * L2 norm over the mesh of u - @p exact (m^(1 + dim/2); not multiplied by
+     * the thickness): the verification hook of manufactured solutions.
+     */
+    double
+    displacement_l2_error(const BodyForceFunction &exact) const;
+
+    /** Smallest edge length (minimum vertex distance) over the active cells, m. */
+    double
+    minimum_cell_size() const;
+
+    /**
+     * Quasi-static equilibrium at time @p time: prescribed displacements,
+     * tractions and the body force are evaluated at @p time; the stiffness is
+     * assembled and factorised on the first call only.
+     * @throws dealii::ExceptionBase if the true relative residual exceeds 1e-8.
+     */
+    void
+    solve_static(const double time = 0.);
+
+    /** ||b - K u|| / ||b|| of the last static solve (constrained system). */
+    double
+    relative_residual() const;
+
+    /**
+     * Force exerted on the solid by the supports of boundary @p boundary,
+     * sum over its DoFs of (K u - f)_i, N (per model). Valid after
+     * solve_static() (static equilibrium) and, without inertia, after advance().
+     */
+    dealii::Tensor<1, dim>
+    reaction_force(const dealii::types::boundary_id boundary) const;
+
+    /** Displacement at @p point (m), m. @throws if the point is outside the mesh. */
+    dealii::Tensor<1, dim>
+    displacement(const dealii::Point<dim> &point) const;
+
+    /** Velocity at @p point (m), m/s (dynamics). */
+    dealii::Tensor<1, dim>
+    velocity(const dealii::Point<dim> &point) const;
+
+    /**
+     * Stress at @p point, Pa, tension positive: sigma(grad u) evaluated at the
+     * point in every active cell that contains it (within 1e-10 in reference
+     * coordinates) and averaged over those cells, so that points on cell faces
+     * and vertices get the mean of the one-sided values.
+     * In 2D the in-plane components; @throws if the point is outside the mesh.
+     */
+    dealii::SymmetricTensor<2, dim>
+    stress(const dealii::Point<dim> &point) const;
+
+    /**
+     * Critical time step of the central-difference scheme with lumped mass,
+     * h_min / (c_p sqrt(dim) k), with the P-wave speed c_p = sqrt(M/rho)
+     * (M = lambda + 2 mu, plane stress: E/(1 - nu^2)) and k = 1 (Q1) or sqrt(6)
+     * (Q2: the 1D element with Simpson-lumped mass has omega_max^2 = 24 c^2/h^2), s.
+     */
+    double
+    critical_time_step() const;
+
+    /** time_step_safety times critical_time_step(), s. */
+    double
+    stable_time_step() const;
+
+    /**
+     * Start explicit dynamics from the current displacement (zero after setup(),
+     * the equilibrium after solve_static()) with zero velocity at time @p time.
+     * Builds the row-sum lumped mass matrix; resets the energy balance.
+     */
+    void
+    initialize_dynamics(const double time = 0.);
+
+    /**
+     * One velocity-Verlet (central-difference) step of length @p dt:
+     * half kick, drift, prescribed displacements at t + dt, new forces, half
+     * kick. Local damping F_d = -alpha |F_i| sign(v_i) acts per nodal component.
+     * Point forces added by add_point_force() act during this step and are
+     * then cleared.
+     * @throws dealii::ExceptionBase if @p dt exceeds critical_time_step().
+     */
+    void
+    advance(const double dt);
+
+    /** Add a force (N) at @p point (m), spread to the nodes by the shape
+     *  functions, for the next advance() only. */
+    void
+    add_point_force(const dealii::Point<dim> &point, const dealii::Tensor<1, dim> &force);
+
+    /** Current time, s. */
+    double
+    time() const;
+
+    /** Energies of the dynamics since initialize_dynamics(). */
+    const EnergyBalance &
+    energy_balance() const;
+
+    /**
+     * Write displacement, velocity and cell-averaged stress as
+     * @p directory/@p name_NNNN.pvtu (+ .vtu pieces); the directory must exist.
+     * @return the path of the .pvtu record
+     */
+    std::string
+    write_vtu(const std::string &directory, const std::string &name, const unsigned int counter) const;
+
+  private:
+    class Implementation;
+    std::unique_ptr<Implementation> impl;
+  };
+} // namespace FEM
