@@ -638,8 +638,8 @@ namespace FEM
     // C^T K C w = C^T (f - K g) with homogeneous constraints.
     Vector<double> g, rhs(m.solution.size()), w;
     m.prescribed_displacement(time, g);
-    m.point_forces = 0.;
     m.assemble_external_force(time, m.external_force);
+    m.point_forces = 0.; // used by this solve only
     m.stiffness.vmult(rhs, g);
     rhs.sadd(-1., 1., m.external_force);
     m.constraints.condense(rhs);
@@ -775,10 +775,11 @@ namespace FEM
 
   template <int dim>
   void
-  ElasticSolid<dim>::advance(const double dt)
+  ElasticSolid<dim>::begin_step(const double dt)
   {
     Implementation &m = *impl;
-    AssertThrow(m.dynamics, ExcMessage("ElasticSolid::advance(): call initialize_dynamics() first."));
+    AssertThrow(m.dynamics, ExcMessage("ElasticSolid::begin_step(): call initialize_dynamics() first."));
+    AssertThrow(!m.in_step, ExcMessage("ElasticSolid::begin_step(): the previous step was not finished by end_step()."));
     const double limit = critical_time_step();
     AssertThrow(dt > 0. && dt <= limit * (1. + 1e-12),
                 ExcMessage("FEM time step = " + str(dt) + " s is not in (0, critical time step " + str(limit) +
@@ -791,6 +792,8 @@ namespace FEM
     m.old_reaction       = m.internal_force;
     m.old_reaction -= m.external_force;
     m.old_prescribed = m.prescribed_now;
+    m.step_dt        = dt;
+    m.in_step        = true;
 
     // half kick, drift
     m.kick(0.5 * dt);
@@ -807,12 +810,21 @@ namespace FEM
       }
     m.hanging_constraints.distribute(m.solution);
     m.hanging_constraints.distribute(m.velocity);
+  }
 
-    // forces at t + dt, second half kick
+  template <int dim>
+  void
+  ElasticSolid<dim>::end_step()
+  {
+    Implementation &m = *impl;
+    AssertThrow(m.in_step, ExcMessage("ElasticSolid::end_step(): call begin_step() first."));
+    const double dt = m.step_dt;
+    // forces at t + dt (with the point forces added since begin_step()), second half kick
     m.evaluate_forces(m.current_time);
     m.kick(0.5 * dt);
     m.hanging_constraints.distribute(m.velocity);
     m.point_forces = 0.;
+    m.in_step      = false;
 
     // work over the step by the trapezoidal rule: external forces on all DoFs,
     // supports (K u - f) on the prescribed motion g
@@ -829,6 +841,14 @@ namespace FEM
     for (types::global_dof_index i = 0; i < m.solution.size(); ++i)
       if (!m.constraints.is_constrained(i))
         m.energy.kinetic += 0.5 * m.lumped_mass[i] * m.velocity[i] * m.velocity[i];
+  }
+
+  template <int dim>
+  void
+  ElasticSolid<dim>::advance(const double dt)
+  {
+    begin_step(dt);
+    end_step();
   }
 
   template <int dim>

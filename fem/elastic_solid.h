@@ -238,17 +238,35 @@ namespace FEM
 
     /**
      * One velocity-Verlet (central-difference) step of length @p dt:
-     * half kick, drift, prescribed displacements at t + dt, new forces, half
-     * kick. Local damping F_d = -alpha |F_i| sign(v_i) acts per nodal component.
-     * Point forces added by add_point_force() act during this step and are
-     * then cleared.
+     * begin_step(dt) then end_step().
      * @throws dealii::ExceptionBase if @p dt exceeds critical_time_step().
      */
     void
     advance(const double dt);
 
-    /** Add a force (N) at @p point (m), spread to the nodes by the shape
-     *  functions, for the next advance() only. */
+    /**
+     * First part of a step: half kick with the forces of the end of the last
+     * step, drift of the free DoFs, prescribed displacements at t + dt (their
+     * velocity is the difference quotient over the step). Local damping
+     * F_d = -alpha |F_i| sign(v_i) acts per nodal component in each half kick.
+     * Between begin_step() and end_step() the displacement is that of t + dt:
+     * the coupling reads positions and adds contact forces (add_point_force()).
+     * @throws dealii::ExceptionBase naming the limit if @p dt exceeds
+     *         critical_time_step().
+     */
+    void
+    begin_step(const double dt);
+
+    /** Second part of a step: forces at t + dt (including point forces added
+     *  since begin_step(), then cleared), second half kick, energy balance. */
+    void
+    end_step();
+
+    /**
+     * Add a force (N, per model: not multiplied by the thickness) at @p point
+     * (m), spread to the nodes by the shape functions. It acts in the next
+     * end_step() or solve_static() only.
+     */
     void
     add_point_force(const dealii::Point<dim> &point, const dealii::Tensor<1, dim> &force);
 

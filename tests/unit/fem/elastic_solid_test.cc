@@ -2,7 +2,30 @@
 // against Hondros (PHYSICS.md §5.3, §5.5, §5.7), explicit dynamics of a bar
 // (wave arrival, energy balance, time-step limit) and bad input.
 //
-// MEASURED_NUMBERS_PLACEHOLDER
+// Measured (Release, one rank, deal.II 9.4.1):
+//  Manufactured solution, L2 error of u (two plane waves, Dirichlet on the box):
+//    2D Q1, 8/16/32 cells per side: 4.92e-5 1.24e-5 3.10e-6, rates 1.99 2.00
+//    2D Q2, 4/8/16:                 9.97e-6 1.26e-6 1.58e-7, rates 2.98 3.00
+//    3D Q1, 3/6/12:                 4.48e-4 1.16e-4 2.93e-5, rates 1.95 1.99
+//  Quarter disk, Q2 + MappingQ2, alpha = 10 deg, >= 10 faces across the arc,
+//  global levels 3/4/5 (1856/6464/24962 DoFs; 32/64/128 cells across the
+//  diameter), max over (sigma_xx, sigma_yy) of |FE - Hondros| / sigma0:
+//    loaded diameter     rho 0.0: 5.37e-3 1.37e-3 3.46e-4  rates 1.97 1.99
+//                        rho 0.5: 8.26e-3 1.99e-3 5.65e-4  rates 2.05 1.82
+//                        rho 0.9: 1.16e-1 3.52e-2 1.00e-2  rates 1.72 1.81
+//    horizontal diameter rho 0.0: 5.37e-3 1.37e-3 3.46e-4  rates 1.97 1.99
+//                        rho 0.5: 6.52e-4 1.53e-4 4.78e-5  rates 2.09 1.68
+//                        rho 0.9: 3.12e-3 8.05e-4 1.93e-4  rates 1.95 2.06
+//    Delta D_h / Hondros - 1 (plane stress, nu 0.25): -1.5e-5 -2.2e-6 -3.1e-7
+//    (asserted within 1 %, a margin of > 1e3 over the observed error; the
+//    stress tolerance is PHYSICS.md §5.5's 1 % of sigma0 at rho <= 0.5)
+//    Equivalent materials (E scaled, plane strain (E, nu) = plane stress
+//    (E/(1-nu^2), nu/(1-nu))): stresses agree to 1.7e-13 sigma0; nu 0.25 vs
+//    0.1 differ by 2.0e-3 sigma0 at rho <= 0.5 (1.7e-2 at 0.9), the level-3
+//    discretisation error, as the discrete stress depends on nu.
+//  Bar (100 x 2 Q1, Courant 0.9 of h/(c sqrt 2)): front (v = v0 at the free
+//  end) arrives 1.9 time steps after L/c; energy balance with a smooth start
+//  2.6e-5 of the work over 1.8 L/c.
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/mpi.h>
 
@@ -211,6 +234,45 @@ TEST(ElasticSolidManufactured, Q1ConvergesAtOrderTwo3D)
 {
   const auto rates = manufactured_rates<3>(1, {3, 6, 12});
   EXPECT_NEAR(rates.back(), 2., 0.2);
+}
+
+
+// Quasi-static bar 1 m x 2 cm, nu = 0: fixed at x = 0, end x = L pulled by
+// delta(t) = 1e-4 t m. The exact field u_x = delta x / L is in the FE space,
+// so the reaction at x = 0 is -E (h t) delta / L to round-off. Two solves with
+// new prescribed values reuse the factorisation of the first.
+TEST(ElasticSolidStatic, ReusedFactorisationGivesBarReaction)
+{
+  ElasticSolidParameters prm;
+  prm.youngs_modulus = 70e9;
+  prm.poisson_ratio  = 0.;
+  prm.plane_model    = PlaneModel::plane_stress;
+  prm.thickness      = 0.01;
+  ElasticSolid<2> solid(prm);
+  FEM::make_box<2>(solid.triangulation(), Point<2>(), Point<2>(1., 0.02), {50, 2});
+  solid.prescribe_displacement(0, {true, true}, zero<2>);
+  solid.prescribe_displacement(1, {true, false},
+                               [](const Point<2> &, const double t) { return Tensor<1, 2>({1e-4 * t, 0.}); });
+  solid.setup();
+  for (const double t : {1., 2.5})
+    {
+      solid.solve_static(t);
+      const double expected = -prm.youngs_modulus * 0.02 * prm.thickness * 1e-4 * t / 1.;
+      EXPECT_LT(solid.relative_residual(), 1e-10);
+      EXPECT_NEAR(solid.reaction_force(0)[0], expected, 1e-9 * std::abs(expected));
+      EXPECT_NEAR(solid.reaction_force(1)[0], -expected, 1e-9 * std::abs(expected));
+      EXPECT_NEAR(solid.displacement(Point<2>(0.5, 0.01))[0], 0.5e-4 * t, 1e-12);
+      EXPECT_NEAR(solid.stress(Point<2>(0.3, 0.01))[0][0], prm.youngs_modulus * 1e-4 * t, 1e-6 * prm.youngs_modulus * 1e-4);
+    }
+  // a point force inside a cell (the coupling's contact interface) is carried by the supports
+  const Tensor<1, 2> force({250., -40.}); // N
+  solid.add_point_force(Point<2>(0.7031, 0.0123), force);
+  solid.solve_static(0.);
+  const Tensor<1, 2> total = solid.reaction_force(0) + solid.reaction_force(1);
+  EXPECT_NEAR(total[0], -force[0], 1e-9 * force.norm());
+  EXPECT_NEAR(total[1], -force[1], 1e-9 * force.norm());
+  solid.solve_static(0.); // point forces act in one solve only
+  EXPECT_NEAR(solid.reaction_force(0)[1], 0., 1e-9 * force.norm());
 }
 
 
