@@ -121,6 +121,16 @@ if(TARGET carneiro)
   set_tests_properties(resume_after_interrupt PROPERTIES TIMEOUT 600)
 endif()
 
+# Bad input at the program level: exit code 1, a message naming the entry or
+# file and what is allowed, no summary written, for every example scene.
+if(TARGET carneiro)
+  add_test(NAME bad_input_refused
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/bad_input_test.sh $<TARGET_FILE:carneiro>
+            ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_2d.prm ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_isrm_2d.prm
+            ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_3d.prm)
+  set_tests_properties(bad_input_refused PROPERTIES TIMEOUT 300)
+endif()
+
 # --- benchmarks (not run by ctest) ----------------------------------------------
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/benchmarks/*.cc)
 if(BENCH_SOURCES)

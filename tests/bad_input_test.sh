@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# The program refuses bad input with exit code 1 and a message that names the
+# entry or file, the value and what is allowed — before running anything, and
+# without writing a summary that would claim success.
+# usage: bad_input_test.sh CARNEIRO SCENE.prm... (run in a scratch directory)
+set -uo pipefail
+carneiro=$1; shift
+work=$(mktemp -d)
+fail=0
+expect_refusal() { # name, expected text, args...
+  local name=$1 text=$2; shift 2
+  local out="${OUTDIR:-$work/$name}"
+  "$carneiro" "$@" --output "$out" > "$work/$name.log" 2>&1
+  local rc=$?
+  if [ $rc -ne 1 ]; then echo "FAIL $name: exit code $rc, expected 1"; cat "$work/$name.log"; fail=1; return; fi
+  if ! grep -q -- "$text" "$work/$name.log"; then echo "FAIL $name: message does not name '$text'"; cat "$work/$name.log"; fail=1; return; fi
+  if [ -f "$out/summary.json" ]; then echo "FAIL $name: a summary.json was written"; fail=1; return; fi
+  echo "ok   $name: $(tail -1 "$work/$name.log" | cut -c1-160)"
+}
+for scene in "$@"; do
+  s=$(basename "$scene" .prm)
+  expect_refusal "$s-range" "Tensile strength" "$scene" --set "Material/Bond/Tensile strength=-5"
+  expect_refusal "$s-malformed" "Diameter" "$scene" --set "Disk/Diameter=fifty"
+  expect_refusal "$s-selection" "Type" "$scene" --set "Platens/Type=rubber"
+  expect_refusal "$s-integer" "Dimension" "$scene" --set "Dimension=4"
+  expect_refusal "$s-relation" "Softening coefficient" "$scene" --set "Material/Bond/Softening coefficient=1e-6"
+  expect_refusal "$s-unknown" "Tensile strenght" "$scene" --set "Material/Bond/Tensile strenght=1e6"
+  expect_refusal "$s-packing" "/no/such/packing.h5" "$scene" --set "Packing/Source=hdf5" --set "Packing/File=/no/such/packing.h5"
+  expect_refusal "$s-text" "/no/such/particles.txt" "$scene" --set "Packing/Source=text" --set "Packing/File=/no/such/particles.txt"
+  OUTDIR=/etc/passwd/out expect_refusal "$s-outdir" "not writable" "$scene"
+done
+# a malformed parameter file names the line
+printf 'set Dimension = 2\nsubsection Disk\n  set Diameter = 0.05\n  set Colour = red\nend\n' > "$work/bad.prm"
+expect_refusal "file-entry" "Colour" "$work/bad.prm"
+expect_refusal "missing-file" "/no/such/scene.prm" /no/such/scene.prm
+rm -rf "$work"
+exit $fail
