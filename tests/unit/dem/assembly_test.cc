@@ -241,13 +241,11 @@ namespace
     return a;
   }
 
+  /** Two flat platens touching the specimen's top and bottom, closing at +-speed. */
   template <int dim>
-  std::vector<double>
-  strain_and_record(BondedAssembly<dim> &a, const int threads)
+  void
+  add_platens(BondedAssembly<dim> &a, const double speed, const double ramp_time)
   {
-    const int old = omp_get_max_threads();
-    omp_set_num_threads(threads);
-    // squeeze between two platens
     double ymax = -1e9, ymin = 1e9;
     for (std::size_t i = 0; i < a.particles.size(); ++i)
       {
@@ -255,14 +253,24 @@ namespace
         ymin = std::min(ymin, a.particles.position[i][1] - a.particles.radius[i]);
       }
     Wall<dim> top, bottom;
-    top.point[1] = ymax;
-    top.normal[1] = -1.;
-    top.velocity[1] = -0.2;
-    bottom.point[1] = ymin;
-    bottom.normal[1] = 1.;
-    bottom.velocity[1] = 0.2;
-    a.walls = {top, bottom};
+    top.point[1]       = ymax;
+    top.normal[1]      = -1.;
+    top.velocity[1]    = -speed;
+    bottom.point[1]    = ymin;
+    bottom.normal[1]   = 1.;
+    bottom.velocity[1] = speed;
+    top.ramp_time = bottom.ramp_time = ramp_time;
+    a.walls                          = {top, bottom};
     a.initialize();
+  }
+
+  template <int dim>
+  std::vector<double>
+  strain_and_record(BondedAssembly<dim> &a, const int threads)
+  {
+    const int old = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    add_platens(a, 0.2, 0.);
     for (int k = 0; k < 3000; ++k)
       a.step();
     omp_set_num_threads(old);
@@ -337,23 +345,7 @@ TYPED_TEST(AssemblyTest, CheckpointResumesExactly)
 {
   constexpr int dim = TypeParam::value;
   auto          a   = small_box<dim>(5);
-  // squeeze between two platens (as in the determinism test) to get damage
-  double ymax = -1e9, ymin = 1e9;
-  for (std::size_t i = 0; i < a.particles.size(); ++i)
-    {
-      ymax = std::max(ymax, a.particles.position[i][1] + a.particles.radius[i]);
-      ymin = std::min(ymin, a.particles.position[i][1] - a.particles.radius[i]);
-    }
-  Wall<dim> top, bottom;
-  top.point[1]       = ymax;
-  top.normal[1]      = -1.;
-  top.velocity[1]    = -0.3;
-  top.ramp_time      = 1e-5;
-  bottom.point[1]    = ymin;
-  bottom.normal[1]   = 1.;
-  bottom.velocity[1] = 0.3;
-  a.walls            = {top, bottom};
-  a.initialize();
+  add_platens(a, 0.3, 1e-5); // squeeze to get damage
   a.reset_energy_accounting();
   for (int k = 0; k < 1500; ++k)
     a.step();
