@@ -90,7 +90,8 @@ if(APP_SOURCES)
   add_executable(carneiro ${APP_SOURCES})
   target_link_libraries(carneiro PRIVATE carneiro_coupling)
   target_compile_definitions(carneiro PRIVATE
-    CARNEIRO_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/apps/plot_results.py")
+    CARNEIRO_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/apps/plot_results.py"
+    CARNEIRO_SWEEP_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/apps/plot_sweep.py")
 endif()
 
 # --- tests ----------------------------------------------------------------------
@@ -119,6 +120,11 @@ if(TARGET carneiro)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/resume_test.sh $<TARGET_FILE:carneiro>
             ${CMAKE_CURRENT_SOURCE_DIR}/tests/resume_small.prm ${CMAKE_CURRENT_BINARY_DIR}/resume_test)
   set_tests_properties(resume_after_interrupt PROPERTIES TIMEOUT 600)
+  # carneiro sweep: --jobs, collection into sweep.csv, restart, validation, a failing variant.
+  add_test(NAME sweep_example
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/sweep_test.sh $<TARGET_FILE:carneiro>
+            ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sweep_test)
+  set_tests_properties(sweep_example PROPERTIES TIMEOUT 300)
 endif()
 
 # --- benchmarks (not run by ctest) ----------------------------------------------

@@ -2,11 +2,14 @@
  * carneiro — simulator of the Brazilian test on bonded-particle disks.
  *
  *   carneiro SCENE.prm [--output DIR] [--set Section/Entry=value]... [--threads N]
+ *   carneiro sweep SWEEP.prm [--jobs N] [--output DIR]   variants of a scene (apps/sweep.h)
  *   carneiro --print-parameters     every entry with its documentation and range
  *   carneiro --help | --version
  *
  * Exit codes: 0 success; 1 bad input (nothing run); 2 the run failed.
  */
+#include "sweep.h"
+
 #include <coupling/brazilian_test.h>
 
 #include <deal.II/base/exceptions.h>
@@ -26,6 +29,8 @@ namespace
 {
   const char *usage =
     "Usage: carneiro SCENE.prm [options]\n"
+    "       carneiro sweep SWEEP.prm [--jobs N] [--output DIR]   run variants of a scene as separate\n"
+    "                                processes and collect them into DIR/sweep.csv (carneiro sweep --help)\n"
     "  --output DIR                  output directory (overrides Output/Directory)\n"
     "  --set Section/Entry=value     override an entry of the file (repeatable)\n"
     "  --threads N                   threads for the particle loops (default: all cores)\n"
@@ -84,6 +89,8 @@ main(int argc, char **argv)
 {
   dealii::deal_II_exceptions::disable_abort_on_exception();
   dealii::deal_II_exceptions::suppress_stacktrace_in_exceptions();
+  if (argc > 1 && std::string(argv[1]) == "sweep")
+    return Sweep::main(argc, argv);
   std::string              file, output, resume;
   std::vector<std::string> sets;
   int                      threads = 0;

@@ -1,0 +1,625 @@
+/**
+ * @file sweep.cc
+ * `carneiro sweep`: variants of a base scene as separate processes (see sweep.h).
+ */
+#include "sweep.h"
+
+#include <coupling/brazilian_test.h>
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+extern char **environ;
+
+namespace Sweep
+{
+  namespace
+  {
+    namespace fs = std::filesystem;
+
+    const char *usage =
+      "Usage: carneiro sweep SWEEP.prm [--jobs N] [--output DIR]\n"
+      "  --jobs N       variants run at once (default 1; each runs with --threads 1)\n"
+      "  --output DIR   sweep output directory (overrides 'Output directory' of SWEEP.prm)\n"
+      "Exit codes: 0 all variants succeeded, 1 bad input (nothing run), 2 some variant failed.\n";
+
+    /** Thrown for problems in the sweep file; the message is shown as is. */
+    struct BadSweep : std::runtime_error
+    {
+      using std::runtime_error::runtime_error;
+    };
+
+    std::string
+    trim(const std::string &s)
+    {
+      const auto b = s.find_first_not_of(" \t\r\n");
+      if (b == std::string::npos)
+        return "";
+      const auto e = s.find_last_not_of(" \t\r\n");
+      return s.substr(b, e - b + 1);
+    }
+
+    std::vector<std::string>
+    split(const std::string &s, char sep)
+    {
+      std::vector<std::string> out;
+      std::size_t              start = 0, pos;
+      while ((pos = s.find(sep, start)) != std::string::npos)
+        {
+          out.push_back(trim(s.substr(start, pos - start)));
+          start = pos + 1;
+        }
+      out.push_back(trim(s.substr(start)));
+      return out;
+    }
+
+    struct Variable
+    {
+      std::string              name; ///< "Variable N"
+      std::string              path; ///< Section/Entry
+      std::vector<std::string> values;
+    };
+
+    struct Variant
+    {
+      std::string              name;   ///< variant_NNN
+      std::vector<std::string> values; ///< one per variable
+      std::string              status; ///< ok, failed
+      bool                     skipped   = false;
+      int                      exit_code = 0;
+    };
+
+    struct SweepSpec
+    {
+      std::string              base_scene; ///< absolute
+      std::string              output;     ///< absolute
+      bool                     grid = true;
+      std::vector<std::string> fixed; ///< Section/Entry=value
+      std::vector<Variable>    variables;
+      std::vector<Variant>     variants;
+    };
+
+    void
+    declare(dealii::ParameterHandler &prm)
+    {
+      using namespace dealii::Patterns;
+      prm.declare_entry("Base scene", "", FileName(), "Scene parameter file; relative paths are relative to the sweep file.");
+      prm.declare_entry("Output directory", "sweep_out", FileName(),
+                        "Sweep output: one variant_NNN directory per variant, sweep.csv, sweep.png.");
+      prm.declare_entry("Mode", "grid", Selection("grid|list"),
+                        "grid: every combination of the variables' values; list: the i-th values of every "
+                        "variable together (all lists the same length).");
+      prm.declare_entry("Fixed", "", Anything(),
+                        "Overrides for every variant, 'Section/Entry=value' separated by semicolons.");
+      prm.enter_subsection("Variables");
+      for (unsigned int i = 1; i <= max_variables; ++i)
+        prm.declare_entry("Variable " + std::to_string(i), "", Anything(),
+                          "'Section/Entry: value, value, ...' (empty: unused).");
+      prm.leave_subsection();
+    }
+
+    /** Read the sweep file and build the list of variants (not yet checked against the scene). */
+    SweepSpec
+    read_spec(const std::string &file, const std::string &output_override)
+    {
+      dealii::ParameterHandler prm;
+      declare(prm);
+      std::ifstream in(file);
+      if (!in.good())
+        throw BadSweep("cannot open the sweep file '" + file + "'.");
+      try
+        {
+          prm.parse_input(in, file);
+        }
+      catch (const std::exception &e)
+        {
+          throw BadSweep(Coupling::readable_message(e.what()));
+        }
+
+      SweepSpec         s;
+      const std::string base = prm.get("Base scene");
+      if (base.empty())
+        throw BadSweep("'Base scene' is empty: give the scene parameter file to vary.");
+      fs::path base_path(base);
+      if (base_path.is_relative())
+        base_path = fs::absolute(file).parent_path() / base_path;
+      s.base_scene = base_path.lexically_normal().string();
+      if (!fs::is_regular_file(s.base_scene))
+        throw BadSweep("Base scene = '" + base + "': no such file (" + s.base_scene + ").");
+      s.output = fs::absolute(output_override.empty() ? prm.get("Output directory") : output_override)
+                   .lexically_normal()
+                   .string();
+      s.grid = prm.get("Mode") == "grid";
+      for (const auto &f : split(prm.get("Fixed"), ';'))
+        if (!f.empty())
+          {
+            if (f.find('=') == std::string::npos)
+              throw BadSweep("Fixed: '" + f + "': expected Section/Entry=value.");
+            s.fixed.push_back(f);
+          }
+
+      prm.enter_subsection("Variables");
+      for (unsigned int i = 1; i <= max_variables; ++i)
+        {
+          const std::string name = "Variable " + std::to_string(i);
+          const std::string text = trim(prm.get(name));
+          if (text.empty())
+            continue;
+          const auto colon = text.find(':');
+          if (colon == std::string::npos || trim(text.substr(0, colon)).empty())
+            throw BadSweep(name + " = '" + text + "': expected 'Section/Entry: value, value, ...'.");
+          Variable v{name, trim(text.substr(0, colon)), split(text.substr(colon + 1), ',')};
+          for (const auto &value : v.values)
+            if (value.empty())
+              throw BadSweep(name + " (" + v.path + "): empty value in '" + text + "'.");
+          for (const auto &other : s.variables)
+            if (other.path == v.path)
+              throw BadSweep(name + " and " + other.name + " both vary " + v.path + ".");
+          s.variables.push_back(v);
+        }
+      prm.leave_subsection();
+      if (s.variables.empty())
+        throw BadSweep("no variables: set at least 'Variable 1' in subsection Variables.");
+
+      std::vector<std::vector<std::string>> rows;
+      if (s.grid)
+        {
+          rows.push_back({});
+          for (const auto &v : s.variables)
+            {
+              std::vector<std::vector<std::string>> next;
+              for (const auto &r : rows)
+                for (const auto &value : v.values)
+                  {
+                    auto row = r;
+                    row.push_back(value);
+                    next.push_back(row);
+                  }
+              rows = next;
+            }
+        }
+      else
+        {
+          const std::size_t n = s.variables.front().values.size();
+          for (const auto &v : s.variables)
+            if (v.values.size() != n)
+              throw BadSweep("Mode = list: " + v.name + " (" + v.path + ") has " + std::to_string(v.values.size()) +
+                             " values, " + s.variables.front().name + " has " + std::to_string(n) +
+                             "; every list must have the same length.");
+          for (std::size_t i = 0; i < n; ++i)
+            {
+              std::vector<std::string> row;
+              for (const auto &v : s.variables)
+                row.push_back(v.values[i]);
+              rows.push_back(row);
+            }
+        }
+      for (std::size_t i = 0; i < rows.size(); ++i)
+        {
+          std::ostringstream name;
+          name << "variant_" << std::setw(3) << std::setfill('0') << i + 1;
+          s.variants.push_back(Variant{name.str(), rows[i], "", false, 0});
+        }
+      return s;
+    }
+
+    /** The overrides of variant @p v: the fixed ones, then its variables. */
+    std::vector<std::string>
+    overrides(const SweepSpec &s, const Variant &v)
+    {
+      std::vector<std::string> o = s.fixed;
+      for (std::size_t k = 0; k < s.variables.size(); ++k)
+        o.push_back(s.variables[k].path + "=" + v.values[k]);
+      return o;
+    }
+
+    /** Parse the base scene with @p sets applied; throws with a readable message. */
+    void
+    check_scene(const std::string &base, const std::vector<std::string> &sets)
+    {
+      dealii::ParameterHandler prm;
+      Coupling::declare_scene_parameters(prm);
+      std::ifstream in(base);
+      prm.parse_input(in, base);
+      for (const auto &a : sets)
+        Coupling::set_parameter(prm, a);
+      Coupling::BrazilianParameters p;
+      p.parse(prm);
+    }
+
+    /** Check everything before running: the base scene with the fixed
+     *  overrides, every value of every variable alone, and every variant. */
+    void
+    validate(const SweepSpec &s)
+    {
+      try
+        {
+          check_scene(s.base_scene, s.fixed);
+        }
+      catch (const std::exception &e)
+        {
+          throw BadSweep("the base scene " + s.base_scene + " with the Fixed overrides: " +
+                         Coupling::readable_message(e.what()));
+        }
+      for (const auto &v : s.variables)
+        for (const auto &value : v.values)
+          try
+            {
+              auto sets = s.fixed;
+              sets.push_back(v.path + "=" + value);
+              check_scene(s.base_scene, sets);
+            }
+          catch (const std::exception &e)
+            {
+              throw BadSweep(v.name + " = " + v.path + ": value '" + value +
+                             "' is not allowed: " + Coupling::readable_message(e.what()));
+            }
+      for (const auto &variant : s.variants)
+        try
+          {
+            check_scene(s.base_scene, overrides(s, variant));
+          }
+        catch (const std::exception &e)
+          {
+            std::string which;
+            for (std::size_t k = 0; k < s.variables.size(); ++k)
+              which += (k ? ", " : "") + s.variables[k].path + "=" + variant.values[k];
+            throw BadSweep(variant.name + " (" + which + ") is not a valid scene: " +
+                           Coupling::readable_message(e.what()));
+          }
+    }
+
+    /** Text that identifies a variant's overrides; a finished variant is skipped only if it matches. */
+    std::string
+    overrides_text(const SweepSpec &s, const Variant &v)
+    {
+      std::string t = "base " + s.base_scene + "\n";
+      for (const auto &o : overrides(s, v))
+        t += o + "\n";
+      return t;
+    }
+
+    bool
+    finished_earlier(const SweepSpec &s, const Variant &v)
+    {
+      const std::string dir = s.output + "/" + v.name;
+      if (!fs::exists(dir + "/summary.json"))
+        return false;
+      std::ifstream      in(dir + "/overrides.txt");
+      std::ostringstream text;
+      text << in.rdbuf();
+      return text.str() == overrides_text(s, v);
+    }
+
+    std::string
+    last_line(const std::string &file)
+    {
+      std::ifstream in(file);
+      std::string   line, last;
+      while (std::getline(in, line))
+        if (!trim(line).empty())
+          last = trim(line);
+      return last.empty() ? "(empty log)" : last;
+    }
+
+    std::string
+    self_executable()
+    {
+      std::error_code ec;
+      const auto      p = fs::read_symlink("/proc/self/exe", ec);
+      return ec ? std::string("carneiro") : p.string();
+    }
+
+    /** Start variant @p v; returns its pid, or -1 (with a message) if it could not start. */
+    pid_t
+    launch(const SweepSpec &s, const Variant &v, const std::string &exe)
+    {
+      const std::string dir = s.output + "/" + v.name;
+      std::error_code   ec;
+      fs::remove(dir + "/summary.json", ec);
+      fs::create_directories(dir, ec);
+      {
+        std::ofstream o(dir + "/overrides.txt");
+        o << overrides_text(s, v);
+      }
+      std::vector<std::string> args = {exe, s.base_scene, "--output", dir, "--threads", "1"};
+      for (const auto &o : overrides(s, v))
+        {
+          args.push_back("--set");
+          args.push_back(o);
+        }
+      std::vector<char *> argv;
+      for (auto &a : args)
+        argv.push_back(a.data());
+      argv.push_back(nullptr);
+
+      const std::string          log = dir + "/run.log";
+      posix_spawn_file_actions_t actions;
+      posix_spawn_file_actions_init(&actions);
+      posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+      posix_spawn_file_actions_addclose(&actions, STDIN_FILENO);
+      pid_t     pid = -1;
+      const int rc  = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
+      posix_spawn_file_actions_destroy(&actions);
+      if (rc != 0)
+        {
+          std::cout << "  " << v.name << ": cannot start " << exe << " (" << std::strerror(rc) << ")\n";
+          return -1;
+        }
+      return pid;
+    }
+
+    /** The flat summary.json written by the scene: one "key": value per line. */
+    std::map<std::string, std::string>
+    read_summary(const std::string &file)
+    {
+      std::map<std::string, std::string> m;
+      std::ifstream                      in(file);
+      std::string                        line;
+      while (std::getline(in, line))
+        {
+          const auto q1 = line.find('"');
+          if (q1 == std::string::npos)
+            continue;
+          const auto q2 = line.find('"', q1 + 1);
+          if (q2 == std::string::npos)
+            continue;
+          const auto colon = line.find(':', q2);
+          if (colon == std::string::npos)
+            continue;
+          std::string value = trim(line.substr(colon + 1));
+          if (!value.empty() && value.back() == ',')
+            value = trim(value.substr(0, value.size() - 1));
+          if (value.size() >= 2 && value.front() == '"' && value.back() == '"')
+            value = value.substr(1, value.size() - 2);
+          m[line.substr(q1 + 1, q2 - q1 - 1)] = value;
+        }
+      return m;
+    }
+
+    std::string
+    csv_field(const std::string &s)
+    {
+      if (s.find_first_of(",\"\n") == std::string::npos)
+        return s;
+      std::string q = "\"";
+      for (char c : s)
+        q += c == '"' ? std::string("\"\"") : std::string(1, c);
+      return q + "\"";
+    }
+
+    const std::vector<std::string> summary_keys = {"n_particles",
+                                                   "peak_load_N",
+                                                   "nominal_strength_Pa",
+                                                   "platen_displacement_at_peak_m",
+                                                   "failure_scenario",
+                                                   "failed",
+                                                   "wall_time_s"};
+
+    void
+    write_csv(const SweepSpec &s, const std::string &file)
+    {
+      std::ofstream out(file);
+      out << "variant";
+      for (const auto &v : s.variables)
+        out << ',' << csv_field(v.path);
+      out << ",status,skipped,exit_code";
+      for (const auto &k : summary_keys)
+        out << ',' << k;
+      out << '\n';
+      for (const auto &v : s.variants)
+        {
+          out << v.name;
+          for (const auto &value : v.values)
+            out << ',' << csv_field(value);
+          out << ',' << v.status << ',' << (v.skipped ? "yes" : "no") << ',' << v.exit_code;
+          const auto summary = v.status == "ok" ? read_summary(s.output + "/" + v.name + "/summary.json") :
+                                                  std::map<std::string, std::string>();
+          for (const auto &k : summary_keys)
+            {
+              const auto it = summary.find(k);
+              out << ',' << (it == summary.end() ? "" : csv_field(it->second));
+            }
+          out << '\n';
+        }
+    }
+
+    void
+    plot(const SweepSpec &s)
+    {
+      const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+      const std::string cmd    = python + " '" + CARNEIRO_SWEEP_PLOT_SCRIPT + "' '" + s.output + "/sweep.csv' '" +
+                              s.output + "/sweep.png' " + std::to_string(s.variables.size());
+      if (std::system(cmd.c_str()) != 0)
+        std::cout << "plot skipped: '" << cmd << "' failed (needs python3-matplotlib)\n";
+      else
+        std::cout << "plot: " << s.output << "/sweep.png\n";
+    }
+  } // namespace
+
+  int
+  main(int argc, char **argv)
+  {
+    std::string file, output;
+    int         jobs = 1;
+    for (int i = 2; i < argc; ++i)
+      {
+        const std::string a = argv[i];
+        if (a == "--help" || a == "-h")
+          {
+            std::cout << usage;
+            return 0;
+          }
+        if (a == "--jobs" || a == "--output")
+          {
+            if (i + 1 >= argc)
+              {
+                std::cerr << "carneiro sweep: option " << a << " needs a value\n" << usage;
+                return 1;
+              }
+            const std::string v = argv[++i];
+            if (a == "--output")
+              output = v;
+            else
+              {
+                try
+                  {
+                    std::size_t used = 0;
+                    jobs             = std::stoi(v, &used);
+                    if (used != v.size())
+                      jobs = -1;
+                  }
+                catch (...)
+                  {
+                    jobs = -1;
+                  }
+                if (jobs < 1)
+                  {
+                    std::cerr << "carneiro sweep: --jobs " << v << ": expected a positive integer\n";
+                    return 1;
+                  }
+              }
+          }
+        else if (!a.empty() && a[0] == '-')
+          {
+            std::cerr << "carneiro sweep: unknown option " << a << "\n" << usage;
+            return 1;
+          }
+        else if (file.empty())
+          file = a;
+        else
+          {
+            std::cerr << "carneiro sweep: more than one sweep file given (" << file << ", " << a << ")\n";
+            return 1;
+          }
+      }
+    if (file.empty())
+      {
+        std::cerr << "carneiro sweep: no sweep file given\n" << usage;
+        return 1;
+      }
+
+    SweepSpec s;
+    try
+      {
+        s = read_spec(file, output);
+        validate(s);
+        std::error_code ec;
+        fs::create_directories(s.output, ec);
+        if (ec || !std::ofstream(s.output + "/.writable").good())
+          throw BadSweep("Output directory = '" + s.output + "' is not writable.");
+        fs::remove(s.output + "/.writable", ec);
+      }
+    catch (const std::exception &e)
+      {
+        std::cerr << "carneiro sweep: bad input: " << e.what() << std::endl;
+        return 1;
+      }
+
+    const std::size_t n = s.variants.size();
+    std::cout << "sweep: " << n << " variants of " << s.base_scene << " (" << (s.grid ? "grid" : "list") << "), "
+              << jobs << " at once, into " << s.output << "/\n";
+    const std::string exe = self_executable();
+    using clock           = std::chrono::steady_clock;
+    std::map<pid_t, std::pair<std::size_t, clock::time_point>> running;
+    std::size_t                                                next = 0, done = 0;
+    auto report = [&](const Variant &v, const std::string &what) {
+      ++done;
+      std::cout << "[" << done << "/" << n << "] " << v.name;
+      for (std::size_t k = 0; k < s.variables.size(); ++k)
+        std::cout << (k ? ", " : " (") << s.variables[k].path << "=" << v.values[k];
+      std::cout << "): " << what << std::endl;
+    };
+    while (next < n || !running.empty())
+      {
+        while (next < n && running.size() < static_cast<std::size_t>(jobs))
+          {
+            Variant &v = s.variants[next++];
+            if (finished_earlier(s, v))
+              {
+                v.status  = "ok";
+                v.skipped = true;
+                report(v, "skipped (finished earlier)");
+                continue;
+              }
+            const pid_t pid = launch(s, v, exe);
+            if (pid < 0)
+              {
+                v.status    = "failed";
+                v.exit_code = 127;
+                report(v, "FAILED (could not start)");
+                continue;
+              }
+            running[pid] = {static_cast<std::size_t>(&v - s.variants.data()), clock::now()};
+          }
+        if (running.empty())
+          continue;
+        int         status = 0;
+        const pid_t pid    = waitpid(-1, &status, 0);
+        if (pid < 0)
+          {
+            if (errno == EINTR)
+              continue;
+            std::cerr << "carneiro sweep: waitpid failed: " << std::strerror(errno) << std::endl;
+            return 2;
+          }
+        const auto it = running.find(pid);
+        if (it == running.end())
+          continue;
+        Variant     &v       = s.variants[it->second.first];
+        const double seconds = std::chrono::duration<double>(clock::now() - it->second.second).count();
+        running.erase(it);
+        v.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        const std::string dir = s.output + "/" + v.name;
+        std::ostringstream time;
+        time << std::fixed << std::setprecision(1) << seconds << " s";
+        if (v.exit_code == 0 && fs::exists(dir + "/summary.json"))
+          {
+            v.status = "ok";
+            report(v, "ok (" + time.str() + ")");
+          }
+        else
+          {
+            v.status = "failed";
+            if (v.exit_code == 0)
+              v.exit_code = 2; // exited 0 without a summary
+            report(v, "FAILED, exit code " + std::to_string(v.exit_code) + " (" + time.str() +
+                        "): " + last_line(dir + "/run.log") + "  [log: " + dir + "/run.log]");
+          }
+      }
+
+    write_csv(s, s.output + "/sweep.csv");
+    std::size_t failed = 0, skipped = 0;
+    for (const auto &v : s.variants)
+      {
+        failed += v.status != "ok";
+        skipped += v.skipped;
+      }
+    std::cout << "sweep: " << n - failed << " ok (" << skipped << " finished earlier), " << failed
+              << " failed; table: " << s.output << "/sweep.csv\n";
+    for (const auto &v : s.variants)
+      if (v.status != "ok")
+        std::cout << "  failed: " << v.name << " (exit code " << v.exit_code << ")\n";
+    plot(s);
+    return failed == 0 ? 0 : 2;
+  }
+} // namespace Sweep
