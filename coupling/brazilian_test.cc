@@ -1,5 +1,6 @@
 #include <coupling/brazilian_test.h>
 #include <coupling/failure_classifier.h>
+#include <dem/hdf5_file.h>
 #include <dem/particle_io.h>
 #include <dem/particle_output.h>
 #include <dem/vtu_writer.h>
@@ -501,6 +502,58 @@ namespace Coupling
             << r.balance_error << '\n';
         }
     }
+    // results.h5: the same time series as columns, and the event log
+    {
+      using namespace DEM::internal::hdf5;
+      SilenceHdf5Errors quiet;
+      Writer            out(dir + "/results.h5");
+      out.write_attribute<std::int32_t>(out.root(), "dimension", dim);
+      out.write_attribute(out.root(), "diameter_m", D);
+      out.write_attribute(out.root(), "thickness_m", t);
+      const hid_t s = out.create_group("statistics");
+      auto col = [&](const char *name, auto get) {
+        std::vector<double> v;
+        v.reserve(result.records.size());
+        for (const auto &r : result.records)
+          v.push_back(static_cast<double>(get(r)));
+        out.write_rows(s, name, v);
+      };
+      col("step", [](const BrazilianRecord &r) { return r.step; });
+      col("time_s", [](const BrazilianRecord &r) { return r.time; });
+      col("displacement_top_m", [](const BrazilianRecord &r) { return r.displacement_top; });
+      col("displacement_bottom_m", [](const BrazilianRecord &r) { return r.displacement_bottom; });
+      col("load_top_N", [](const BrazilianRecord &r) { return r.load_top; });
+      col("load_bottom_N", [](const BrazilianRecord &r) { return r.load_bottom; });
+      col("load_N", [](const BrazilianRecord &r) { return 0.5 * (r.load_top + r.load_bottom); });
+      col("bonds_intact", [](const BrazilianRecord &r) { return r.intact; });
+      col("bonds_softening", [](const BrazilianRecord &r) { return r.softening; });
+      col("bonds_broken", [](const BrazilianRecord &r) { return r.broken; });
+      col("kinetic_J", [](const BrazilianRecord &r) { return r.kinetic; });
+      col("stored_J", [](const BrazilianRecord &r) { return r.stored; });
+      col("boundary_work_J", [](const BrazilianRecord &r) { return r.boundary_work; });
+      col("dissipated_J", [](const BrazilianRecord &r) { return r.dissipated; });
+      col("energy_balance_error", [](const BrazilianRecord &r) { return r.balance_error; });
+      const hid_t              e = out.create_group("events");
+      std::vector<double>      time, radius;
+      std::vector<std::uint8_t> type;
+      std::vector<DEM::Vector<dim>> position, normal;
+      for (const auto &ev : a.events())
+        {
+          time.push_back(ev.time);
+          radius.push_back(ev.radius);
+          type.push_back(static_cast<std::uint8_t>(ev.type));
+          position.push_back(ev.position);
+          normal.push_back(ev.normal);
+        }
+      out.write_rows(e, "time_s", time);
+      out.write_rows(e, "type", type); // 0 soft_onset, 1 break_tensile, 2 break_shear
+      out.write_rows(e, "position_m", position);
+      out.write_rows(e, "normal", normal);
+      out.write_rows(e, "bond_radius_m", radius);
+      out.write_rows(e, "platen_displacement_and_load", event_annotation);
+      out.close();
+    }
+
     // summary.json
     {
       std::ofstream s(dir + "/summary.json");

@@ -1,5 +1,6 @@
 // The first end-to-end scene: a small bonded disk between rigid flat platens.
 #include <coupling/brazilian_test.h>
+#include <dem/hdf5_file.h>
 
 #include <gtest/gtest.h>
 
@@ -97,8 +98,16 @@ TEST(BrazilianTest2D, SplitsAtPeakAndPeakIsRateIndependent)
 
   // both platens carry the same load before the peak (quasi-static)
   EXPECT_LT(r1.mean_platen_imbalance_before_peak, 0.02);
-  // outputs exist
-  for (const char *f : {"statistics.csv", "events.csv", "summary.json"})
+  // outputs exist; results.h5 holds the same time series as the records
+  for (const char *f : {"statistics.csv", "events.csv", "summary.json", "results.h5"})
     EXPECT_TRUE(std::filesystem::exists(dir + "/fast/" + f)) << f;
+  {
+    DEM::internal::hdf5::Reader in(dir + "/fast/results.h5");
+    std::vector<double>         load;
+    in.read_rows("/statistics/load_N", r1.records.size(), "the records", load);
+    ASSERT_EQ(load.size(), r1.records.size());
+    for (std::size_t k = 0; k < load.size(); ++k)
+      EXPECT_EQ(load[k], load_at(r1.records[k]));
+  }
   std::filesystem::remove_all(dir);
 }
