@@ -21,6 +21,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -71,7 +72,12 @@ namespace
               << "  wall time            " << r.genesis_wall_time << " s genesis, " << r.wall_time
               << " s loading\n"
               << "  energy balance error " << r.energy_balance_error << "\n"
-              << "  output               " << p.output_directory << "/\n";
+              << "  output               " << p.output_directory << "/\n"
+              << "  wall time by part:\n";
+    for (const auto &t : r.timings)
+      std::cout << "    " << std::left << std::setw(38) << t.first << std::right << std::setw(10)
+                << std::setprecision(3) << std::fixed << t.second << " s\n"
+                << std::defaultfloat;
     if (p.plots)
       {
         // Debian's python3 has python3-matplotlib (a python3 earlier on PATH may not)

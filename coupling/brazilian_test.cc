@@ -350,11 +350,14 @@ namespace Coupling
       result.records.push_back(r);
     };
     double last_print = 0.;
+    double time_stepping = 0., time_statistics = 0., time_vtu = 0., time_checkpoint = 0.;
     try
     {
     while (true)
       {
+        const auto t_step = std::chrono::steady_clock::now();
         a.step();
+        time_stepping += seconds_since(t_step);
         const auto & wt = a.walls[top_];
         const auto & wb = a.walls[bottom_];
         const double pt = wt.force[1], pb = -wb.force[1];
@@ -383,9 +386,17 @@ namespace Coupling
             result.broken_at_peak = broken_now;
           }
         if (a.step_number() % prm_.statistics_interval == 0)
-          record(-wt.displacement[1], wb.displacement[1], pt, pb);
+          {
+            const auto t_rec = std::chrono::steady_clock::now();
+            record(-wt.displacement[1], wb.displacement[1], pt, pb);
+            time_statistics += seconds_since(t_rec);
+          }
         if (prm_.vtu_interval > 0 && a.step_number() % prm_.vtu_interval == 0)
-          frame();
+          {
+            const auto t_vtu = std::chrono::steady_clock::now();
+            frame();
+            time_vtu += seconds_since(t_vtu);
+          }
         if (!prm_.quiet && seconds_since(t_run) - last_print > 2.)
           {
             last_print = seconds_since(t_run);
@@ -398,7 +409,11 @@ namespace Coupling
         if (dropped)
           result.failed = true;
         if (prm_.checkpoint_interval > 0 && a.step_number() % prm_.checkpoint_interval == 0)
-          checkpoint();
+          {
+            const auto t_cp = std::chrono::steady_clock::now();
+            checkpoint();
+            time_checkpoint += seconds_since(t_cp);
+          }
         if (interrupted_ && interrupted_())
           {
             checkpoint();
@@ -428,6 +443,12 @@ namespace Coupling
            -a.walls[bottom_].force[1]);
     frame();
     result.wall_time            = wall_time_before + seconds_since(t_run);
+    result.timings = {{"genesis (this process)", result.genesis_wall_time},
+                      {"time steps", time_stepping},
+                      {"statistics rows", time_statistics},
+                      {"VTU frames", time_vtu},
+                      {"checkpoints", time_checkpoint},
+                      {"loading stage, total (this process)", seconds_since(t_run)}};
     result.steps                = a.step_number();
     result.peak_load            = peak;
     result.nominal_strength     = 2. * peak / (M_PI * D * t);

@@ -19,6 +19,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace dealii
@@ -141,6 +142,7 @@ namespace Coupling
     std::vector<BrazilianRecord> records;
     DEM::PackingReport           packing;
     std::string                  failure_scenario; ///< "I", "II", "mixed" or "none" (PHYSICS.md 4.5)
+    std::vector<std::pair<std::string, double>> timings; ///< wall time by part, s
   };
 
   template <int dim>
