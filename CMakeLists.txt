@@ -105,7 +105,7 @@ foreach(module dem fem coupling)
     gtest_discover_tests(${module}_tests
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
       DISCOVERY_TIMEOUT 120
-      PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+      PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_WAIT_POLICY=passive")
   endif()
 endforeach()
 
