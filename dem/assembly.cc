@@ -344,7 +344,8 @@ namespace DEM
         if (kro > 0.)
           dt = std::min(dt, std::sqrt(particles.inertia[i] / kro));
       }
-    return settings_.time_step_safety * dt;
+    dt *= settings_.time_step_safety;
+    return time_step_limit_ > 0. ? std::min(dt, time_step_limit_) : dt;
   }
 
   template <int dim>
@@ -720,6 +721,14 @@ namespace DEM
   void
   BondedAssembly<dim>::step()
   {
+    begin_step();
+    end_step();
+  }
+
+  template <int dim>
+  void
+  BondedAssembly<dim>::begin_step()
+  {
     AssertThrow(dt_ > 0. && std::isfinite(dt_),
                 dealii::ExcMessage("DEM time step is " + std::to_string(dt_) +
                                    " s; call initialize() (and install bonds) before stepping."));
@@ -728,6 +737,13 @@ namespace DEM
     drift(dt);
     update_neighbors(false);
     compute_forces();
+  }
+
+  template <int dim>
+  void
+  BondedAssembly<dim>::end_step()
+  {
+    const double dt = dt_;
     // ... and the other half with the force after it (trapezoid)
     for (auto &wl : walls)
       energy_.boundary_work -= 0.5 * (wl.force * (dt * wl.velocity_at(time_ + 0.5 * dt)));
@@ -736,6 +752,17 @@ namespace DEM
     ++step_;
     if (step_ % settings_.check_interval == 0)
       check_stability();
+  }
+
+  template <int dim>
+  void
+  BondedAssembly<dim>::set_time_step_limit(const double limit)
+  {
+    AssertThrow(limit >= 0. && !std::isnan(limit),
+                dealii::ExcMessage("time step limit = " + std::to_string(limit) + " s: must be >= 0 (0: none)."));
+    time_step_limit_ = limit;
+    if (automatic_dt_ && particles.size() > 0)
+      dt_ = stable_time_step();
   }
 
   template <int dim>

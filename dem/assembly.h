@@ -149,9 +149,47 @@ namespace DEM
       return automatic_dt_;
     }
 
-    /** Advance one step. */
+    /** Advance one step: begin_step() then end_step(). */
     void
     step();
+
+    /**
+     * First part of a step, for coupled schemes: half kick with the forces of
+     * the last step, drift, neighbour update and the forces at t + dt (bonds,
+     * contacts, walls) in particles.force / particles.torque.  Between
+     * begin_step() and end_step() a coupling may add forces (e.g. from FE
+     * platen faces) to particles.force and particles.torque; they act in both
+     * half kicks like the assembly's own forces.  Their work must be reported
+     * with add_boundary_work() for the energy balance to close.
+     */
+    void
+    begin_step();
+
+    /** Second part of a step: boundary work of the walls, second half kick,
+     *  clock, and every check_interval steps the stability check. */
+    void
+    end_step();
+
+    /** Add work done on the assembly by an external agent (a coupling), J. */
+    void
+    add_boundary_work(const double work)
+    {
+      energy_.boundary_work += work;
+    }
+
+    /**
+     * Upper bound (s) on the automatic time step set by a coupling (e.g. the FE
+     * stable step, or the stiffness of particle–FE-face contacts); 0 removes it.
+     * It is applied by stable_time_step() and therefore also checked against
+     * a prescribed time step.
+     */
+    void
+    set_time_step_limit(const double limit);
+    double
+    time_step_limit() const
+    {
+      return time_step_limit_;
+    }
 
     double
     time() const
@@ -279,6 +317,7 @@ namespace DEM
     Settings              settings_;
     std::vector<Material> materials_;
     double                dt_           = 0.;
+    double                time_step_limit_ = 0.;
     bool                  automatic_dt_ = true;
     double                time_         = 0.;
     std::uint64_t         step_         = 0;
