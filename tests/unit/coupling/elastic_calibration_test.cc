@@ -34,6 +34,21 @@ namespace
     s.local_damping = 0.7;
     return DEM::BondedAssembly<dim>(s, {rock()});
   }
+
+  /** A generated bonded disk (2D) or cylinder (3D) with R_min = 0.4 mm. */
+  template <int dim>
+  DEM::BondedAssembly<dim>
+  bonded_disk(const double diameter, const double thickness, const double porosity)
+  {
+    auto                   A = make_assembly<dim>(dim == 2 ? thickness : 1.);
+    DEM::PackingParameters p;
+    p.diameter   = diameter;
+    p.thickness  = thickness;
+    p.min_radius = 0.4e-3;
+    p.porosity   = porosity;
+    DEM::generate_packing<dim>(p, A);
+    return A;
+  }
 } // namespace
 
 // A triangular lattice of equal disks, every neighbour pair bonded (normal
@@ -82,13 +97,7 @@ TEST(ElasticCalibration, TriangularLatticeMatchesClosedForm)
 // measurement radius, and the packing is isotropic to within its statistics.
 TEST(ElasticCalibration, RandomDiskIsLinearAndIsotropic)
 {
-  auto                   A = make_assembly<2>(0.01);
-  DEM::PackingParameters p;
-  p.diameter   = 0.04;
-  p.thickness  = 0.01;
-  p.min_radius = 0.4e-3;
-  p.porosity   = 0.16;
-  DEM::generate_packing<2>(p, A);
+  auto A = bonded_disk<2>(0.04, 0.01, 0.16);
 
   ElasticCalibrationParameters q;
   const auto                   c1 = measure_elastic_constants<2>(A, q);
@@ -123,13 +132,7 @@ TEST(ElasticCalibration, RandomDiskIsLinearAndIsotropic)
 // isotropic within its statistics.
 TEST(ElasticCalibration, RandomCylinder3D)
 {
-  auto                   A = make_assembly<3>(1.);
-  DEM::PackingParameters p;
-  p.diameter   = 0.012;
-  p.thickness  = 0.012;
-  p.min_radius = 0.4e-3;
-  p.porosity   = 0.42;
-  DEM::generate_packing<3>(p, A);
+  auto A = bonded_disk<3>(0.012, 0.012, 0.42);
   ElasticCalibrationParameters q;
   q.boundary_layer = 1.;
   const auto c     = measure_elastic_constants<3>(A, q);
