@@ -15,3 +15,16 @@ carneiro_example(brazilian_2d brazilian_2d.prm "Disk/Diameter=0.025;Output/VTU i
 carneiro_example(brazilian_isrm_2d brazilian_isrm_2d.prm "Disk/Diameter=0.025;Output/VTU interval=0")
 carneiro_example(brazilian_3d brazilian_3d.prm
   "Disk/Diameter=0.012;Disk/Thickness=0.005;Packing/Porosity=0.42;Platens/Speed=0.025;Output/VTU interval=0")
+
+# Example sweeps (beyond tests/sweep_test.sh, which exercises sweep_beta.prm in depth)
+function(carneiro_sweep_example name prm)
+  add_test(NAME sweep_${name}
+    COMMAND ${CMAKE_COMMAND}
+      -DCARNEIRO=$<TARGET_FILE:carneiro>
+      -DPRM=${CMAKE_CURRENT_SOURCE_DIR}/${prm}
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/examples/sweep_${name}
+      -P ${PROJECT_SOURCE_DIR}/tests/run_sweep_example.cmake)
+  set_tests_properties(sweep_${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 600 PROCESSORS 2)
+endfunction()
+
+carneiro_sweep_example(platens sweep_platens.prm)
