@@ -99,11 +99,43 @@ namespace DEM
              ((t_max - t_env) / geometry.k_normal + w - geometry.opening_at_onset);
     }
 
+    /**
+     * Factor on the bending moment (and its energy) of a bond whose largest
+     * opening is @p umax: 1 unless BendingSoftening::scaled and the bond
+     * softens, then the normal secant ratio 1 - D = T_env(umax)/(k_l umax).
+     * The elastic moment M is accumulated as before and the bond transmits
+     * (1 - D) M, storing (1 - D) M^2/(2 k_b); a rise of D at fixed M dissipates
+     * (D_new - D_old) M^2/(2 k_b).
+     */
     inline double
-    shear_and_moment_energy(const BondGeometry &geometry, const double shear_force_sq, const MomentParts &parts)
+    bending_scale(const BondMaterial &material, const BondGeometry &geometry, const double umax)
+    {
+      if (material.bending_softening == BendingSoftening::elastic || !(umax > geometry.opening_at_onset))
+        return 1.;
+      return envelope_tension(material, geometry, umax) / (geometry.k_normal * umax);
+    }
+
+    inline double
+    shear_and_moment_energy(const BondGeometry &geometry, const double shear_force_sq, const MomentParts &parts,
+                            const double bending_factor = 1.)
     {
       return (geometry.k_shear > 0. ? 0.5 * shear_force_sq / geometry.k_shear : 0.) +
-             spring_energy(parts.bending, geometry.k_bending) + spring_energy(parts.twist, geometry.k_twist);
+             bending_factor * spring_energy(parts.bending, geometry.k_bending) +
+             spring_energy(parts.twist, geometry.k_twist);
+    }
+
+    /** The transmitted moment: the bending part of @p moment times @p factor. */
+    inline double
+    scale_bending(const double moment, const Vector<2> &, const double factor)
+    {
+      return factor * moment;
+    }
+
+    inline Vector<3>
+    scale_bending(const Vector<3> &moment, const Vector<3> &n, const double factor)
+    {
+      const double twist = moment * n;
+      return factor * (moment - twist * n) + twist * n;
     }
 
     template <int dim>
@@ -115,7 +147,8 @@ namespace DEM
         return 0.;
       const double tension = normal_tension(material, geometry, state.opening, state.max_opening);
       return normal_energy(material, geometry, state.opening, tension) +
-             shear_and_moment_energy(geometry, state.shear_force.norm_square(), parts);
+             shear_and_moment_energy(geometry, state.shear_force.norm_square(), parts,
+                                     bending_scale(material, geometry, state.max_opening));
     }
 
     /** Remove the bond: from now on it carries nothing. */
@@ -198,6 +231,7 @@ namespace DEM
 
     // --- normal part (PHYSICS.md §2.5), normal opening alone drives softening
     const double old_max_opening = state.max_opening;
+    const double old_bending     = bending_scale(material, geometry, old_max_opening);
     state.opening += kinematics.normal_increment;
     if (state.opening > state.max_opening)
       {
@@ -216,14 +250,14 @@ namespace DEM
         // Envelope down to zero: everything the normal part ever received is
         // dissipated (W_b in total); the shear and moment energy is released.
         const double released = shear_and_moment_energy(geometry, state.shear_force.norm_square(),
-                                                         split_moment(state.moment, kinematics.normal));
+                                                         split_moment(state.moment, kinematics.normal), old_bending);
         const double w_b      = 0.5 * geometry.max_tension * geometry.opening_at_break;
         break_bond(BondEventType::break_tensile, std::max(0., w_b - old_damage) + released, state, response);
         return response;
       }
 
     const double tension = normal_tension(material, geometry, state.opening, state.max_opening);
-    const double damage =
+    double damage =
       state.max_opening > old_max_opening ?
         std::max(0., damage_energy(material, geometry, state.max_opening) - old_damage) :
         0.;
@@ -231,7 +265,10 @@ namespace DEM
     // --- shear and moments (PHYSICS.md §1.4), elastic until the bond breaks
     state.shear_force -= geometry.k_shear * kinematics.shear_increment;
     increment_moment(geometry, kinematics.normal, kinematics.rotation_increment, state.moment);
-    const MomentParts parts = split_moment(state.moment, kinematics.normal);
+    const MomentParts parts   = split_moment(state.moment, kinematics.normal);
+    const double      bending = bending_scale(material, geometry, state.max_opening);
+    if (bending < old_bending)
+      damage += (old_bending - bending) * spring_energy(parts.bending, geometry.k_bending);
 
     // --- brittle tensile check with the peripheral stress (PHYSICS.md §1.5)
     if (material.brittle() &&
@@ -256,7 +293,7 @@ namespace DEM
     // tension-positive T pulls B back toward A
     response.tension    = tension;
     response.force      = -tension * kinematics.normal + state.shear_force;
-    response.moment     = state.moment;
+    response.moment     = bending < 1. ? scale_bending(state.moment, kinematics.normal, bending) : state.moment;
     response.dissipated = damage;
     return response;
   }

@@ -28,6 +28,13 @@ namespace DEM
     elastic ///< rule 2: with the loading stiffness, leaves a permanent opening
   };
 
+  /** Bending moment of a softening bond (PHYSICS.md §2.4). */
+  enum class BendingSoftening
+  {
+    elastic, ///< paper-literal: the bending moment stays elastic until the bond breaks (default)
+    scaled   ///< the bending stiffness is scaled by the normal secant ratio 1 - D = T_env(u_max)/(k_l u_max)
+  };
+
   /** Parallel bond with the Ma & Huang (2018) softening normal law (PHYSICS.md §1.3–2). */
   struct BondMaterial
   {
@@ -44,6 +51,7 @@ namespace DEM
     double softening          = 0.1;
     double moment_factor      = 1.;    ///< beta_bar_m in the peripheral stresses, -
     UnloadingRule unloading   = UnloadingRule::secant;
+    BendingSoftening bending_softening = BendingSoftening::elastic;
 
     bool
     brittle() const

@@ -44,6 +44,10 @@ namespace DEM
     prm.declare_entry("Unloading", "secant", Selection("secant|elastic"),
                       "Unloading of a softened bond: secant (toward the origin, damage) or elastic "
                       "(with the loading stiffness, leaving a permanent opening).");
+    prm.declare_entry("Bending softening", "elastic", Selection("elastic|scaled"),
+                      "Bending moment of a softening bond: elastic (paper-literal, unchanged until the bond "
+                      "breaks) or scaled (the bending moment is scaled by the same secant ratio 1 - D as the "
+                      "normal force, so a softened bond loses its bending capacity with its tensile one).");
     prm.declare_entry("Moment contribution factor", "1", Double(0., 1.),
                       "beta_bar_m: weight of the bending/twisting moments in the peripheral bond stresses.");
     prm.leave_subsection();
@@ -83,6 +87,8 @@ namespace DEM
     const double beta        = prm.get_double("Softening coefficient");
     const bool   brittle     = prm.get_bool("Brittle");
     m.bond.unloading = prm.get("Unloading") == "elastic" ? UnloadingRule::elastic : UnloadingRule::secant;
+    m.bond.bending_softening =
+      prm.get("Bending softening") == "scaled" ? BendingSoftening::scaled : BendingSoftening::elastic;
     m.bond.moment_factor = prm.get_double("Moment contribution factor");
     prm.leave_subsection();
     prm.leave_subsection();

@@ -609,3 +609,70 @@ TEST(BondLaw3D, TwistEntersTheShearStress)
     EXPECT_TRUE(p.step(0., Vector<3>(), 1. * theta_b * p.normal).broke);
   }
 }
+
+// PHYSICS.md §2.4 option "scaled": a softening bond transmits (1 - D) times its
+// elastic bending moment, 1 - D = T_env(u_max)/(k_l u_max) (0.45 at u_max = 2 u_c
+// for beta = 0.1); the paper-literal default keeps the moment.
+TYPED_TEST(BondLaw, ScaledBendingFollowsTheNormalSecant)
+{
+  constexpr int dim = TypeParam::value;
+  for (const BendingSoftening mode : {BendingSoftening::elastic, BendingSoftening::scaled})
+    {
+      BondMaterial m      = test_material();
+      m.bending_softening = mode;
+      Pull<dim> p(m);
+      const auto r0 = p.step(0., Vector<dim>(), bending_rotation<dim>(1e-4));
+      const AngularVector<dim> elastic = bending_rotation<dim>(-1e-4 * p.geometry.k_bending);
+      EXPECT_NEAR(angular_norm(r0.moment - elastic), 0., 1e-12 * angular_norm(elastic));
+      const auto   r      = p.go_to(2. * u_c);
+      const double factor = mode == BendingSoftening::scaled ? 0.45 : 1.;
+      EXPECT_EQ(p.state.status, BondStatus::softening);
+      EXPECT_NEAR(angular_norm(r.moment - factor * elastic), 0., 1e-12 * angular_norm(elastic));
+      EXPECT_NEAR(r.tension, 0.45 * p.geometry.k_normal * 2. * u_c, 1e-9 * p.geometry.max_tension);
+    }
+}
+
+// Energy of the scaled option along a mixed path (bend, open into softening,
+// bend further, open to removal): the work of the normal force and of the
+// transmitted moment equals stored plus dissipated energy at every stage, and
+// all of it is dissipated once the bond is removed.
+TYPED_TEST(BondLaw, ScaledBendingConservesEnergy)
+{
+  constexpr int dim = TypeParam::value;
+  BondMaterial  m     = test_material();
+  m.bending_softening = BendingSoftening::scaled;
+  Pull<dim>          p(m);
+  double             moment_work = 0.;
+  AngularVector<dim> moment{};
+  auto               step = [&](const double du, const double dtheta) {
+    const AngularVector<dim> d = bending_rotation<dim>(dtheta);
+    const auto               r = p.step(du, Vector<dim>(), d);
+    moment_work -= 0.5 * angular_dot(moment + r.moment, d);
+    moment = r.moment;
+    return r;
+  };
+  const unsigned int n    = 4000;
+  const double       dth  = 1e-2 / n; // bending energy comparable to the normal work
+  auto               check = [&](const char *stage) {
+    const double work = p.normal_work + moment_work;
+    EXPECT_NEAR(p.energy() + p.dissipated, work, 2e-3 * work) << stage;
+    EXPECT_GE(p.min_dissipated, 0.) << stage;
+  };
+  for (unsigned int i = 0; i < n; ++i)
+    step(0., dth);
+  check("bent, intact");
+  for (unsigned int i = 0; i < n; ++i)
+    step(2. * u_c / n, 0.);
+  check("opened to 2 u_c");
+  EXPECT_GT(p.dissipated, 0.);
+  for (unsigned int i = 0; i < n; ++i)
+    step(0., dth);
+  check("bent further while softening");
+  bool broke = false;
+  for (unsigned int i = 0; i < 4 * n && !broke; ++i)
+    broke = step(u_f / n, 0.).broke;
+  ASSERT_TRUE(broke);
+  EXPECT_EQ(p.energy(), 0.);
+  const double work = p.normal_work + moment_work;
+  EXPECT_NEAR(p.dissipated, work, 2e-3 * work);
+}
