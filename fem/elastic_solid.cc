@@ -164,6 +164,8 @@ namespace FEM
     // state at the beginning of the current step, for the work of the step
     Vector<double> old_solution, old_external_force, old_reaction, old_prescribed;
     EnergyBalance  energy;
+    /** DoFs of each driven boundary (driven_reaction() cache, cleared by setup()). */
+    mutable std::map<types::boundary_id, std::vector<types::global_dof_index>> driven_dofs;
   };
 
 
@@ -606,6 +608,7 @@ namespace FEM
     m.dynamics     = false;
     m.in_step      = false;
     m.is_set_up    = true;
+    m.driven_dofs.clear();
   }
 
   template <int dim>
@@ -952,6 +955,247 @@ namespace FEM
     const std::string record =
       data_out.write_vtu_with_pvtu_record(directory + "/", name, counter, m.communicator, 4);
     return directory + "/" + record;
+  }
+
+  // --- Contact interface (FE platens) -----------------------------------------
+
+  namespace
+  {
+    /** 1D Lagrange basis of degree p (1 or 2) on equidistant nodes of [0, 1], and derivatives. */
+    void
+    lagrange_1d(const unsigned int p, const double x, double *v, double *d)
+    {
+      if (p == 1)
+        {
+          v[0] = 1. - x;
+          v[1] = x;
+          d[0] = -1.;
+          d[1] = 1.;
+        }
+      else
+        {
+          v[0] = (1. - x) * (1. - 2. * x);
+          v[1] = 4. * x * (1. - x);
+          v[2] = x * (2. * x - 1.);
+          d[0] = 4. * x - 3.;
+          d[1] = 4. - 8. * x;
+          d[2] = 4. * x - 1.;
+        }
+    }
+  } // namespace
+
+  template <int dim>
+  void
+  ElasticSolid<dim>::face_shape_values(const unsigned int    degree,
+                                       const Point<dim - 1> &xi,
+                                       double *              values,
+                                       Tensor<1, dim - 1> *  gradients)
+  {
+    Assert(degree == 1 || degree == 2, ExcMessage("face_shape_values: degree 1 or 2"));
+    const unsigned int n1 = degree + 1;
+    double             v0[3], d0[3];
+    lagrange_1d(degree, xi[0], v0, d0);
+    if constexpr (dim == 2)
+      {
+        for (unsigned int i = 0; i < n1; ++i)
+          {
+            values[i] = v0[i];
+            if (gradients)
+              gradients[i][0] = d0[i];
+          }
+      }
+    else
+      {
+        double v1[3], d1[3];
+        lagrange_1d(degree, xi[1], v1, d1);
+        for (unsigned int j = 0; j < n1; ++j)
+          for (unsigned int i = 0; i < n1; ++i)
+            {
+              values[j * n1 + i] = v0[i] * v1[j];
+              if (gradients)
+                {
+                  gradients[j * n1 + i][0] = d0[i] * v1[j];
+                  gradients[j * n1 + i][1] = v0[i] * d1[j];
+                }
+            }
+      }
+  }
+
+  template <int dim>
+  typename ElasticSolid<dim>::ContactSurface
+  ElasticSolid<dim>::contact_surface(const types::boundary_id boundary) const
+  {
+    const Implementation &m = *impl;
+    AssertThrow(m.is_set_up, ExcMessage("ElasticSolid::contact_surface(): call setup() first."));
+    ContactSurface surface;
+    surface.boundary        = boundary;
+    surface.degree          = m.prm.degree;
+    const unsigned int n1   = m.prm.degree + 1;
+    surface.nodes_per_facet = (dim == 2 ? n1 : n1 * n1);
+
+    std::map<types::global_dof_index, Point<dim>> support;
+    DoFTools::map_dofs_to_support_points(m.mapping, m.dof_handler, support);
+    const auto &base_points = m.fe.base_element(0).get_unit_face_support_points();
+    // surface node of each first-component DoF, created on first sight
+    std::map<types::global_dof_index, unsigned int> node_of_dof;
+    std::vector<types::global_dof_index>            face_dofs(m.fe.n_dofs_per_face());
+    std::vector<unsigned int>                       local(surface.nodes_per_facet);
+    std::vector<std::array<types::global_dof_index, dim>> by_node(surface.nodes_per_facet);
+    for (const auto &cell : m.dof_handler.active_cell_iterators())
+      {
+        if (!cell->is_locally_owned() || !cell->at_boundary())
+          continue;
+        for (const unsigned int f : cell->face_indices())
+          {
+            const auto face = cell->face(f);
+            if (!face->at_boundary() || face->boundary_id() != boundary)
+              continue;
+            face->get_dof_indices(face_dofs);
+            for (unsigned int i = 0; i < face_dofs.size(); ++i)
+              {
+                const auto         ci = m.fe.face_system_to_component_index(i);
+                const Point<dim - 1> &p  = base_points[ci.second];
+                unsigned int       lex = 0, stride = 1;
+                for (unsigned int d = 0; d + 1 < dim; ++d, stride *= n1)
+                  lex += static_cast<unsigned int>(std::lround(p[d] * (n1 - 1))) * stride;
+                by_node[lex][ci.first] = face_dofs[i];
+              }
+            for (unsigned int k = 0; k < surface.nodes_per_facet; ++k)
+              {
+                const auto it = node_of_dof.find(by_node[k][0]);
+                if (it != node_of_dof.end())
+                  {
+                    local[k] = it->second;
+                    continue;
+                  }
+                const unsigned int node = surface.reference_position.size();
+                node_of_dof.emplace(by_node[k][0], node);
+                surface.reference_position.push_back(support.at(by_node[k][0]));
+                surface.node_dofs.push_back(by_node[k]);
+                local[k] = node;
+              }
+            // the corners in lexicographic order are the face's vertices (deal.II
+            // numbers the vertices of a line and of a quad lexicographically)
+            for (unsigned int v = 0; v < face->n_vertices(); ++v)
+              {
+                const unsigned int corner = (dim == 2 ? v * (n1 - 1) : (v % 2) * (n1 - 1) + (v / 2) * (n1 - 1) * n1);
+                AssertThrow(surface.reference_position[local[corner]].distance(face->vertex(v)) <=
+                              1e-9 * face->diameter(),
+                            ExcMessage("ElasticSolid::contact_surface(): internal error ordering the face nodes."));
+              }
+            surface.facet_nodes.insert(surface.facet_nodes.end(), local.begin(), local.end());
+          }
+      }
+    AssertThrow(surface.n_facets() > 0,
+                ExcMessage("ElasticSolid::contact_surface(): no boundary face has the boundary id " +
+                           std::to_string(boundary) + "; check the mesh's boundary ids (physical groups)."));
+    return surface;
+  }
+
+  template <int dim>
+  void
+  ElasticSolid<dim>::surface_state(const ContactSurface &       surface,
+                                   std::vector<Point<dim>> &    positions,
+                                   std::vector<Tensor<1, dim>> &velocities) const
+  {
+    const Implementation &m = *impl;
+    const unsigned int    n = surface.n_nodes();
+    positions.resize(n);
+    velocities.resize(n);
+    for (unsigned int k = 0; k < n; ++k)
+      {
+        Point<dim> x = surface.reference_position[k];
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            x[d] += m.solution[surface.node_dofs[k][d]];
+            velocities[k][d] = m.velocity[surface.node_dofs[k][d]];
+          }
+        positions[k] = x;
+      }
+  }
+
+  template <int dim>
+  void
+  ElasticSolid<dim>::add_facet_force(const ContactSurface &surface,
+                                     const unsigned int    facet,
+                                     const Point<dim - 1> &xi,
+                                     const Tensor<1, dim> &force)
+  {
+    Implementation &m = *impl;
+    Assert(facet < surface.n_facets(), ExcIndexRange(facet, 0, surface.n_facets()));
+    double N[9];
+    face_shape_values(surface.degree, xi, N);
+    const unsigned int *nodes = &surface.facet_nodes[facet * surface.nodes_per_facet];
+    for (unsigned int k = 0; k < surface.nodes_per_facet; ++k)
+      for (unsigned int d = 0; d < dim; ++d)
+        m.point_forces[surface.node_dofs[nodes[k]][d]] += N[k] * force[d];
+  }
+
+  template <int dim>
+  std::vector<double>
+  ElasticSolid<dim>::surface_node_mass(const ContactSurface &surface) const
+  {
+    const Implementation &m = *impl;
+    AssertThrow(m.lumped_mass.size() == m.solution.size(),
+                ExcMessage("ElasticSolid::surface_node_mass(): call initialize_dynamics() first."));
+    std::vector<double> mass(surface.n_nodes());
+    for (unsigned int k = 0; k < surface.n_nodes(); ++k)
+      {
+        const auto i = surface.node_dofs[k][0];
+        mass[k]      = m.constraints.is_constrained(i) ? std::numeric_limits<double>::infinity() : m.lumped_mass[i];
+      }
+    return mass;
+  }
+
+  template <int dim>
+  Tensor<1, dim>
+  ElasticSolid<dim>::driven_displacement(const Tensor<1, dim> &velocity, const double ramp_time, const double time)
+  {
+    if (time <= 0.)
+      return Tensor<1, dim>();
+    if (ramp_time <= 0. || time >= ramp_time)
+      return velocity * (time - 0.5 * std::max(ramp_time, 0.));
+    const double x = time / ramp_time;
+    // integral of 3x^2 - 2x^3 over [0, x], times T
+    return velocity * (ramp_time * x * x * x * (1. - 0.5 * x));
+  }
+
+  template <int dim>
+  void
+  ElasticSolid<dim>::drive_boundary(const types::boundary_id boundary,
+                                    const Tensor<1, dim> &   velocity,
+                                    const double             ramp_time)
+  {
+    AssertThrow(ramp_time >= 0. && std::isfinite(ramp_time),
+                ExcMessage("ElasticSolid::drive_boundary(): ramp time = " + str(ramp_time) + " s must be >= 0."));
+    prescribe_displacement(boundary, std::vector<bool>(dim, true),
+                           [velocity, ramp_time](const Point<dim> &, const double t) {
+                             return driven_displacement(velocity, ramp_time, t);
+                           });
+  }
+
+  template <int dim>
+  Tensor<1, dim>
+  ElasticSolid<dim>::driven_reaction(const types::boundary_id boundary) const
+  {
+    const Implementation &m = *impl;
+    AssertThrow(m.is_set_up, ExcMessage("ElasticSolid::driven_reaction(): call setup() first."));
+    auto it = m.driven_dofs.find(boundary);
+    if (it == m.driven_dofs.end())
+      {
+        // the DoFs prescribed by a condition on this boundary
+        std::vector<types::global_dof_index> dofs;
+        for (const auto &d : m.prescribed)
+          if (m.displacement_conditions[d.condition].boundary == boundary)
+            dofs.push_back(d.index);
+        AssertThrow(!dofs.empty(), ExcMessage("ElasticSolid::driven_reaction(): boundary " + std::to_string(boundary) +
+                                              " has no prescribed displacement (drive_boundary() before setup())."));
+        it = m.driven_dofs.emplace(boundary, std::move(dofs)).first;
+      }
+    Tensor<1, dim> reaction;
+    for (const auto i : it->second)
+      reaction[m.dof_component[i]] += m.internal_force[i] - m.external_force[i];
+    return reaction;
   }
 
   template class ElasticSolid<2>;

@@ -20,6 +20,7 @@
 #include <fem/analytical/plane_model.h>
 
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <string>
@@ -285,6 +286,122 @@ namespace FEM
      */
     std::string
     write_vtu(const std::string &directory, const std::string &name, const unsigned int counter) const;
+
+
+    // --- Contact interface (FE platens): contact facets, nodal access, driven faces ---
+
+    /**
+     * The boundary faces with one boundary id, as contact facets: segments in
+     * 2D (2 nodes for Q1, 3 for Q2) and quadrilaterals in 3D (4 or 9 nodes).
+     * Each facet lists its surface nodes in lexicographic order of the face's
+     * reference coordinates xi in [0, 1]^(dim-1) (2D Q2: xi = 0, 1/2, 1), so
+     * that face_shape_values() evaluates the trace of the FE field on it:
+     * x(xi) = sum_k N_k(xi) x_k. A surface node is a support point shared by
+     * the facets around it, with its dim DoF indices.
+     */
+    struct ContactSurface
+    {
+      dealii::types::boundary_id boundary        = 0;
+      unsigned int               degree          = 1; ///< polynomial degree of the element
+      unsigned int               nodes_per_facet = 0; ///< (degree + 1)^(dim - 1)
+      /** Surface-node indices, nodes_per_facet per facet. */
+      std::vector<unsigned int> facet_nodes;
+      /** Reference (undeformed) position of each surface node, m. */
+      std::vector<dealii::Point<dim>> reference_position;
+      /** Global DoF index of each component of each surface node. */
+      std::vector<std::array<dealii::types::global_dof_index, dim>> node_dofs;
+
+      unsigned int
+      n_facets() const
+      {
+        return nodes_per_facet == 0 ? 0 : facet_nodes.size() / nodes_per_facet;
+      }
+      unsigned int
+      n_nodes() const
+      {
+        return reference_position.size();
+      }
+    };
+
+    /**
+     * The contact facets on boundary @p boundary (call after setup(); the DoF
+     * numbering is fixed until the next setup()).
+     * @throws dealii::ExceptionBase if no face has this boundary id.
+     */
+    ContactSurface
+    contact_surface(const dealii::types::boundary_id boundary) const;
+
+    /**
+     * Lagrange shape functions of a contact facet of degree @p degree (1 or 2)
+     * at face coordinates @p xi in [0, 1]^(dim-1), lexicographic node order;
+     * optionally their derivatives d N_k / d xi_j in @p gradients. The arrays
+     * must hold (degree + 1)^(dim - 1) entries. Pure function, no FE access.
+     */
+    static void
+    face_shape_values(const unsigned int          degree,
+                      const dealii::Point<dim - 1> &xi,
+                      double *                    values,
+                      dealii::Tensor<1, dim - 1> *gradients = nullptr);
+
+    /**
+     * Current positions (reference + displacement, m) and velocities (m/s) of
+     * the surface nodes of @p surface, in node order; O(surface nodes), no
+     * allocation once the vectors have the right size. Between begin_step()
+     * and end_step() these are the displacement at t + dt and the mid-step
+     * velocity of the central-difference scheme.
+     */
+    void
+    surface_state(const ContactSurface &             surface,
+                  std::vector<dealii::Point<dim>> &   positions,
+                  std::vector<dealii::Tensor<1, dim>> &velocities) const;
+
+    /**
+     * Add the force @p force (N, per model) acting at face coordinates @p xi of
+     * facet @p facet of @p surface to that facet's DoFs through the face shape
+     * functions (sum over the nodes = @p force exactly, since sum_k N_k = 1).
+     * No point search: O(nodes per facet). It acts in the next end_step() or
+     * solve_static() only, like add_point_force().
+     */
+    void
+    add_facet_force(const ContactSurface &        surface,
+                    const unsigned int            facet,
+                    const dealii::Point<dim - 1> &xi,
+                    const dealii::Tensor<1, dim> &force);
+
+    /**
+     * Lumped mass of each surface node (per component, kg) as used by the
+     * explicit dynamics; valid after initialize_dynamics(). A constrained
+     * (prescribed or hanging) node gets +infinity.
+     */
+    std::vector<double>
+    surface_node_mass(const ContactSurface &surface) const;
+
+    /**
+     * Driven face: boundary @p boundary moves rigidly with velocity
+     * @p velocity (m/s) reached after the smooth start of length @p ramp_time
+     * (s), v(t) = velocity s(t/T), s(x) = 3x^2 - 2x^3 (as the DEM walls), i.e.
+     * the prescribed displacement u(t) = velocity T (x^3 - x^4/2) for t < T
+     * and velocity (t - T/2) after. All components are prescribed. Call
+     * before setup().
+     */
+    void
+    drive_boundary(const dealii::types::boundary_id boundary,
+                   const dealii::Tensor<1, dim> &   velocity,
+                   const double                     ramp_time);
+
+    /** Displacement of a driven face at time @p time (see drive_boundary()), m. */
+    static dealii::Tensor<1, dim>
+    driven_displacement(const dealii::Tensor<1, dim> &velocity, const double ramp_time, const double time);
+
+    /**
+     * Force exerted on the solid by the support of the driven boundary
+     * @p boundary (same as reaction_force(), with the DoF set cached on the
+     * first call, so O(DoFs of the face) afterwards), N. In the dynamics
+     * it is the nodal force (K u - f) on the prescribed DoFs, which is the
+     * support force since those DoFs carry no inertia of their own.
+     */
+    dealii::Tensor<1, dim>
+    driven_reaction(const dealii::types::boundary_id boundary) const;
 
   private:
     class Implementation;
