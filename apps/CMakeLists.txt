@@ -15,3 +15,5 @@ carneiro_example(brazilian_2d brazilian_2d.prm "Disk/Diameter=0.025;Output/VTU i
 carneiro_example(brazilian_isrm_2d brazilian_isrm_2d.prm "Disk/Diameter=0.025;Output/VTU interval=0")
 carneiro_example(brazilian_3d brazilian_3d.prm
   "Disk/Diameter=0.012;Disk/Thickness=0.005;Packing/Porosity=0.42;Platens/Speed=0.025;Output/VTU interval=0")
+# Elastic FE flat platens (steel), back faces driven: about 50 s.
+carneiro_example(brazilian_fe_platens_2d brazilian_fe_platens_2d.prm "Output/VTU interval=0")

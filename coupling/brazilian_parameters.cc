@@ -111,8 +111,11 @@ namespace Coupling
     DEM::declare_dem_parameters(prm);
 
     prm.enter_subsection("Platens");
-    prm.declare_entry("Type", "rigid flat", Selection("rigid flat|rigid jaw"),
-                      "rigid flat: two flat rigid platens (ASTM); rigid jaw: curved rigid jaws (ISRM).");
+    prm.declare_entry("Type", "rigid flat", Selection("rigid flat|rigid jaw|FE flat|FE jaw|mesh"),
+                      "rigid flat: two flat rigid platens (ASTM); rigid jaw: curved rigid jaws (ISRM); "
+                      "FE flat / FE jaw: the same shapes as elastic FE platens (subsection FE); mesh: FE "
+                      "platens from a gmsh file (FE/Mesh file).");
+    FePlatenParameters::declare(prm);
     prm.declare_entry("Jaw radius ratio", "1.5", Double(1.01, 100.), "Jaw face radius / disk radius (ISRM: 1.5).");
     prm.declare_entry("Jaw half angle", "0.5", Double(0.01, 1.5),
                       "Angular half-extent of the jaw face seen from its own axis, rad.");
@@ -181,7 +184,15 @@ namespace Coupling
     }
 
     prm.enter_subsection("Platens");
-    platen_type      = prm.get("Type") == "rigid flat" ? PlatenType::flat : PlatenType::jaw;
+    {
+      const std::string type = prm.get("Type");
+      platen_type            = type == "rigid flat" ? PlatenType::flat :
+                               type == "rigid jaw"  ? PlatenType::jaw :
+                               type == "FE flat"    ? PlatenType::fe_flat :
+                               type == "FE jaw"     ? PlatenType::fe_jaw :
+                                                      PlatenType::mesh;
+      fe_platens.parse(prm);
+    }
     jaw_radius_ratio = prm.get_double("Jaw radius ratio");
     jaw_half_angle   = prm.get_double("Jaw half angle");
     platen_friction  = prm.get_double("Friction coefficient");

@@ -128,6 +128,22 @@ namespace Coupling
     auto &     a  = assembly_;
     const auto &P = a.particles;
     AssertThrow(P.size() > 0, dealii::ExcMessage("The specimen has no particles."));
+    if (fe_platens())
+      {
+        a.walls.clear();
+        a.initialize();
+        FePlatenScene scene;
+        scene.diameter             = prm_.diameter;
+        scene.thickness            = prm_.thickness;
+        scene.speed                = prm_.platen_speed;
+        scene.ramp_time            = prm_.ramp_time;
+        scene.friction             = prm_.platen_friction;
+        scene.jaw_radius_ratio     = prm_.jaw_radius_ratio;
+        scene.jaw_half_angle       = prm_.jaw_half_angle;
+        scene.dem_time_step_safety = prm_.time_step_safety;
+        platens_                   = std::make_unique<FePlatens<dim>>(prm_.fe_platens, scene, a);
+        return;
+      }
     DEM::Wall<dim> top, bottom;
     top.name = "top platen";
     bottom.name = "bottom platen";
@@ -180,6 +196,65 @@ namespace Coupling
   }
 
   template <int dim>
+  bool
+  BrazilianTest<dim>::fe_platens() const
+  {
+    using T = BrazilianParameters::PlatenType;
+    return prm_.platen_type == T::fe_flat || prm_.platen_type == T::fe_jaw || prm_.platen_type == T::mesh;
+  }
+
+  template <int dim>
+  std::array<double, 4>
+  BrazilianTest<dim>::platen_state() const
+  {
+    if (platens_)
+      return {platens_->displacement(true), platens_->displacement(false), platens_->load(true),
+              platens_->load(false)};
+    const auto &wt = assembly_.walls[top_];
+    const auto &wb = assembly_.walls[bottom_];
+    return {-wt.displacement[1], wb.displacement[1], wt.force[1], -wb.force[1]};
+  }
+
+  template <int dim>
+  std::string
+  BrazilianTest<dim>::platen_name() const
+  {
+    using T = BrazilianParameters::PlatenType;
+    switch (prm_.platen_type)
+      {
+        case T::flat:
+          return "rigid flat";
+        case T::jaw:
+          return "rigid jaw";
+        case T::fe_flat:
+          return "FE flat";
+        case T::fe_jaw:
+          return "FE jaw";
+        default:
+          return "mesh";
+      }
+  }
+
+  template <int dim>
+  std::string
+  BrazilianTest<dim>::fe_platen_summary() const
+  {
+    if (!platens_)
+      return "";
+    std::ostringstream s;
+    s << std::setprecision(10);
+    const auto e = platens_->energy(assembly_);
+    s << "  \"fe_platen_time_step_limit_s\": " << platens_->time_step_limit() << ",\n"
+      << "  \"fe_platen_contact_load_top_N\": " << platens_->contact_load(true) << ",\n"
+      << "  \"fe_platen_contact_load_bottom_N\": " << platens_->contact_load(false) << ",\n"
+      << "  \"fe_platen_kinetic_J\": " << e.fe_kinetic << ",\n"
+      << "  \"fe_platen_strain_J\": " << e.fe_strain << ",\n"
+      << "  \"fe_platen_contact_stored_J\": " << e.contact_stored << ",\n"
+      << "  \"fe_platen_contact_friction_J\": " << e.contact_friction << ",\n";
+    return s.str();
+  }
+
+  template <int dim>
   BrazilianResult
   BrazilianTest<dim>::run(const std::string &resume_from)
   {
@@ -208,6 +283,9 @@ namespace Coupling
       }
     else
       {
+        AssertThrow(!fe_platens(),
+                    dealii::ExcMessage("--resume: checkpoints do not hold the state of FE platens (Platens/Type = FE "
+                                       "flat, FE jaw or mesh); rerun the scene from the start."));
         AssertThrow(std::filesystem::exists(resume_from),
                     dealii::ExcMessage("--resume: there is no checkpoint '" + resume_from +
                                        "'; a run writes one every Output/Checkpoint interval steps, when it is "
@@ -297,6 +375,8 @@ namespace Coupling
       pvd_particles->add(a.time(), p);
       pvd_bonds->add(a.time(), b);
       pvd_cracks->add(a.time(), c);
+      if (platens_)
+        platens_->write_vtu(dir, a.time());
     };
 
     std::ofstream events(dir + "/events.csv");
@@ -321,6 +401,8 @@ namespace Coupling
     if (resume_from.empty())
       frame();
     auto checkpoint = [&]() {
+      if (platens_)
+        return; // FE platen state is not checkpointed (--resume refuses such runs)
       std::map<std::string, std::vector<double>> x;
       x["scene"] = {peak, disp_at_peak, static_cast<double>(peak_step), peak_time,
                     static_cast<double>(result.broken_at_peak), static_cast<double>(broken_now),
@@ -356,13 +438,15 @@ namespace Coupling
     while (true)
       {
         const auto t_step = std::chrono::steady_clock::now();
-        a.step();
+        if (platens_)
+          platens_->step(a);
+        else
+          a.step();
         time_stepping += seconds_since(t_step);
-        const auto & wt = a.walls[top_];
-        const auto & wb = a.walls[bottom_];
-        const double pt = wt.force[1], pb = -wb.force[1];
+        const auto   pl   = platen_state();
+        const double pt = pl[2], pb = pl[3];
         const double load = 0.5 * (pt + pb);
-        const double disp = wb.displacement[1] - wt.displacement[1];
+        const double disp = pl[0] + pl[1];
         // annotate new events with the current load and displacement
         const auto &ev = a.events();
         for (; n_events_done < ev.size(); ++n_events_done)
@@ -388,7 +472,7 @@ namespace Coupling
         if (a.step_number() % prm_.statistics_interval == 0)
           {
             const auto t_rec = std::chrono::steady_clock::now();
-            record(-wt.displacement[1], wb.displacement[1], pt, pb);
+            record(pl[0], pl[1], pt, pb);
             time_statistics += seconds_since(t_rec);
           }
         if (prm_.vtu_interval > 0 && a.step_number() % prm_.vtu_interval == 0)
@@ -417,6 +501,9 @@ namespace Coupling
         if (interrupted_ && interrupted_())
           {
             checkpoint();
+            if (platens_)
+              throw RunInterrupted("interrupted at step " + std::to_string(a.step_number()) +
+                                   "; runs with FE platens write no checkpoint and cannot be resumed");
             throw RunInterrupted("interrupted at step " + std::to_string(a.step_number()) +
                                  "; checkpoint written to " + dir + "/checkpoint.h5; continue with --resume " + dir);
           }
@@ -438,9 +525,9 @@ namespace Coupling
         events.flush();
         throw RunFailed(e.what());
       }
-    const double disp_end = a.walls[bottom_].displacement[1] - a.walls[top_].displacement[1];
-    record(-a.walls[top_].displacement[1], a.walls[bottom_].displacement[1], a.walls[top_].force[1],
-           -a.walls[bottom_].force[1]);
+    const auto   pl_end   = platen_state();
+    const double disp_end = pl_end[0] + pl_end[1];
+    record(pl_end[0], pl_end[1], pl_end[2], pl_end[3]);
     frame();
     result.wall_time            = wall_time_before + seconds_since(t_run);
     result.timings = {{"genesis (this process)", result.genesis_wall_time},
@@ -454,7 +541,14 @@ namespace Coupling
     result.nominal_strength     = 2. * peak / (M_PI * D * t);
     result.displacement_at_peak = disp_at_peak;
     result.broken_at_end        = broken_now;
-    result.energy_balance_error = a.energy().balance_error();
+    result.energy_balance_error = platens_ ? platens_->energy(a).balance_error : a.energy().balance_error();
+    if (platens_)
+      {
+        const auto parts = platens_->timings();
+        result.timings.insert(result.timings.begin() + 2, {{"  of which DEM", parts[0]},
+                                                           {"  of which FE platens", parts[1]},
+                                                           {"  of which platen contacts", parts[2]}});
+      }
     result.time_step            = a.time_step();
     {
       std::size_t n_pre = 0;
@@ -583,13 +677,12 @@ namespace Coupling
         << "  \"scene\": \"brazilian\",\n"
         << "  \"dimension\": " << dim << ",\n"
         << "  \"contact_stiffness_convention\": \"" << DEM::contact_stiffness_convention<dim>() << "\",\n"
-        << "  \"platens\": \"" << (prm_.platen_type == BrazilianParameters::PlatenType::flat ? "rigid flat" : "rigid jaw")
-        << "\",\n"
+        << "  \"platens\": \"" << platen_name() << "\",\n"
         << "  \"diameter_m\": " << D << ",\n"
         << "  \"thickness_m\": " << t << ",\n"
         << "  \"n_particles\": " << result.n_particles << ",\n"
         << "  \"n_bonds\": " << result.n_bonds << ",\n"
-        << "  \"n_fe_dofs\": 0,\n"
+        << "  \"n_fe_dofs\": " << (platens_ ? platens_->n_dofs() : 0) << ",\n"
         << "  \"packing_porosity\": " << result.packing.porosity << ",\n"
         << "  \"packing_mean_coordination\": " << result.packing.mean_coordination << ",\n"
         << "  \"time_step_s\": " << result.time_step << ",\n"
@@ -617,6 +710,7 @@ namespace Coupling
         << "  \"crack_spans_disk_before_peak\": " << (verdict.crack_spans_disk_before_peak ? "true" : "false")
         << ",\n"
         << "  \"crack_front_direction\": " << json_string(verdict.front_direction) << ",\n"
+        << fe_platen_summary()
         << "  \"energy_balance_error\": " << result.energy_balance_error << "\n"
         << "}\n";
     }

@@ -11,12 +11,15 @@
  */
 #pragma once
 
+#include <coupling/fe_platens.h>
 #include <dem/assembly.h>
 #include <dem/material.h>
 #include <dem/packing.h>
 
+#include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -68,7 +71,10 @@ namespace Coupling
     enum class PlatenType
     {
       flat,
-      jaw
+      jaw,
+      fe_flat, ///< elastic FE platens (fe_platens below)
+      fe_jaw,
+      mesh
     };
     PlatenType platen_type       = PlatenType::flat;
     double     jaw_radius_ratio  = 1.5;  ///< jaw face radius / disk radius
@@ -76,6 +82,7 @@ namespace Coupling
     double     platen_friction   = 0.;
     double     platen_speed      = 0.05; ///< each platen, m/s
     double     ramp_time         = 1e-4; ///< smooth start, s
+    FePlatenParameters fe_platens;       ///< Platens/FE (Type = FE flat, FE jaw, mesh)
 
     double        stop_load_fraction    = 0.5;  ///< stop after the peak when P < fraction * P_max
     double        max_platen_strain     = 0.05; ///< stop when the platen–platen displacement / D exceeds this
@@ -175,10 +182,23 @@ namespace Coupling
     build_specimen(BrazilianResult &result);
     void
     place_platens();
+    /** Platens/Type is FE flat, FE jaw or mesh. */
+    bool
+    fe_platens() const;
+    /** Top and bottom platen displacement toward the centre and load (compression positive). */
+    std::array<double, 4>
+    platen_state() const;
+    std::string
+    platen_name() const;
+    /** FE-platen lines of summary.json (empty for rigid platens). */
+    std::string
+    fe_platen_summary() const;
 
     BrazilianParameters      prm_;
     std::function<bool()>    interrupted_;
     DEM::BondedAssembly<dim> assembly_;
     std::size_t              top_ = 0, bottom_ = 1;
+    /** Elastic platens (Type = FE flat, FE jaw, mesh); null for rigid platens. */
+    std::unique_ptr<FePlatens<dim>> platens_;
   };
 } // namespace Coupling

@@ -114,7 +114,12 @@ namespace FEM
                 const std::vector<dealii::Point<dim>> &   centres,
                 const std::vector<double> &               radii);
 
+  /** For a built-in jaw pass its @p jaw_radius, so that the arc manifold of
+   *  the contact face moves with the platen (0: none). */
   template <int dim>
   void
-  place_platen(dealii::Triangulation<dim, dim> &triangulation, const bool top, const double offset);
+  place_platen(dealii::Triangulation<dim, dim> &triangulation,
+               const bool                       top,
+               const double                     offset,
+               const double                     jaw_radius = 0.);
 } // namespace FEM
