@@ -274,6 +274,33 @@ namespace FEM
       }
     AssertThrow(std::isfinite(lift), ExcMessage("platen_offset(): no particle lies under the platen's contact face; "
                                                 "the platen is narrower than the specimen's particles."));
+    if constexpr (dim == 2)
+      {
+        // sampling leaves overlaps up to (spacing/2)^2/(2 r): close them with the
+        // exact particle-segment distance (two passes: exact for straight faces)
+        for (unsigned int pass = 0; pass < 2; ++pass)
+          {
+            double extra = 0.;
+            for (const auto &face : tria.active_face_iterators())
+              {
+                if (!face->at_boundary() || face->boundary_id() != contact_id)
+                  continue;
+                Point<dim> a = face->vertex(0), b = face->vertex(1);
+                a[1] += lift;
+                b[1] += lift;
+                const Tensor<1, dim> ab = b - a;
+                for (std::size_t i = 0; i < centres.size(); ++i)
+                  {
+                    const double     lambda = std::clamp(((centres[i] - a) * ab) / ab.norm_square(), 0., 1.);
+                    const Point<dim> q      = a + lambda * ab;
+                    if (q[1] < centres[i][1])
+                      continue; // the face is below this particle
+                    extra = std::max(extra, radii[i] - centres[i].distance(q));
+                  }
+              }
+            lift += extra;
+          }
+      }
     return lift;
   }
 
