@@ -237,7 +237,7 @@ namespace Coupling
 
   template <int dim>
   std::string
-  BrazilianTest<dim>::fe_platen_summary() const
+  BrazilianTest<dim>::fe_platen_summary(const double peak_contact_load) const
   {
     if (!platens_)
       return "";
@@ -245,6 +245,7 @@ namespace Coupling
     s << std::setprecision(10);
     const auto e = platens_->energy(assembly_);
     s << "  \"fe_platen_time_step_limit_s\": " << platens_->time_step_limit() << ",\n"
+      << "  \"fe_platen_peak_contact_load_N\": " << peak_contact_load << ",\n"
       << "  \"fe_platen_contact_load_top_N\": " << platens_->contact_load(true) << ",\n"
       << "  \"fe_platen_contact_load_bottom_N\": " << platens_->contact_load(false) << ",\n"
       << "  \"fe_platen_kinetic_J\": " << e.fe_kinetic << ",\n"
@@ -429,6 +430,12 @@ namespace Coupling
       BrazilianRecord r{a.step_number(), a.time(), disp_top, disp_bot, pt, pb, c.intact, c.softening, c.broken,
                         e.kinetic, e.stored_contacts + e.stored_bonds, e.boundary_work, e.total_dissipated(),
                         e.local_damping, e.viscous_damping, e.friction, e.bond_damage, e.balance_error()};
+      if (platens_)
+        {
+          r.contact_load_top    = platens_->contact_load(true);
+          r.contact_load_bottom = platens_->contact_load(false);
+          r.balance_error       = platens_->energy(a).balance_error;
+        }
       result.records.push_back(r);
     };
     double last_print = 0.;
@@ -461,6 +468,9 @@ namespace Coupling
             event_annotation.push_back(disp);
             event_annotation.push_back(load);
           }
+        if (platens_)
+          result.peak_contact_load = std::max(
+            result.peak_contact_load, 0.5 * (platens_->contact_load(true) + platens_->contact_load(false)));
         if (load > peak)
           {
             peak           = load;
@@ -710,7 +720,7 @@ namespace Coupling
         << "  \"crack_spans_disk_before_peak\": " << (verdict.crack_spans_disk_before_peak ? "true" : "false")
         << ",\n"
         << "  \"crack_front_direction\": " << json_string(verdict.front_direction) << ",\n"
-        << fe_platen_summary()
+        << fe_platen_summary(result.peak_contact_load)
         << "  \"energy_balance_error\": " << result.energy_balance_error << "\n"
         << "}\n";
     }

@@ -124,6 +124,9 @@ namespace Coupling
     std::size_t   intact, softening, broken;
     double        kinetic, stored, boundary_work, dissipated;
     double        local_damping, viscous, friction, bond_damage, balance_error;
+    /** FE platens: loads from the sum of the contact forces (the back-face
+     *  reaction is in load_top/load_bottom), N; 0 for rigid platens. */
+    double        contact_load_top = 0., contact_load_bottom = 0.;
   };
 
   struct BrazilianResult
@@ -150,6 +153,8 @@ namespace Coupling
     DEM::PackingReport           packing;
     std::string                  failure_scenario; ///< "I", "II", "mixed" or "none" (PHYSICS.md 4.5)
     std::vector<std::pair<std::string, double>> timings; ///< wall time by part, s
+    /** FE platens: peak of the mean contact-force load over all steps, N (0 for rigid platens). */
+    double        peak_contact_load = 0.;
   };
 
   template <int dim>
@@ -192,7 +197,7 @@ namespace Coupling
     platen_name() const;
     /** FE-platen lines of summary.json (empty for rigid platens). */
     std::string
-    fe_platen_summary() const;
+    fe_platen_summary(const double peak_contact_load) const;
 
     BrazilianParameters      prm_;
     std::function<bool()>    interrupted_;
