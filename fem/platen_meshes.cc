@@ -155,20 +155,21 @@ namespace FEM
     if (p.shape == PlatenMeshParameters::Shape::jaw)
       {
         // each vertex column moves so that y = 0 becomes the arc
-        // y_f(x) = R_j - sqrt(R_j^2 - x^2) (concave toward -y, lowest on the axis)
-        // and y = height stays the flat back face
+        // y_f(x) = sqrt(R_j^2 - x^2) - R_j of the circle centred at (0, -R_j) on the
+        // disk's side (the face is concave toward the disk: highest on the axis,
+        // wrapping around it), and y = height stays the flat back face
         const double Rj = p.jaw_radius, H = p.height;
         GridTools::transform(
           [Rj, H](const Point<dim> &x) {
             Point<dim>   y  = x;
-            const double yf = Rj - std::sqrt(Rj * Rj - x[0] * x[0]);
+            const double yf = std::sqrt(Rj * Rj - x[0] * x[0]) - Rj;
             y[1]            = yf + x[1] * (H - yf) / H;
             return y;
           },
           tria);
-        // the contact face lies on the circle centred at (0, R_j): Q2 nodes on the arc
+        // the contact face lies on the circle centred at (0, -R_j): Q2 nodes on the arc
         Point<dim> centre;
-        centre[1] = Rj;
+        centre[1] = -Rj;
         attach_jaw_manifold(tria, centre);
       }
   }
@@ -322,9 +323,9 @@ namespace FEM
       tria);
     if (jaw_radius > 0.)
       {
-        // the arc's centre (0, R_j) of the local frame, moved like the vertices
+        // the arc's centre (0, -R_j) of the local frame, moved like the vertices
         Point<dim> centre;
-        centre[1] = top ? jaw_radius + offset : -jaw_radius - offset;
+        centre[1] = top ? -jaw_radius + offset : jaw_radius - offset;
         attach_jaw_manifold(tria, centre);
       }
   }

@@ -42,7 +42,7 @@ namespace FEM
     enum class Shape
     {
       flat, ///< rectangular block (2D) or box (3D)
-      jaw   ///< block whose contact face is a concave circular arc of radius jaw_radius
+      jaw   ///< block whose contact face is a circular arc of radius jaw_radius, concave toward the disk
     };
     Shape  shape          = Shape::flat;
     double width          = 0.05;  ///< extent in x, m (jaw: the chord of the arc, 2 R_j sin(half angle))
@@ -67,9 +67,10 @@ namespace FEM
    * Build the platen in the local frame (see the file comment) on an empty
    * triangulation: a subdivided block graded from @p contact_size at the
    * contact face (and near x = 0) to @p max_size, the jaw shape obtained by
-   * moving each vertex column onto the arc y = R_j - sqrt(R_j^2 - x^2) (a
-   * polar manifold, cylindrical in 3D, on the contact face places Q2 nodes on
-   * the arc). Boundary ids: PlatenBoundary.
+   * moving each vertex column onto the arc y = sqrt(R_j^2 - x^2) - R_j, the
+   * circle about (0, -R_j) on the disk's side, so that the face is concave
+   * toward the disk (a polar manifold, cylindrical in 3D, on the contact face
+   * places Q2 nodes on the arc). Boundary ids: PlatenBoundary.
    */
   template <int dim>
   void

@@ -295,3 +295,71 @@ TEST(PlatenContact, FrictionAndHistoryAcrossFacets)
   const double slip = s - s_stick;
   EXPECT_NEAR(contact.friction_dissipation(), mu * F_n * slip, 2e-3 * mu * F_n * slip);
 }
+
+// The gmsh platens of meshes/ (2D and 3D, flat and jaw): read with their
+// physical groups as boundary ids, contact facets found, the contact face's
+// point on the axis at y = 0 (the local frame) and, for the jaws, every contact
+// vertex on the arc of radius R_j = 1.5 R = 37.5 mm about (0, -R_j).
+template <int dim>
+void
+check_gmsh_platen(const std::string &name, const bool jaw)
+{
+  FEM::ElasticSolid<dim> solid(platen_material(1));
+  const std::string      file = std::string(CARNEIRO_SOURCE_DIR) + "/meshes/" + name + ".msh";
+  FEM::read_platen_mesh<dim>(solid.triangulation(), file, "Platens/FE/Mesh file", 1, 2);
+  solid.drive_boundary(2, dealii::Tensor<1, dim>(), 0.);
+  solid.setup();
+  const auto s = solid.contact_surface(1);
+  ASSERT_GT(s.n_facets(), 10u) << name;
+  const double Rj = 1.5 * 0.025;
+  double       y_axis = 1e300, worst_arc = 0.;
+  for (const auto &x : s.reference_position)
+    {
+      if (std::abs(x[0]) < 1e-9)
+        y_axis = std::min(y_axis, x[1]);
+      EXPECT_LE(x[1], 1e-12) << name << ": the contact face rises above its point on the axis";
+      if (jaw)
+        worst_arc = std::max(worst_arc, std::abs(std::hypot(x[0], x[1] + Rj) - Rj));
+    }
+  EXPECT_NEAR(y_axis, 0., 1e-12) << name;
+  EXPECT_LT(worst_arc, 1e-9) << name;
+}
+
+TEST(PlatenContact, GmshPlatenMeshes)
+{
+  check_gmsh_platen<2>("flat_platen_2d", false);
+  check_gmsh_platen<2>("jaw_platen_2d", true);
+  check_gmsh_platen<3>("flat_platen_3d", false);
+  check_gmsh_platen<3>("jaw_platen_3d", true);
+}
+
+// A missing mesh file and a mesh without the named boundary id stop with a
+// message naming the entry and the file (and the ids the mesh has).
+TEST(PlatenContact, BadMeshFileNamesEntryAndFile)
+{
+  FEM::ElasticSolid<2> solid(platen_material(1));
+  try
+    {
+      FEM::read_platen_mesh<2>(solid.triangulation(), "/no/such/platen.msh", "Platens/FE/Mesh file", 1, 2);
+      FAIL() << "no exception";
+    }
+  catch (const dealii::ExceptionBase &e)
+    {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("Platens/FE/Mesh file"), std::string::npos) << what;
+      EXPECT_NE(what.find("/no/such/platen.msh"), std::string::npos) << what;
+    }
+  FEM::ElasticSolid<2> other(platen_material(1));
+  const std::string    file = std::string(CARNEIRO_SOURCE_DIR) + "/meshes/flat_platen_2d.msh";
+  try
+    {
+      FEM::read_platen_mesh<2>(other.triangulation(), file, "Platens/FE/Mesh file", 7, 2);
+      FAIL() << "no exception";
+    }
+  catch (const dealii::ExceptionBase &e)
+    {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("contact id 7"), std::string::npos) << what;
+      EXPECT_NE(what.find("Contact boundary id"), std::string::npos) << what;
+    }
+}
