@@ -208,11 +208,11 @@ namespace Coupling
   BrazilianTest<dim>::platen_state() const
   {
     if (platens_)
-      return {platens_->displacement(true), platens_->displacement(false), platens_->load(true),
-              platens_->load(false)};
+      return {{platens_->displacement(true), platens_->displacement(false), platens_->load(true),
+               platens_->load(false)}};
     const auto &wt = assembly_.walls[top_];
     const auto &wb = assembly_.walls[bottom_];
-    return {-wt.displacement[1], wb.displacement[1], wt.force[1], -wb.force[1]};
+    return {{-wt.displacement[1], wb.displacement[1], wt.force[1], -wb.force[1]}};
   }
 
   template <int dim>

@@ -127,7 +127,7 @@ namespace Coupling
     std::array<double, 3>
     timings() const
     {
-      return {time_dem_, time_fe_, time_contact_};
+      return {{time_dem_, time_fe_, time_contact_}};
     }
     const FEM::ElasticSolid<dim> &
     solid(const bool top) const
