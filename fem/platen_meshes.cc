@@ -74,6 +74,43 @@ namespace FEM
       steps.insert(steps.end(), side.begin(), side.end());
       return steps;
     }
+    /** Closest point to @p c on the segment [a, b]. */
+    template <int dim>
+    Point<dim>
+    closest_on_segment(const Point<dim> &c, const Point<dim> &a, const Point<dim> &b)
+    {
+      const Tensor<1, dim> ab     = b - a;
+      const double         lambda = std::clamp(((c - a) * ab) / ab.norm_square(), 0., 1.);
+      return a + lambda * ab;
+    }
+
+    /** Closest point to @p c on the triangle (a, b, d): the plane projection if inside, else an edge. */
+    template <int dim>
+    Point<dim>
+    closest_on_triangle(const Point<dim> &c, const Point<dim> &a, const Point<dim> &b, const Point<dim> &d)
+    {
+      const Tensor<1, dim> e0 = b - a, e1 = d - a, w = c - a;
+      const double         a00 = e0 * e0, a01 = e0 * e1, a11 = e1 * e1, det = a00 * a11 - a01 * a01;
+      const double         s = (a11 * (w * e0) - a01 * (w * e1)) / det, t = (a00 * (w * e1) - a01 * (w * e0)) / det;
+      if (s >= 0. && t >= 0. && s + t <= 1.)
+        return a + s * e0 + t * e1;
+      Point<dim> best = closest_on_segment(c, a, b);
+      for (const Point<dim> &q : {closest_on_segment(c, b, d), closest_on_segment(c, d, a)})
+        if (c.distance(q) < c.distance(best))
+          best = q;
+      return best;
+    }
+
+    /** Closest point to @p c on a quad (deal.II vertex order) split into two triangles. */
+    template <int dim>
+    Point<dim>
+    closest_on_quad(const Point<dim> &c, const std::vector<Point<dim>> &v)
+    {
+      const Point<dim> q0 = closest_on_triangle(c, v[0], v[1], v[3]);
+      const Point<dim> q1 = closest_on_triangle(c, v[0], v[3], v[2]);
+      return c.distance(q0) < c.distance(q1) ? q0 : q1;
+    }
+
     /** Polar (2D) or cylindrical (3D, axis z) manifold through @p centre on the contact faces. */
     template <int dim>
     void
@@ -275,32 +312,32 @@ namespace FEM
       }
     AssertThrow(std::isfinite(lift), ExcMessage("platen_offset(): no particle lies under the platen's contact face; "
                                                 "the platen is narrower than the specimen's particles."));
-    if constexpr (dim == 2)
+    // sampling leaves overlaps up to (spacing/2)^2/(2 r): close them with the exact
+    // particle-face distance (segments in 2D, the two triangles of a quad in 3D;
+    // two passes: exact for planar faces)
+    for (unsigned int pass = 0; pass < 2; ++pass)
       {
-        // sampling leaves overlaps up to (spacing/2)^2/(2 r): close them with the
-        // exact particle-segment distance (two passes: exact for straight faces)
-        for (unsigned int pass = 0; pass < 2; ++pass)
+        double extra = 0.;
+        for (const auto &face : tria.active_face_iterators())
           {
-            double extra = 0.;
-            for (const auto &face : tria.active_face_iterators())
+            if (!face->at_boundary() || face->boundary_id() != contact_id)
+              continue;
+            std::vector<Point<dim>> v(face->n_vertices());
+            for (unsigned int k = 0; k < v.size(); ++k)
               {
-                if (!face->at_boundary() || face->boundary_id() != contact_id)
-                  continue;
-                Point<dim> a = face->vertex(0), b = face->vertex(1);
-                a[1] += lift;
-                b[1] += lift;
-                const Tensor<1, dim> ab = b - a;
-                for (std::size_t i = 0; i < centres.size(); ++i)
-                  {
-                    const double     lambda = std::clamp(((centres[i] - a) * ab) / ab.norm_square(), 0., 1.);
-                    const Point<dim> q      = a + lambda * ab;
-                    if (q[1] < centres[i][1])
-                      continue; // the face is below this particle
-                    extra = std::max(extra, radii[i] - centres[i].distance(q));
-                  }
+                v[k] = face->vertex(k);
+                v[k][1] += lift;
               }
-            lift += extra;
+            for (std::size_t i = 0; i < centres.size(); ++i)
+              {
+                const Point<dim> q = (dim == 2) ? closest_on_segment(centres[i], v[0], v[1]) :
+                                                  closest_on_quad(centres[i], v);
+                if (q[1] < centres[i][1])
+                  continue; // the face is below this particle
+                extra = std::max(extra, radii[i] - centres[i].distance(q));
+              }
           }
+        lift += extra;
       }
     return lift;
   }
