@@ -133,7 +133,8 @@ if(TARGET carneiro)
   add_test(NAME bad_input_refused
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/bad_input_test.sh $<TARGET_FILE:carneiro>
             ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_2d.prm ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_isrm_2d.prm
-            ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_3d.prm)
+            ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_3d.prm
+            ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_fe_platens_2d.prm)
   set_tests_properties(bad_input_refused PROPERTIES TIMEOUT 300)
 endif()
 

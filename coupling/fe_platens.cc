@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <sstream>
 
@@ -78,6 +79,10 @@ namespace Coupling
     prm.leave_subsection();
     AssertThrow(type != "mesh" || !mesh_file.empty(),
                 dealii::ExcMessage("Platens/Type = mesh needs Platens/FE/Mesh file (now empty); name a gmsh .msh file."));
+    AssertThrow(type != "mesh" || std::filesystem::is_regular_file(mesh_file),
+                dealii::ExcMessage("Platens/FE/Mesh file = '" + mesh_file +
+                                   "': there is no such file; give the path of a gmsh .msh file (meshes/README.md "
+                                   "shows how to make one)."));
     AssertThrow(contact_id != back_id,
                 dealii::ExcMessage("Platens/FE/Contact boundary id and Back boundary id are both " +
                                    std::to_string(contact_id) + "; they must differ."));

@@ -28,6 +28,11 @@ for scene in "$@"; do
   expect_refusal "$s-packing" "/no/such/packing.h5" "$scene" --set "Packing/Source=hdf5" --set "Packing/File=/no/such/packing.h5"
   expect_refusal "$s-text" "/no/such/particles.txt" "$scene" --set "Packing/Source=text" --set "Packing/File=/no/such/particles.txt"
   OUTDIR=/etc/passwd/out expect_refusal "$s-outdir" "not writable" "$scene"
+  case "$s" in *fe_platens*)
+    # FE platens: a missing mesh file, and a platen whose wave speed would cut the time step
+    expect_refusal "$s-mesh" "/no/such/platen.msh" "$scene" --set "Platens/Type=mesh" --set "Platens/FE/Mesh file=/no/such/platen.msh"
+    expect_refusal "$s-step" "Maximum time step reduction" "$scene" --set "Platens/FE/Young's modulus=1e15" --set "Platens/FE/Density=100" --set "Platens/FE/Mesh size at contact=0.3" ;;
+  esac
 done
 # a malformed parameter file names the line
 printf 'set Dimension = 2\nsubsection Disk\n  set Diameter = 0.05\n  set Colour = red\nend\n' > "$work/bad.prm"

@@ -202,3 +202,21 @@ TEST(FePlatens, UnworkableCombinationIsRefusedBeforeStepping)
     }
   EXPECT_FALSE(std::filesystem::exists(dir + "/summary.json"));
 }
+
+// Checkpoints do not hold FE platen state: --resume is refused with a message.
+TEST(FePlatens, ResumeIsRefused)
+{
+  const std::string dir = scratch("resume");
+  BrazilianParameters p = tiny_disk(dir);
+  p.platen_type         = BrazilianParameters::PlatenType::fe_flat;
+  try
+    {
+      BrazilianTest<2>(p).run(dir + "/checkpoint.h5");
+      FAIL() << "--resume was accepted";
+    }
+  catch (const dealii::ExceptionBase &e)
+    {
+      const std::string what = readable_message(e.what());
+      EXPECT_NE(what.find("do not hold the state of FE platens"), std::string::npos) << what;
+    }
+}
