@@ -139,10 +139,15 @@ if(TARGET carneiro)
 endif()
 
 # --- benchmarks (not run by ctest) ----------------------------------------------
-file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/benchmarks/*.cc)
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/benchmarks/dem_*.cc)
 if(BENCH_SOURCES)
   add_executable(dem_benchmark ${BENCH_SOURCES})
   target_link_libraries(dem_benchmark PRIVATE carneiro_dem)
+endif()
+# FE cost per DoF per step (explicit and quasi-static) of a platen block
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/benchmarks/fe_platen_benchmark.cc)
+  add_executable(fe_platen_benchmark tests/benchmarks/fe_platen_benchmark.cc)
+  target_link_libraries(fe_platen_benchmark PRIVATE carneiro_coupling)
 endif()
 
 # --- example scenes run by ctest ------------------------------------------------
