@@ -133,15 +133,21 @@ if(TARGET carneiro)
   add_test(NAME bad_input_refused
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/bad_input_test.sh $<TARGET_FILE:carneiro>
             ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_2d.prm ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_isrm_2d.prm
-            ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_3d.prm)
+            ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_3d.prm
+            ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_fe_platens_2d.prm)
   set_tests_properties(bad_input_refused PROPERTIES TIMEOUT 300)
 endif()
 
 # --- benchmarks (not run by ctest) ----------------------------------------------
-file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/benchmarks/*.cc)
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/benchmarks/dem_*.cc)
 if(BENCH_SOURCES)
   add_executable(dem_benchmark ${BENCH_SOURCES})
   target_link_libraries(dem_benchmark PRIVATE carneiro_dem)
+endif()
+# FE cost per DoF per step (explicit and quasi-static) of a platen block
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/benchmarks/fe_platen_benchmark.cc)
+  add_executable(fe_platen_benchmark tests/benchmarks/fe_platen_benchmark.cc)
+  target_link_libraries(fe_platen_benchmark PRIVATE carneiro_coupling)
 endif()
 
 # --- example scenes run by ctest ------------------------------------------------
