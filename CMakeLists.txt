@@ -133,8 +133,11 @@ if(TARGET carneiro)
   add_test(NAME bad_input_refused
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/bad_input_test.sh $<TARGET_FILE:carneiro>
             ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_2d.prm ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_isrm_2d.prm
-            ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_3d.prm)
-  set_tests_properties(bad_input_refused PROPERTIES TIMEOUT 300)
+            ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_3d.prm
+            ${CMAKE_CURRENT_SOURCE_DIR}/apps/uniaxial_2d.prm ${CMAKE_CURRENT_SOURCE_DIR}/apps/direct_tension_2d.prm
+            ${CMAKE_CURRENT_SOURCE_DIR}/apps/hondros_fe_2d.prm ${CMAKE_CURRENT_SOURCE_DIR}/apps/hondros_dem_2d.prm
+            ${CMAKE_CURRENT_SOURCE_DIR}/apps/packing_2d.prm)
+  set_tests_properties(bad_input_refused PROPERTIES TIMEOUT 900)
 endif()
 
 # --- benchmarks (not run by ctest) ----------------------------------------------

@@ -1,11 +1,17 @@
-# Example scenes, run by ctest at a small size: the run must succeed, the disk
-# must fail (the load drops after a peak) and summary.json must say so.
+# Example scenes, run by ctest at a small size: the run must succeed and
+# summary.json must show the outcome that fits the scene (tests/run_example.cmake:
+# the specimen fails for brazilian and the calibration tests, the Hondros errors
+# are within their bounds, the packing is dense).
 function(carneiro_example name prm)
+  carneiro_example_of_kind(${name} ${prm} brazilian ${ARGN})
+endfunction()
+function(carneiro_example_of_kind name prm kind)
   add_test(NAME example_${name}
     COMMAND ${CMAKE_COMMAND}
       -DCARNEIRO=$<TARGET_FILE:carneiro>
       -DPRM=${CMAKE_CURRENT_SOURCE_DIR}/${prm}
       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/examples/${name}
+      -DKIND=${kind}
       "-DARGS=${ARGN}"
       -P ${PROJECT_SOURCE_DIR}/tests/run_example.cmake)
   set_tests_properties(example_${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 900)
@@ -15,3 +21,9 @@ carneiro_example(brazilian_2d brazilian_2d.prm "Disk/Diameter=0.025;Output/VTU i
 carneiro_example(brazilian_isrm_2d brazilian_isrm_2d.prm "Disk/Diameter=0.025;Output/VTU interval=0")
 carneiro_example(brazilian_3d brazilian_3d.prm
   "Disk/Diameter=0.012;Disk/Thickness=0.005;Packing/Porosity=0.42;Platens/Speed=0.025;Output/VTU interval=0")
+carneiro_example_of_kind(uniaxial_2d uniaxial_2d.prm calibration "Specimen/Width=0.0125;Specimen/Height=0.025")
+carneiro_example_of_kind(direct_tension_2d direct_tension_2d.prm calibration
+  "Specimen/Width=0.0125;Specimen/Height=0.025")
+carneiro_example_of_kind(hondros_fe_2d hondros_fe_2d.prm hondros_fe "")
+carneiro_example_of_kind(hondros_dem_2d hondros_dem_2d.prm hondros_dem "")
+carneiro_example_of_kind(packing_2d packing_2d.prm packing "Disk/Diameter=0.025")

@@ -8,6 +8,7 @@
  *
  * Exit codes: 0 success; 1 bad input (nothing run); 2 the run failed.
  */
+#include "scenes.h"
 #include "sweep.h"
 
 #include <coupling/brazilian_test.h>
@@ -79,13 +80,7 @@ namespace
                 << std::setprecision(3) << std::fixed << t.second << " s\n"
                 << std::defaultfloat;
     if (p.plots)
-      {
-        // Debian's python3 has python3-matplotlib (a python3 earlier on PATH may not)
-        const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-        const std::string cmd    = python + " '" + CARNEIRO_PLOT_SCRIPT + "' '" + p.output_directory + "'";
-        if (std::system(cmd.c_str()) != 0)
-          std::cout << "  plots skipped: '" << cmd << "' failed (needs python3-matplotlib)\n";
-      }
+      Apps::make_plots(p.output_directory);
     return 0;
   }
 } // namespace
@@ -187,6 +182,7 @@ main(int argc, char **argv)
     }
 
   Coupling::BrazilianParameters p;
+  std::unique_ptr<Apps::Scene>  other_scene; // every scene but brazilian (apps/scenes.h)
   try
     {
       std::ifstream in(file);
@@ -200,7 +196,16 @@ main(int argc, char **argv)
           prm.set("Directory", output);
           prm.leave_subsection();
         }
-      p.parse(prm);
+      const std::string scene = prm.get("Scene");
+      if (scene == "brazilian")
+        p.parse(prm);
+      else
+        {
+          AssertThrow(resume.empty(), dealii::ExcMessage("--resume: Scene = " + scene +
+                                                         " writes no checkpoints; run it again instead."));
+          other_scene = Apps::make_scene(prm, scene);
+          p.output_directory = other_scene->output_directory();
+        }
     }
   catch (const std::exception &e)
     {
@@ -226,6 +231,8 @@ main(int argc, char **argv)
       used.close();
       std::signal(SIGINT, on_stop_signal);
       std::signal(SIGTERM, on_stop_signal);
+      if (other_scene)
+        return other_scene->run([]() { return stop_requested != 0; });
       const std::string checkpoint = resume.empty() ? std::string() : resume + "/checkpoint.h5";
       return p.dimension == 2 ? run_brazilian<2>(p, checkpoint) : run_brazilian<3>(p, checkpoint);
     }

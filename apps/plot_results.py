@@ -1,11 +1,21 @@
 #!/usr/bin/env python3
-"""Plots of a Carneiro Brazilian-test output directory (PNG, into DIR/plots/):
+"""Plots of a Carneiro output directory (PNG, into DIR/plots/), chosen by the scene in summary.json.
+
+Brazilian test:
 
   load_displacement.png  load of each platen and nominal stress 2P/(pi D t) against the
                          platen-to-platen displacement, with bond counts by state
   crack_map.png          bond events at their contact points, coloured by type
                          (softening onset, tensile break, shear break) and by time
   energy.png             energy budget: boundary work, stored, kinetic, dissipated terms
+
+Uniaxial compression, direct tension:
+  stress_strain.png      axial stress against the platen (grip) strain and the internal strain,
+                         lateral strain, bond counts
+  crack_map.png          bond events over the specimen, by type and by time
+Elastic verification:
+  stress_profiles.png    sigma_xx, sigma_yy along the loaded and the horizontal diameter against
+                         Hondros (point values and, for DEM, averages over the measurement circle)
 
 usage: plot_results.py OUTPUT_DIR
 """
@@ -29,7 +39,7 @@ def column(rows, name):
     return [float(r[name]) for r in rows]
 
 
-def main(directory):
+def brazilian(directory):
     stats = read_csv(os.path.join(directory, "statistics.csv"))
     events = read_csv(os.path.join(directory, "events.csv"))
     with open(os.path.join(directory, "summary.json")) as f:
@@ -109,6 +119,105 @@ def main(directory):
     fig.savefig(os.path.join(out, "energy.png"), dpi=120)
     plt.close(fig)
     print("plots written to %s/" % out)
+
+
+def stress_strain(directory, summary):
+    stats = read_csv(os.path.join(directory, "statistics.csv"))
+    events = read_csv(os.path.join(directory, "events.csv"))
+    out = os.path.join(directory, "plots")
+    os.makedirs(out, exist_ok=True)
+    name = "UCS" if summary["scene"] == "uniaxial compression" else "UTS"
+    title = "%s, %dD, %g x %g mm, %d particles, beta %s: %s = %.2f MPa, E = %.1f GPa, nu = %.3f" % (
+        summary["scene"], summary["dimension"], 1e3 * summary["width_m"], 1e3 * summary["height_m"],
+        summary["n_particles"], summary["softening_coefficient"], name, summary["peak_stress_Pa"] / 1e6,
+        summary["youngs_modulus_Pa"] / 1e9, summary["poisson_ratio"])
+    fig, ax = plt.subplots(figsize=(8, 5))
+    stress = [s / 1e6 for s in column(stats, "axial_stress_Pa")]
+    ax.plot([1e3 * e for e in column(stats, "axial_strain")], stress, label="platen (grip) strain")
+    ax.plot([1e3 * e for e in column(stats, "internal_axial_strain")], stress, "--", label="middle-third strain")
+    ax.plot([1e3 * e for e in column(stats, "lateral_strain")], stress, ":", label="lateral strain")
+    ax.set_xlabel("strain (1e-3, positive in the loading sense; lateral: tension positive)")
+    ax.set_ylabel("axial stress (MPa)")
+    ax2 = ax.twinx()
+    ax2.plot([1e3 * e for e in column(stats, "axial_strain")], column(stats, "bonds_broken"), color="tab:red",
+             alpha=0.4, label="broken bonds")
+    ax2.set_ylabel("broken bonds")
+    h1, l1 = ax.get_legend_handles_labels()
+    h2, l2 = ax2.get_legend_handles_labels()
+    ax.legend(h1 + h2, l1 + l2, loc="upper left", fontsize=8)
+    ax.set_title(title, fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "stress_strain.png"), dpi=120)
+    plt.close(fig)
+
+    fig, axes = plt.subplots(1, 2, figsize=(8, 6))
+    kinds = {"soft_onset": ("tab:orange", 4), "break_tensile": ("tab:red", 10), "break_shear": ("tab:blue", 10)}
+    for kind, (colour, size) in kinds.items():
+        sel = [e for e in events if e["type"] == kind]
+        axes[0].scatter([1e3 * float(e["x_m"]) for e in sel], [1e3 * float(e["y_m"]) for e in sel], s=size,
+                        c=colour, label="%s (%d)" % (kind, len(sel)))
+    axes[0].legend(fontsize=7)
+    breaks = [e for e in events if e["type"] != "soft_onset"]
+    if breaks:
+        sc = axes[1].scatter([1e3 * float(e["x_m"]) for e in breaks], [1e3 * float(e["y_m"]) for e in breaks],
+                             s=10, c=[1e3 * float(e["time_s"]) for e in breaks], cmap="viridis")
+        fig.colorbar(sc, ax=axes[1], label="time (ms)")
+    for a in axes:
+        a.set_aspect("equal")
+        a.set_xlabel("x (mm)")
+        a.set_ylabel("y (mm)")
+    fig.suptitle(title, fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "crack_map.png"), dpi=120)
+    plt.close(fig)
+    print("plots written to %s/" % out)
+
+
+def stress_profiles(directory, summary):
+    rows = read_csv(os.path.join(directory, "profiles.csv"))
+    out = os.path.join(directory, "plots")
+    os.makedirs(out, exist_ok=True)
+    s0 = summary["sigma0_Pa"]
+    fig, axes = plt.subplots(1, 2, figsize=(11, 5), sharey=True)
+    for ax, diameter in zip(axes, ["loaded", "horizontal"]):
+        sel = [r for r in rows if r["diameter"] == diameter]
+        rho = [float(r["rho"]) for r in sel]
+        for comp, colour in [("xx", "tab:blue"), ("yy", "tab:red")]:
+            ax.plot(rho, [float(r["hondros_sigma_%s_Pa" % comp]) / s0 for r in sel], "-", color=colour,
+                    label="Hondros sigma_%s" % comp)
+            if summary["model"] == "DEM":
+                ax.plot(rho, [float(r["hondros_circle_sigma_%s_Pa" % comp]) / s0 for r in sel], ":", color=colour,
+                        label="Hondros, circle average")
+                ax.errorbar(rho, [float(r["sigma_%s_Pa" % comp]) / s0 for r in sel],
+                            yerr=[float(r["noise_sigma_%s_Pa" % comp]) / s0 for r in sel], fmt="o", color=colour,
+                            ms=4, label="DEM sigma_%s (+- mirror noise)" % comp)
+            else:
+                ax.plot(rho, [float(r["sigma_%s_Pa" % comp]) / s0 for r in sel], "o", color=colour, ms=4,
+                        label="FE sigma_%s" % comp)
+        error = summary["max_error_%s_diameter" % diameter]
+        ax.set_title("%s diameter: max error %.3g sigma0 (rho <= 0.5)" % (diameter, error), fontsize=9)
+        ax.set_xlabel("rho = r/R")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("stress / sigma0 (tension +)")
+    axes[0].legend(fontsize=7)
+    fig.suptitle("Hondros arc pressure, alpha = %.3g rad, %s disk (sigma0 = 2P/(pi D t) = %.3g MPa)" % (
+        summary["half_angle_rad"], summary["model"], s0 / 1e6), fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "stress_profiles.png"), dpi=120)
+    plt.close(fig)
+    print("plots written to %s/" % out)
+
+
+def main(directory):
+    with open(os.path.join(directory, "summary.json")) as f:
+        summary = json.load(f)
+    scene = summary.get("scene", "brazilian")
+    if scene == "elastic verification":
+        stress_profiles(directory, summary)
+    elif scene in ("uniaxial compression", "direct tension"):
+        stress_strain(directory, summary)
+    elif scene == "brazilian":
+        brazilian(directory)
 
 
 if __name__ == "__main__":

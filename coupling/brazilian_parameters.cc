@@ -1,9 +1,12 @@
 #include <coupling/brazilian_test.h>
+#include <coupling/elastic_verification.h>
+#include <coupling/packing_scene.h>
 #include <dem/parameters.h>
 
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -19,9 +22,17 @@ namespace Coupling
   declare_scene_parameters(dealii::ParameterHandler &prm)
   {
     prm.declare_entry("Dimension", "2", Integer(2, 3), "2 (disks of thickness t) or 3 (spheres).");
-    prm.declare_entry("Scene", "brazilian", Selection("brazilian"),
-                      "brazilian: a bonded disk between two rigid platens loaded to failure.");
+    prm.declare_entry("Scene", "brazilian",
+                      Selection("brazilian|uniaxial compression|direct tension|elastic verification|packing"),
+                      "brazilian: a bonded disk between two rigid platens loaded to failure; uniaxial compression: "
+                      "UCS, E and nu of a Specimen between rigid platens; direct tension: UTS and E of a Specimen "
+                      "pulled by grips; elastic verification: the Hondros arc pressure on an FE or DEM disk; "
+                      "packing: generate a packing (Specimen/Shape) and save it for reuse (Packing/Source = hdf5).");
     BrazilianParameters::declare(prm);
+    // the other scenes' own entries (the shared subsections above are reused)
+    SpecimenParameters::declare(prm);
+    PackingSceneParameters::declare(prm);
+    ElasticVerificationParameters::declare(prm);
   }
 
   std::string
@@ -169,6 +180,9 @@ namespace Coupling
     prm.leave_subsection();
     AssertThrow(packing_source == PackingSource::generate || !packing_file.empty(),
                 dealii::ExcMessage("Packing/Source = " + source + " needs Packing/File (now empty)."));
+    AssertThrow(packing_source == PackingSource::generate || std::filesystem::is_regular_file(packing_file),
+                dealii::ExcMessage("Packing/File = '" + packing_file + "' (Packing/Source = " + source +
+                                   ") does not exist; give an existing packing file (scene packing writes one)."));
 
     material = DEM::parse_material_parameters(prm);
     {

@@ -1,5 +1,7 @@
 #include <coupling/brazilian_test.h>
 #include <coupling/failure_classifier.h>
+#include <coupling/packing_scene.h>
+#include <coupling/scene_output.h>
 #include <dem/hdf5_file.h>
 #include <dem/particle_io.h>
 #include <dem/particle_output.h>
@@ -20,49 +22,10 @@
 
 namespace Coupling
 {
-  namespace
-  {
-    template <int dim>
-    typename DEM::BondedAssembly<dim>::Settings
-    settings_of(const BrazilianParameters &p)
-    {
-      typename DEM::BondedAssembly<dim>::Settings s;
-      s.thickness        = p.thickness;
-      s.local_damping    = p.local_damping;
-      s.time_step_safety = p.time_step_safety;
-      s.skin_fraction    = p.skin_fraction;
-      s.check_interval   = p.check_interval;
-      return s;
-    }
-
-    double
-    seconds_since(const std::chrono::steady_clock::time_point &t0)
-    {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    }
-
-    void
-    ensure_directory(const std::string &dir)
-    {
-      std::error_code ec;
-      std::filesystem::create_directories(dir, ec);
-      AssertThrow(!ec && std::filesystem::is_directory(dir),
-                  dealii::ExcMessage("Output/Directory = '" + dir + "' cannot be created (" + ec.message() +
-                                     "); choose a writable directory."));
-      const std::string probe = dir + "/.carneiro_write_test";
-      {
-        std::ofstream f(probe);
-        AssertThrow(f.good(), dealii::ExcMessage("Output/Directory = '" + dir +
-                                                 "' is not writable; choose a writable directory."));
-      }
-      std::filesystem::remove(probe, ec);
-    }
-  } // namespace
-
   template <int dim>
   BrazilianTest<dim>::BrazilianTest(const BrazilianParameters &parameters)
     : prm_(parameters)
-    , assembly_(settings_of<dim>(parameters), std::vector<DEM::Material>{parameters.material})
+    , assembly_(assembly_settings<dim>(parameters), std::vector<DEM::Material>{parameters.material})
   {
     AssertThrow(parameters.dimension == dim,
                 dealii::ExcMessage("Internal: BrazilianTest<" + std::to_string(dim) + "> built for dimension " +
@@ -76,47 +39,10 @@ namespace Coupling
   void
   BrazilianTest<dim>::build_specimen(BrazilianResult &result)
   {
-    auto &a = assembly_;
-    if (prm_.packing_source == BrazilianParameters::PackingSource::generate)
-      {
-        DEM::PackingParameters p = prm_.packing;
-        p.shape                  = DEM::PackingParameters::Shape::disk;
-        p.diameter               = prm_.diameter;
-        p.thickness              = prm_.thickness;
-        result.packing           = DEM::generate_packing<dim>(p, a);
-        if (!prm_.save_packing_file.empty())
-          {
-            DEM::PackingInfo info;
-            info.shape                             = "disk";
-            info.thickness                         = prm_.thickness;
-            info.density                           = prm_.material.density;
-            info.seed                              = p.seed;
-            info.attributes["diameter"]            = prm_.diameter;
-            info.attributes["porosity"]            = result.packing.porosity;
-            info.attributes["mean_coordination"]   = result.packing.mean_coordination;
-            info.attributes["isotropic_stress"]    = result.packing.mean_stress;
-            info.attributes["floater_fraction"]    = result.packing.floater_fraction;
-            DEM::save_packing<dim>(prm_.save_packing_file, a.particles, a.bonds, info);
-          }
-      }
-    else if (prm_.packing_source == BrazilianParameters::PackingSource::hdf5)
-      {
-        DEM::PackingInfo info;
-        DEM::load_packing<dim>(prm_.packing_file, a.particles, a.bonds, info);
-        if (dim == 2)
-          AssertThrow(std::abs(info.thickness - prm_.thickness) <= 1e-9 * prm_.thickness,
-                      dealii::ExcMessage("Packing file '" + prm_.packing_file + "' has thickness " +
-                                         std::to_string(info.thickness) + " m but Disk/Thickness = " +
-                                         std::to_string(prm_.thickness) + " m; make them equal."));
-        a.walls.clear();
-        a.initialize();
-      }
-    else
-      {
-        DEM::import_packing_text<dim>(prm_.packing_file, prm_.material.density, prm_.thickness, a.particles);
-        a.walls.clear();
-        a.install_bonds(prm_.packing.bond_gap_tolerance);
-      }
+    SpecimenParameters disk; // generated, loaded (HDF5) or bonded here (text)
+    disk.shape     = SpecimenParameters::Shape::disk;
+    auto &a        = assembly_;
+    result.packing = make_specimen<dim>(prm_, disk, a);
     result.n_particles = a.particles.size();
     result.n_bonds     = a.bonds.size();
   }
@@ -185,7 +111,7 @@ namespace Coupling
   {
     BrazilianResult result;
     const std::string &dir = prm_.output_directory;
-    ensure_directory(dir);
+    ensure_output_directory(dir);
     auto &a = assembly_;
     // the loop's own state, kept in checkpoints
     std::size_t   n_events_done = 0, broken_now = 0;
@@ -251,52 +177,19 @@ namespace Coupling
       }
     result.time_step = a.time_step();
 
-    std::unique_ptr<DEM::PvdCollection> pvd_particles, pvd_bonds, pvd_cracks;
+    std::unique_ptr<VtuFrames<dim>> vtu;
     if (prm_.write_vtu)
       {
-        ensure_directory(dir + "/vtu");
-        pvd_particles = std::make_unique<DEM::PvdCollection>(dir + "/particles.pvd");
-        pvd_bonds     = std::make_unique<DEM::PvdCollection>(dir + "/bonds.pvd");
-        pvd_cracks    = std::make_unique<DEM::PvdCollection>(dir + "/cracks.pvd");
+        vtu = std::make_unique<VtuFrames<dim>>(dir);
+        for (std::size_t k = 0; k + 1 < frames.size(); k += 2)
+          vtu->add_existing(frames[k], static_cast<std::uint64_t>(frames[k + 1]));
       }
-    auto frame_name = [](const std::string &kind, const std::uint64_t step) {
-      char name[64];
-      std::snprintf(name, sizeof(name), "%08llu", static_cast<unsigned long long>(step));
-      return "vtu/" + kind + "_" + name + ".vtu";
-    };
-    if (prm_.write_vtu)
-      for (std::size_t k = 0; k + 1 < frames.size(); k += 2)
-        {
-          const auto step = static_cast<std::uint64_t>(frames[k + 1]);
-          pvd_particles->add(frames[k], frame_name("particles", step));
-          pvd_bonds->add(frames[k], frame_name("bonds", step));
-          pvd_cracks->add(frames[k], frame_name("cracks", step));
-        }
     auto frame = [&]() {
       if (!prm_.write_vtu)
         return;
-      const std::string p = frame_name("particles", a.step_number());
-      const std::string b = frame_name("bonds", a.step_number());
-      const std::string c = frame_name("cracks", a.step_number());
       frames.push_back(a.time());
       frames.push_back(static_cast<double>(a.step_number()));
-      const auto        stress = a.particle_stress();
-      DEM::VtuField     sf;
-      sf.name         = "stress";
-      sf.n_components = 9;
-      std::vector<double> values;
-      values.reserve(9 * stress.size());
-      for (const auto &s : stress)
-        for (unsigned int i = 0; i < 3; ++i)
-          for (unsigned int j = 0; j < 3; ++j)
-            values.push_back(i < dim && j < dim ? s[i][j] : 0.);
-      sf.values = std::move(values);
-      DEM::write_particles_vtu<dim>(dir + "/" + p, a.particles, {sf});
-      DEM::write_bonds_vtu<dim>(dir + "/" + b, a.particles, a.bonds);
-      DEM::write_cracks_vtu<dim>(dir + "/" + c, a.particles, a.bonds, a.materials(), crack_type);
-      pvd_particles->add(a.time(), p);
-      pvd_bonds->add(a.time(), b);
-      pvd_cracks->add(a.time(), c);
+      vtu->write(a, crack_type);
     };
 
     std::ofstream events(dir + "/events.csv");
@@ -350,6 +243,7 @@ namespace Coupling
       result.records.push_back(r);
     };
     double last_print = 0.;
+    EtaEstimate eta(prm_.max_platen_strain * D);
     double time_stepping = 0., time_statistics = 0., time_vtu = 0., time_checkpoint = 0.;
     try
     {
@@ -400,9 +294,12 @@ namespace Coupling
         if (!prm_.quiet && seconds_since(t_run) - last_print > 2.)
           {
             last_print = seconds_since(t_run);
+            const double remaining =
+              eta.update(last_print, disp, load, peak, peak > 0. ? prm_.stop_load_fraction * peak : 0.);
             std::cout << "  t = " << std::setprecision(4) << a.time() << " s, displacement " << disp * 1e6
                       << " um, load " << load << " N (peak " << peak << " N), broken bonds " << broken_now
-                      << ", wall " << std::setprecision(3) << last_print << " s" << std::endl;
+                      << ", wall " << std::setprecision(3) << last_print << " s, " << EtaEstimate::format(remaining)
+                      << std::endl;
           }
         const bool dropped = peak > 0. && load < prm_.stop_load_fraction * peak && broken_now > 0 &&
                              a.step_number() > peak_step;

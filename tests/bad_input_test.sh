@@ -7,6 +7,7 @@ set -uo pipefail
 carneiro=$1; shift
 work=$(mktemp -d)
 fail=0
+declare -A tried
 expect_refusal() { # name, expected text, args...
   local name=$1 text=$2; shift 2
   local out="${OUTDIR:-$work/$name}"
@@ -28,6 +29,21 @@ for scene in "$@"; do
   expect_refusal "$s-packing" "/no/such/packing.h5" "$scene" --set "Packing/Source=hdf5" --set "Packing/File=/no/such/packing.h5"
   expect_refusal "$s-text" "/no/such/particles.txt" "$scene" --set "Packing/Source=text" --set "Packing/File=/no/such/particles.txt"
   OUTDIR=/etc/passwd/out expect_refusal "$s-outdir" "not writable" "$scene"
+  # every entry the scene sets (file names aside) refuses a malformed value and
+  # names itself; an entry shared by several scenes is tried once
+  while IFS= read -r path; do
+    [ -n "${tried[$path]:-}" ] && continue
+    tried[$path]=1
+    entry=${path##*/}
+    expect_refusal "$s-entry-${path//[ \/]/_}" "$entry" "$scene" --set "$path=@bad@"
+  done < <(awk '
+    /^[ \t]*subsection / { sub(/^[ \t]*subsection[ \t]+/, ""); sub(/[ \t]*(#.*)?$/, ""); stack[++depth] = $0; next }
+    /^[ \t]*end[ \t]*(#.*)?$/ { depth--; next }
+    /^[ \t]*set / {
+      line = $0; sub(/^[ \t]*set[ \t]+/, "", line); name = line; sub(/[ \t]*=.*$/, "", name)
+      if (name ~ /^(Directory|File|Save to|Save text to)$/) next
+      path = ""; for (i = 1; i <= depth; i++) path = path stack[i] "/"
+      print path name }' "$scene")
 done
 # a malformed parameter file names the line
 printf 'set Dimension = 2\nsubsection Disk\n  set Diameter = 0.05\n  set Colour = red\nend\n' > "$work/bad.prm"

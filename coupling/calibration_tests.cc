@@ -1,0 +1,479 @@
+#include <coupling/calibration_tests.h>
+#include <coupling/scene_output.h>
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+
+namespace Coupling
+{
+  void
+  CalibrationParameters::parse(dealii::ParameterHandler &prm, const std::string &scene)
+  {
+    test = scene == "direct tension" ? Test::direct_tension : Test::uniaxial_compression;
+    shared.parse(prm);
+    specimen.parse(prm, shared.dimension);
+    AssertThrow(specimen.shape != SpecimenParameters::Shape::disk,
+                dealii::ExcMessage("Specimen/Shape = disk: Scene = " + scene +
+                                   " needs a box (2D rectangle, 3D prism) or a 3D cylinder."));
+    AssertThrow(specimen.height >= 2. * specimen.width,
+                dealii::ExcMessage("Specimen/Height = " + std::to_string(specimen.height) +
+                                   " m is less than twice Specimen/Width = " + std::to_string(specimen.width) +
+                                   " m; calibration tests need Height/Width >= 2 (PHYSICS.md 6)."));
+    const double speed_limit = 0.05 * specimen.height / 1e-4;
+    AssertThrow(shared.platen_speed <= speed_limit,
+                dealii::ExcMessage("Platens/Speed = " + std::to_string(shared.platen_speed) +
+                                   " m/s is far from quasi-static for this specimen (more than 5% of the height per "
+                                   "0.1 ms); lower it below " + std::to_string(speed_limit) + " m/s."));
+    if (test == Test::direct_tension)
+      {
+        const double d_mean = shared.packing.min_radius * (1. + shared.packing.radius_ratio);
+        AssertThrow(specimen.height > 4. * specimen.grip_thickness * d_mean,
+                    dealii::ExcMessage("Specimen/Grip thickness = " + std::to_string(specimen.grip_thickness) +
+                                       " particle diameters leaves less than half of Specimen/Height free; "
+                                       "lower it or enlarge the specimen."));
+      }
+  }
+
+  double
+  least_squares_slope(const std::vector<double> &x, const std::vector<double> &y)
+  {
+    const std::size_t n = std::min(x.size(), y.size());
+    if (n < 2)
+      return 0.;
+    double mx = 0., my = 0.;
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        mx += x[i];
+        my += y[i];
+      }
+    mx /= n;
+    my /= n;
+    double sxx = 0., sxy = 0.;
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        sxx += (x[i] - mx) * (x[i] - mx);
+        sxy += (x[i] - mx) * (y[i] - my);
+      }
+    return sxx > 0. ? sxy / sxx : 0.;
+  }
+
+  namespace
+  {
+    /** Middle-third strain gauge: slopes of the displacements against the initial positions. */
+    template <int dim>
+    struct StrainGauge
+    {
+      unsigned int               axis = 1;
+      std::vector<std::uint32_t> particles;
+      std::vector<DEM::Vector<dim>> x0;
+
+      /** Axial strain (tension positive) and mean lateral strain (tension positive). */
+      std::pair<double, double>
+      measure(const DEM::ParticleStore<dim> &P, std::vector<double> &xs, std::vector<double> &us) const
+      {
+        double lateral = 0.;
+        double axial   = 0.;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            xs.clear();
+            us.clear();
+            for (std::size_t k = 0; k < particles.size(); ++k)
+              {
+                xs.push_back(x0[k][d]);
+                us.push_back(P.position[particles[k]][d] - x0[k][d]);
+              }
+            const double slope = least_squares_slope(xs, us);
+            if (d == axis)
+              axial = slope;
+            else
+              lateral += slope / (dim - 1);
+          }
+        return {axial, lateral};
+      }
+    };
+  } // namespace
+
+  template <int dim>
+  CalibrationTest<dim>::CalibrationTest(const CalibrationParameters &parameters)
+    : prm_(parameters)
+    , assembly_(assembly_settings<dim>(parameters.shared), std::vector<DEM::Material>{parameters.shared.material})
+  {
+    AssertThrow(parameters.shared.dimension == dim,
+                dealii::ExcMessage("Internal: CalibrationTest<" + std::to_string(dim) + "> built for dimension " +
+                                   std::to_string(parameters.shared.dimension)));
+  }
+
+  template <int dim>
+  CalibrationResult
+  CalibrationTest<dim>::run()
+  {
+    CalibrationResult  result;
+    const auto &       sp      = prm_.shared;
+    const std::string &dir     = sp.output_directory;
+    const bool         tension = prm_.test == CalibrationParameters::Test::direct_tension;
+    const double       sign    = tension ? 1. : -1.; // loading sense of the axial strain and stress
+    const unsigned int axis    = prm_.specimen.shape == SpecimenParameters::Shape::cylinder ? 2 : 1;
+    ensure_output_directory(dir);
+    auto &a = assembly_;
+    auto &P = a.particles;
+
+    const auto t_genesis   = std::chrono::steady_clock::now();
+    result.packing         = make_specimen<dim>(sp, prm_.specimen, a);
+    result.genesis_wall_time = seconds_since(t_genesis);
+    result.n_particles     = P.size();
+    result.n_bonds         = a.bonds.size();
+    AssertThrow(P.size() > 0, dealii::ExcMessage("The specimen has no particles."));
+
+    // geometry measured from the particles
+    DEM::Vector<dim> lo, hi, centre;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        lo[d] = 1e300;
+        hi[d] = -1e300;
+      }
+    double mean_radius = 0.;
+    for (std::size_t i = 0; i < P.size(); ++i)
+      {
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            lo[d] = std::min(lo[d], P.position[i][d] - P.radius[i]);
+            hi[d] = std::max(hi[d], P.position[i][d] + P.radius[i]);
+          }
+        mean_radius += P.radius[i] / P.size();
+      }
+    centre        = 0.5 * (lo + hi);
+    result.width  = hi[0] - lo[0];
+    result.height = hi[axis] - lo[axis];
+    if (dim == 2)
+      result.area = result.width * sp.thickness;
+    else if (axis == 2)
+      result.area = 0.25 * M_PI * result.width * result.width;
+    else
+      result.area = result.width * (hi[2] - lo[2]);
+
+    StrainGauge<dim> gauge;
+    gauge.axis = axis;
+    for (std::size_t i = 0; i < P.size(); ++i)
+      if (std::abs(P.position[i][axis] - centre[axis]) <= result.height / 6.)
+        {
+          gauge.particles.push_back(static_cast<std::uint32_t>(i));
+          gauge.x0.push_back(P.position[i]);
+        }
+    const double stress_radius = 0.4 * result.width;
+
+    // loading devices: platens (compression) or grips (tension)
+    std::vector<std::uint32_t>    top_grip, bottom_grip;
+    std::vector<DEM::Vector<dim>> grip_force_old;
+    if (tension)
+      {
+        const double g = prm_.specimen.grip_thickness * 2. * mean_radius;
+        for (std::size_t i = 0; i < P.size(); ++i)
+          {
+            const double y = P.position[i][axis];
+            if (y + P.radius[i] > hi[axis] - g)
+              top_grip.push_back(static_cast<std::uint32_t>(i));
+            else if (y - P.radius[i] < lo[axis] + g)
+              bottom_grip.push_back(static_cast<std::uint32_t>(i));
+          }
+        for (const auto *grip : {&top_grip, &bottom_grip})
+          for (const auto i : *grip)
+            {
+              P.fixed[i]            = 1;
+              P.velocity[i]         = DEM::Vector<dim>();
+              P.angular_velocity[i] = {};
+            }
+        result.n_grip_particles = top_grip.size() + bottom_grip.size();
+        result.gauge_length     = result.height - 2. * g;
+        a.walls.clear();
+      }
+    else
+      {
+        DEM::Wall<dim> top, bottom;
+        top.name = "top platen";
+        bottom.name = "bottom platen";
+        top.friction = bottom.friction = sp.platen_friction;
+        top.ramp_time = bottom.ramp_time = sp.ramp_time;
+        top.point[axis]       = hi[axis];
+        top.normal[axis]      = -1.;
+        top.velocity[axis]    = -sp.platen_speed;
+        bottom.point[axis]    = lo[axis];
+        bottom.normal[axis]   = 1.;
+        bottom.velocity[axis] = sp.platen_speed;
+        a.walls = {top, bottom};
+        result.gauge_length = result.height;
+      }
+    a.initialize();
+    if (sp.time_step > 0.)
+      a.set_time_step(sp.time_step);
+    a.reset_clock();
+    a.reset_energy_accounting();
+    result.time_step = a.time_step();
+
+    // affine (Voigt) estimate of the stress at the first bond break in tension
+    {
+      const auto & bm = a.materials()[0].bond;
+      double       sum = 0.;
+      for (const auto &b : a.bonds)
+        {
+          const DEM::Vector<dim> l  = P.position[b.b] - P.position[b.a];
+          const double           L  = l.norm();
+          const double           rb = bm.radius_multiplier * std::min(P.radius[b.a], P.radius[b.b]);
+          const double           A  = dim == 2 ? 2. * rb * sp.thickness : M_PI * rb * rb;
+          const double           n  = l[axis] / L;
+          sum += bm.tensile_strength * A * L * n * n * n * n;
+        }
+      result.affine_tensile_estimate = sum / (result.area * result.height);
+    }
+
+    TimeSeries series({"step", "time_s", "platen_displacement_m", "axial_strain", "load_top_N", "load_bottom_N",
+                       "axial_stress_Pa", "internal_axial_strain", "lateral_strain", "internal_axial_stress_Pa",
+                       "bonds_intact", "bonds_softening", "bonds_broken", "kinetic_J", "stored_J",
+                       "boundary_work_J", "dissipated_J", "energy_balance_error"});
+    std::vector<double> xs, us;
+    xs.reserve(gauge.particles.size());
+    us.reserve(gauge.particles.size());
+    double load_top = 0., load_bottom = 0., displacement = 0.;
+    auto   record = [&]() {
+      const auto   e      = a.energy();
+      const auto   c      = a.bond_counts();
+      const auto   strain = gauge.measure(P, xs, us);
+      const double s_int  = sign * a.average_stress(centre, stress_radius)[axis][axis];
+      series.add_row({static_cast<double>(a.step_number()), a.time(), displacement,
+                      displacement / result.gauge_length, load_top, load_bottom,
+                      0.5 * (load_top + load_bottom) / result.area, sign * strain.first, strain.second, s_int,
+                      static_cast<double>(c.intact), static_cast<double>(c.softening), static_cast<double>(c.broken),
+                      e.kinetic, e.stored_contacts + e.stored_bonds, e.boundary_work, e.total_dissipated(),
+                      e.balance_error()});
+    };
+
+    std::unique_ptr<VtuFrames<dim>> vtu;
+    std::vector<int>                crack_type(a.bonds.size(), -1);
+    if (sp.write_vtu)
+      {
+        vtu = std::make_unique<VtuFrames<dim>>(dir);
+        vtu->write(a, crack_type);
+      }
+    std::ofstream events(dir + "/events.csv");
+    AssertThrow(events.good(), dealii::ExcMessage("Cannot write " + dir + "/events.csv"));
+    events << "step,time_s,type,x_m,y_m" << (dim == 3 ? ",z_m" : "") << ",bond_radius_m,axial_strain,axial_stress_Pa\n"
+           << std::setprecision(10);
+
+    const auto    t_run = std::chrono::steady_clock::now();
+    double        peak = 0., strain_at_peak = 0., last_print = 0.;
+    std::uint64_t peak_step = 0;
+    std::size_t   broken_now = 0, n_events_done = 0;
+    EtaEstimate   eta(sp.max_platen_strain * result.gauge_length);
+    const auto    ramp = [&](const double t) {
+      if (sp.ramp_time <= 0. || t >= sp.ramp_time)
+        return 1.;
+      const double x = t / sp.ramp_time;
+      return x * x * (3. - 2. * x);
+    };
+    grip_force_old.assign(top_grip.size() + bottom_grip.size(), DEM::Vector<dim>());
+    try
+      {
+        while (true)
+          {
+            const double dt = a.time_step();
+            double       v  = 0.;
+            if (tension)
+              {
+                // grips: prescribed velocity over this step (drift uses it; kicks skip fixed particles)
+                v                 = sp.platen_speed * ramp(a.time() + 0.5 * dt);
+                double kinetic_change = 0.;
+                std::size_t k = 0;
+                for (const auto *grip : {&top_grip, &bottom_grip})
+                  {
+                    const double vi = grip == &top_grip ? v : -v;
+                    for (const auto i : *grip)
+                      {
+                        kinetic_change += 0.5 * P.mass[i] * (vi * vi - P.velocity[i].norm_square());
+                        P.velocity[i]       = DEM::Vector<dim>();
+                        P.velocity[i][axis] = vi;
+                        ++k;
+                      }
+                  }
+                a.add_boundary_work(kinetic_change);
+              }
+            a.step();
+            if (tension)
+              {
+                // the grips' supports do the work against the specimen's forces on the grips
+                double      f_top = 0., f_bottom = 0., work = 0.;
+                std::size_t k = 0;
+                for (const auto *grip : {&top_grip, &bottom_grip})
+                  for (const auto i : *grip)
+                    {
+                      const DEM::Vector<dim> f = P.force[i];
+                      work -= 0.5 * ((f + grip_force_old[k]) * P.velocity[i]) * dt;
+                      grip_force_old[k++] = f;
+                      (grip == &top_grip ? f_top : f_bottom) += f[axis];
+                    }
+                a.add_boundary_work(work);
+                load_top    = -f_top;
+                load_bottom = f_bottom;
+                displacement += 2. * v * dt;
+              }
+            else
+              {
+                load_top     = a.walls[0].force[axis];
+                load_bottom  = -a.walls[1].force[axis];
+                displacement = a.walls[1].displacement[axis] - a.walls[0].displacement[axis];
+              }
+            const double load   = 0.5 * (load_top + load_bottom);
+            const double strain = displacement / result.gauge_length;
+            const auto & ev     = a.events();
+            for (; n_events_done < ev.size(); ++n_events_done)
+              {
+                const auto &e = ev[n_events_done];
+                if (e.type != DEM::BondEventType::soft_onset)
+                  {
+                    ++broken_now;
+                    crack_type[e.bond] = static_cast<int>(e.type);
+                  }
+                events << e.step << ',' << e.time << ',' << DEM::to_string(e.type);
+                for (unsigned int d = 0; d < dim; ++d)
+                  events << ',' << e.position[d];
+                events << ',' << e.radius << ',' << strain << ',' << load / result.area << '\n';
+              }
+            if (load > peak)
+              {
+                peak                  = load;
+                strain_at_peak        = strain;
+                peak_step             = a.step_number();
+                result.broken_at_peak = broken_now;
+              }
+            if (a.step_number() % sp.statistics_interval == 0)
+              record();
+            if (vtu && sp.vtu_interval > 0 && a.step_number() % sp.vtu_interval == 0)
+              vtu->write(a, crack_type);
+            if (!sp.quiet && seconds_since(t_run) - last_print > 2.)
+              {
+                last_print = seconds_since(t_run);
+                const double remaining =
+                  eta.update(last_print, displacement, load, peak, sp.stop_load_fraction * peak);
+                std::cout << "  t = " << std::setprecision(4) << a.time() << " s, strain " << strain
+                          << ", stress " << load / result.area / 1e6 << " MPa (peak " << peak / result.area / 1e6
+                          << " MPa), broken bonds " << broken_now << ", wall " << std::setprecision(3) << last_print
+                          << " s, " << EtaEstimate::format(remaining) << std::endl;
+              }
+            const bool dropped = peak > 0. && load < sp.stop_load_fraction * peak && broken_now > 0 &&
+                                 a.step_number() > peak_step;
+            result.failed = result.failed || dropped;
+            if (interrupted_ && interrupted_())
+              throw RunInterrupted("interrupted at step " + std::to_string(a.step_number()) +
+                                   " (this scene writes no checkpoint)");
+            if (dropped || strain > sp.max_platen_strain || a.step_number() >= sp.max_steps)
+              break;
+          }
+      }
+    catch (const std::exception &e)
+      {
+        events.flush();
+        if (dynamic_cast<const RunInterrupted *>(&e) != nullptr)
+          throw;
+        throw RunFailed(e.what()); // after the start: the run failed (exit code 2)
+      }
+    record();
+    if (vtu)
+      vtu->write(a, crack_type);
+    result.wall_time            = seconds_since(t_run);
+    result.steps                = a.step_number();
+    result.peak_load            = peak;
+    result.peak_stress          = peak / result.area;
+    result.strain_at_peak       = strain_at_peak;
+    result.broken_at_end        = broken_now;
+    result.energy_balance_error = a.energy().balance_error();
+
+    // elastic constants over 10-50 % of the peak, before the peak
+    {
+      const std::size_t   j_step = series.column_index("step"), j_s = series.column_index("axial_stress_Pa"),
+                        j_e = series.column_index("axial_strain"), j_ie = series.column_index("internal_axial_strain"),
+                        j_lat = series.column_index("lateral_strain"),
+                        j_is  = series.column_index("internal_axial_stress_Pa");
+      std::vector<double> s, e, ie, lat, is;
+      double              prev_s = 0., prev_e = 0.;
+      bool                secant_done = false;
+      for (std::size_t r = 0; r < series.n_rows(); ++r)
+        {
+          const auto &row = series.row(r);
+          if (row[j_step] > peak_step)
+            break;
+          if (!secant_done && row[j_s] >= 0.5 * result.peak_stress)
+            {
+              const double w     = row[j_s] > prev_s ? (0.5 * result.peak_stress - prev_s) / (row[j_s] - prev_s) : 1.;
+              const double e50   = prev_e + w * (row[j_e] - prev_e);
+              result.youngs_modulus_secant = e50 > 0. ? 0.5 * result.peak_stress / e50 : 0.;
+              secant_done        = true;
+            }
+          prev_s = row[j_s];
+          prev_e = row[j_e];
+          if (row[j_s] >= 0.1 * result.peak_stress && row[j_s] <= 0.5 * result.peak_stress)
+            {
+              s.push_back(row[j_s]);
+              e.push_back(row[j_e]);
+              ie.push_back(row[j_ie]);
+              lat.push_back(row[j_lat]);
+              is.push_back(row[j_is]);
+            }
+        }
+      result.youngs_modulus_tangent  = least_squares_slope(e, s);
+      result.youngs_modulus_internal = least_squares_slope(ie, is);
+      // lateral strain is tension positive, the internal axial strain positive in the loading sense
+      result.poisson_ratio = -sign * least_squares_slope(ie, lat);
+    }
+
+    series.write(dir, dim, {{"width_m", result.width}, {"height_m", result.height}, {"area_m2", result.area}});
+    const bool  ucs = !tension;
+    JsonSummary j;
+    j.add("scene", ucs ? "uniaxial compression" : "direct tension");
+    j.add("dimension", dim);
+    j.add("contact_stiffness_convention", DEM::contact_stiffness_convention<dim>());
+    j.add("specimen_shape", prm_.specimen.shape_name());
+    j.add("width_m", result.width);
+    j.add("height_m", result.height);
+    j.add("thickness_m", dim == 2 ? sp.thickness : hi[2] - lo[2]);
+    j.add("area_m2", result.area);
+    j.add("gauge_length_m", result.gauge_length);
+    j.add_model_size(result.n_particles, result.n_bonds, 0);
+    j.add("n_grip_particles", result.n_grip_particles);
+    j.add("packing_porosity", result.packing.porosity);
+    j.add("packing_mean_coordination", result.packing.mean_coordination);
+    j.add("softening_coefficient", sp.material.bond.softening);
+    j.add("bond_tensile_strength_Pa", sp.material.bond.tensile_strength);
+    j.add("time_step_s", result.time_step);
+    j.add("steps", static_cast<std::size_t>(result.steps));
+    j.add("wall_time_s", result.wall_time);
+    j.add("genesis_wall_time_s", result.genesis_wall_time);
+    j.add("peak_load_N", result.peak_load);
+    j.add(ucs ? "ucs_Pa" : "uts_Pa", result.peak_stress);
+    j.add("peak_stress_Pa", result.peak_stress);
+    j.add("axial_strain_at_peak", result.strain_at_peak);
+    j.add("youngs_modulus_Pa", result.youngs_modulus_tangent);
+    j.add("youngs_modulus_tangent_10_50_Pa", result.youngs_modulus_tangent);
+    j.add("youngs_modulus_secant_50_Pa", result.youngs_modulus_secant);
+    j.add("youngs_modulus_internal_Pa", result.youngs_modulus_internal);
+    j.add("poisson_ratio", result.poisson_ratio);
+    if (tension)
+      {
+        j.add("affine_tensile_estimate_Pa", result.affine_tensile_estimate);
+        j.add("uts_over_affine_estimate",
+              result.affine_tensile_estimate > 0. ? result.peak_stress / result.affine_tensile_estimate : 0.);
+      }
+    j.add("broken_bonds_at_peak", result.broken_at_peak);
+    j.add("broken_bonds_at_end", result.broken_at_end);
+    j.add("failed", result.failed);
+    j.add("energy_balance_error", result.energy_balance_error);
+    j.write(dir + "/summary.json"); // last: its presence means the run finished
+    return result;
+  }
+
+  template class CalibrationTest<2>;
+  template class CalibrationTest<3>;
+} // namespace Coupling

@@ -1,0 +1,125 @@
+/**
+ * @file elastic_verification.h
+ * The `elastic verification` scene: the Hondros (1959) arc pressure
+ * (PHYSICS.md §5.1–5.5) — a uniform radial pressure p on the two arcs of
+ * half-angle alpha around ±y — applied to a 2D disk modelled by
+ *
+ * - FE: FEM::ElasticSolid on FEM::make_disk (a quarter disk with symmetry
+ *   planes; traction -p e_r on the top arc), one static solve; stresses are
+ *   point values of the FE field;
+ * - DEM: the bonded disk of the Packing subsection, the arc pressure applied
+ *   as external forces on the outermost particles under the arcs (one
+ *   particle per arc segment of about one mean diameter, force = p t times the
+ *   segment's chord, radial), ramped up smoothly and held while local damping
+ *   relaxes the disk to equilibrium; stresses are DEM average stresses in
+ *   measurement circles (radius Elastic verification/DEM/Measurement radius)
+ *   and are compared with the Hondros stress averaged over the same circle.
+ *
+ * Output: profiles.csv (sigma_xx, sigma_yy along the loaded and the
+ * horizontal diameter with the Hondros values side by side) and summary.json
+ * with the maximum error on each diameter, normalised by
+ * sigma0 = 2P/(pi D t), P = 2 p alpha R t (Hondros' load), for rho <= 0.5 and
+ * over the whole profile.  A third model, hybrid (bridging zone), is to be
+ * added to Model; run() dispatches on it.
+ */
+#pragma once
+
+#include <coupling/brazilian_test.h>
+
+#include <string>
+#include <vector>
+
+namespace dealii
+{
+  class ParameterHandler;
+}
+
+namespace Coupling
+{
+  struct ElasticVerificationParameters
+  {
+    /** The disk model; `hybrid` (FE far field + DEM core) will join these. */
+    enum class Model
+    {
+      fe,
+      dem
+    };
+    Model  model        = Model::fe;
+    BrazilianParameters shared; ///< Disk, Packing, Material, DEM, Output (Platens/Loading unused)
+    double half_angle   = 0.1745329251994330; ///< alpha, rad
+    double arc_pressure = 5e6;   ///< p, Pa
+    unsigned int n_points = 11;  ///< profile points per half diameter
+    double       max_rho  = 0.9; ///< last profile point (DEM: also limited by the measurement circle)
+
+    // FE
+    double       youngs_modulus = 30e9;
+    double       poisson_ratio  = 0.25;
+    bool         plane_stress   = true;
+    unsigned int degree         = 2;
+    unsigned int refinements    = 4;
+    unsigned int elements_per_arc = 10;
+
+    // DEM
+    double        measurement_radius = 5.;    ///< in mean particle diameters
+    double        ramp_time          = 2e-4;  ///< s
+    double        equilibrium_tolerance = 1e-5; ///< kinetic / stored energy at equilibrium
+    std::uint64_t max_steps          = 500000;
+
+    static void
+    declare(dealii::ParameterHandler &prm);
+    void
+    parse(dealii::ParameterHandler &prm);
+  };
+
+  /** One point of a stress profile. */
+  struct ProfilePoint
+  {
+    bool   loaded_diameter; ///< true: x = 0, y = rho R; false: x = rho R, y = 0
+    double rho;
+    double sigma_xx, sigma_yy;                 ///< measured, Pa
+    double hondros_xx, hondros_yy;             ///< Hondros at the point, Pa
+    double hondros_avg_xx, hondros_avg_yy;     ///< Hondros averaged over the measurement circle (FE: = point), Pa
+    /** DEM: half the difference between the circles at +rho and -rho (the
+     *  measured value is their mean), a direct estimate of the measurement
+     *  noise (Hondros is symmetric); FE: 0. */
+    double noise_xx = 0., noise_yy = 0.;
+  };
+
+  struct ElasticVerificationResult
+  {
+    std::vector<ProfilePoint> profile;
+    double sigma0 = 0.;
+    /** max over the points with rho <= 0.5 of max(|d sigma_xx|, |d sigma_yy|)/sigma0, against the reference
+     *  (FE: the point value; DEM: the circle average). */
+    double max_error_loaded = 0., max_error_horizontal = 0.;
+    double max_error_loaded_all = 0., max_error_horizontal_all = 0.; ///< the same over the whole profile
+    /** max over rho <= 0.5 of max(noise_xx, noise_yy)/sigma0 on each diameter. */
+    double noise_loaded = 0., noise_horizontal = 0.;
+    std::size_t n_particles = 0, n_bonds = 0, n_fe_dofs = 0, n_loaded_particles = 0;
+    std::size_t broken_bonds = 0;
+    std::uint64_t steps = 0;
+    double time_step = 0., wall_time = 0., energy_balance_error = 0.;
+    double kinetic_over_stored = 0.; ///< DEM: at the end (equilibrium check)
+    bool   equilibrium = true;
+    double applied_resultant = 0.;   ///< DEM: sum of the vertical arc forces on the top arc, N
+    double measurement_radius = 0.;  ///< m (FE: 0)
+  };
+
+  /** Hondros arc pressure on an FE or DEM disk (2D: Hondros is a plane solution). */
+  class ElasticVerification
+  {
+  public:
+    explicit ElasticVerification(const ElasticVerificationParameters &parameters);
+    /** Solve (FE) or relax (DEM), write profiles.csv, statistics (DEM) and summary.json. */
+    ElasticVerificationResult
+    run();
+
+  private:
+    ElasticVerificationResult
+    run_fe();
+    ElasticVerificationResult
+    run_dem();
+
+    ElasticVerificationParameters prm_;
+  };
+} // namespace Coupling

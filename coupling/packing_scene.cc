@@ -1,0 +1,249 @@
+#include <coupling/packing_scene.h>
+#include <coupling/scene_output.h>
+#include <dem/parameters.h>
+#include <dem/particle_io.h>
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+namespace Coupling
+{
+  void
+  SpecimenParameters::declare(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii::Patterns;
+    prm.enter_subsection("Specimen");
+    prm.declare_entry("Shape", "box", Selection("disk|box|cylinder"),
+                      "Specimen of the uniaxial compression, direct tension and packing scenes. disk: circle of "
+                      "Disk/Diameter (3D: short cylinder of length Disk/Thickness, axis z); box: rectangle Width x "
+                      "Height (2D, thickness Disk/Thickness) or prism Width x Height x Depth (3D), loaded along y; "
+                      "cylinder (3D only): diameter Width, length Height, axis z = loading axis.");
+    prm.declare_entry("Width", "0.025", Double(0.), "Specimen width (cylinder: diameter), m.");
+    prm.declare_entry("Height", "0.05", Double(0.),
+                      "Specimen height along the loading axis, m (calibration tests: Height/Width >= 2).");
+    prm.declare_entry("Depth", "0.025", Double(0.), "3D box: extent along z, m.");
+    prm.declare_entry("Grip thickness", "2.5", Double(1., 20.),
+                      "Direct tension: thickness of each grip (particles with prescribed velocity at both ends), "
+                      "in mean particle diameters (PHYSICS.md 6: 2-3).");
+    prm.leave_subsection();
+  }
+
+  void
+  SpecimenParameters::parse(dealii::ParameterHandler &prm, const int dimension)
+  {
+    prm.enter_subsection("Specimen");
+    const std::string s = prm.get("Shape");
+    shape               = s == "disk" ? Shape::disk : s == "box" ? Shape::box : Shape::cylinder;
+    width               = prm.get_double("Width");
+    height              = prm.get_double("Height");
+    depth               = prm.get_double("Depth");
+    grip_thickness      = prm.get_double("Grip thickness");
+    prm.leave_subsection();
+    AssertThrow(!(shape == Shape::cylinder && dimension == 2),
+                dealii::ExcMessage("Specimen/Shape = cylinder needs Dimension = 3; in 2D use box."));
+    for (const auto &e : {std::make_pair("Width", width), std::make_pair("Height", height),
+                          std::make_pair("Depth", depth)})
+      AssertThrow(e.second > 0., dealii::ExcMessage(std::string("Specimen/") + e.first + " = " +
+                                                    std::to_string(e.second) + " m: must be > 0."));
+  }
+
+  std::string
+  SpecimenParameters::shape_name() const
+  {
+    return shape == Shape::disk ? "disk" : shape == Shape::box ? "box" : "cylinder";
+  }
+
+  DEM::PackingParameters
+  packing_geometry(const BrazilianParameters &shared, const SpecimenParameters &specimen)
+  {
+    DEM::PackingParameters p = shared.packing;
+    using Shape              = SpecimenParameters::Shape;
+    if (specimen.shape == Shape::box)
+      {
+        p.shape       = DEM::PackingParameters::Shape::box;
+        p.box_size[0] = specimen.width;
+        p.box_size[1] = specimen.height;
+        p.box_size[2] = specimen.depth;
+        p.thickness   = shared.thickness;
+      }
+    else
+      {
+        // generate_packing's disk vessel: circle (2D) or cylinder with axis z (3D)
+        p.shape     = DEM::PackingParameters::Shape::disk;
+        p.diameter  = specimen.shape == Shape::disk ? shared.diameter : specimen.width;
+        p.thickness = specimen.shape == Shape::disk ? shared.thickness : specimen.height;
+      }
+    return p;
+  }
+
+  namespace
+  {
+    template <int dim>
+    void
+    save_generated(const std::string &file, const DEM::BondedAssembly<dim> &a, const DEM::PackingReport &report,
+                   const BrazilianParameters &shared, const DEM::PackingParameters &geometry,
+                   const SpecimenParameters &specimen)
+    {
+      DEM::PackingInfo info;
+      info.shape     = specimen.shape_name();
+      info.thickness = shared.thickness;
+      info.density   = shared.material.density;
+      info.seed      = geometry.seed;
+      for (const auto &[key, value] : std::initializer_list<std::pair<const char *, double>>{
+             {"diameter", geometry.diameter},
+             {"width", geometry.box_size[0]},
+             {"height", geometry.box_size[1]},
+             {"depth", geometry.box_size[2]},
+             {"cylinder_length", geometry.thickness},
+             {"porosity", report.porosity},
+             {"mean_coordination", report.mean_coordination},
+             {"isotropic_stress", report.mean_stress},
+             {"floater_fraction", report.floater_fraction},
+             {"genesis_steps", static_cast<double>(report.steps)}})
+        info.attributes[key] = value;
+      DEM::save_packing<dim>(file, a.particles, a.bonds, info);
+    }
+
+    double
+    attribute_or(const DEM::PackingInfo &info, const std::string &key, const double fallback)
+    {
+      const auto it = info.attributes.find(key);
+      return it == info.attributes.end() ? fallback : it->second;
+    }
+  } // namespace
+
+  template <int dim>
+  typename DEM::BondedAssembly<dim>::Settings
+  assembly_settings(const BrazilianParameters &shared)
+  {
+    typename DEM::BondedAssembly<dim>::Settings s;
+    s.thickness        = shared.thickness;
+    s.local_damping    = shared.local_damping;
+    s.time_step_safety = shared.time_step_safety;
+    s.skin_fraction    = shared.skin_fraction;
+    s.check_interval   = shared.check_interval;
+    return s;
+  }
+
+  template <int dim>
+  DEM::PackingReport
+  make_specimen(const BrazilianParameters &shared, const SpecimenParameters &specimen,
+                DEM::BondedAssembly<dim> &a)
+  {
+    using Source = BrazilianParameters::PackingSource;
+    DEM::PackingReport report;
+    if (shared.packing_source == Source::generate)
+      {
+        const DEM::PackingParameters geometry = packing_geometry(shared, specimen);
+        report                                = DEM::generate_packing<dim>(geometry, a);
+        if (!shared.save_packing_file.empty())
+          save_generated<dim>(shared.save_packing_file, a, report, shared, geometry, specimen);
+      }
+    else if (shared.packing_source == Source::hdf5)
+      {
+        DEM::PackingInfo info;
+        DEM::load_packing<dim>(shared.packing_file, a.particles, a.bonds, info);
+        AssertThrow(info.shape == specimen.shape_name(),
+                    dealii::ExcMessage("Packing file '" + shared.packing_file + "' holds a " + info.shape +
+                                       " packing but Specimen/Shape = " + specimen.shape_name() +
+                                       "; generate a matching packing (scene packing) or change Specimen/Shape."));
+        if (dim == 2)
+          AssertThrow(std::abs(info.thickness - shared.thickness) <= 1e-9 * shared.thickness,
+                      dealii::ExcMessage("Packing file '" + shared.packing_file + "' has thickness " +
+                                         std::to_string(info.thickness) + " m but Disk/Thickness = " +
+                                         std::to_string(shared.thickness) + " m; make them equal."));
+        report.porosity          = attribute_or(info, "porosity", 0.);
+        report.mean_coordination = attribute_or(info, "mean_coordination", 0.);
+        report.mean_stress       = attribute_or(info, "isotropic_stress", 0.);
+        report.floater_fraction  = attribute_or(info, "floater_fraction", 0.);
+        a.walls.clear();
+        a.initialize();
+      }
+    else
+      {
+        DEM::import_packing_text<dim>(shared.packing_file, shared.material.density, shared.thickness, a.particles);
+        a.walls.clear();
+        a.install_bonds(shared.packing.bond_gap_tolerance);
+      }
+    report.n_particles = a.particles.size();
+    report.n_bonds     = a.bonds.size();
+    return report;
+  }
+
+  void
+  PackingSceneParameters::declare(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("Packing");
+    prm.declare_entry("Save text to", "", dealii::Patterns::FileName(),
+                      "Scene packing: also write the packing as text ('x y r' / 'x y z r' per line, metres); "
+                      "empty: do not.");
+    prm.leave_subsection();
+  }
+
+  void
+  PackingSceneParameters::parse(dealii::ParameterHandler &prm)
+  {
+    shared.parse(prm);
+    specimen.parse(prm, shared.dimension);
+    prm.enter_subsection("Packing");
+    text_file = prm.get("Save text to");
+    prm.leave_subsection();
+    AssertThrow(shared.packing_source == BrazilianParameters::PackingSource::generate,
+                dealii::ExcMessage("Scene = packing generates a packing: Packing/Source must be generate (now " +
+                                   std::string(shared.packing_source == BrazilianParameters::PackingSource::hdf5 ?
+                                                 "hdf5" :
+                                                 "text") +
+                                   ")."));
+    packing_file = shared.save_packing_file.empty() ? shared.output_directory + "/packing.h5" :
+                                                      shared.save_packing_file;
+    shared.save_packing_file = packing_file;
+  }
+
+  template <int dim>
+  DEM::PackingReport
+  run_packing_scene(const PackingSceneParameters &p)
+  {
+    ensure_output_directory(p.shared.output_directory);
+    const auto parent = std::filesystem::path(p.packing_file).parent_path();
+    if (!parent.empty())
+      ensure_output_directory(parent.string());
+    DEM::BondedAssembly<dim> a(assembly_settings<dim>(p.shared), {p.shared.material});
+    const auto               t0     = std::chrono::steady_clock::now();
+    const DEM::PackingReport report = make_specimen<dim>(p.shared, p.specimen, a);
+    const double             wall   = seconds_since(t0);
+    if (!p.text_file.empty())
+      DEM::export_packing_text<dim>(p.text_file, a.particles);
+
+    JsonSummary s;
+    s.add("scene", "packing");
+    s.add("dimension", dim);
+    s.add("shape", p.specimen.shape_name());
+    s.add("packing_file", p.packing_file);
+    s.add("text_file", p.text_file);
+    s.add_model_size(report.n_particles, report.n_bonds, 0);
+    s.add("porosity", report.porosity);
+    s.add("mean_coordination", report.mean_coordination);
+    s.add("bonds_per_particle", 2. * report.n_bonds / std::max<std::size_t>(1, report.n_particles));
+    s.add("floater_fraction", report.floater_fraction);
+    s.add("isotropic_stress_Pa", report.mean_stress);
+    s.add("vessel_volume_m3", report.volume);
+    s.add("genesis_steps", static_cast<std::size_t>(report.steps));
+    s.add("time_step_s", a.time_step());
+    s.add("wall_time_s", wall);
+    s.write(p.shared.output_directory + "/summary.json");
+    return report;
+  }
+
+  template DEM::PackingReport make_specimen<2>(const BrazilianParameters &, const SpecimenParameters &,
+                                               DEM::BondedAssembly<2> &);
+  template DEM::PackingReport make_specimen<3>(const BrazilianParameters &, const SpecimenParameters &,
+                                               DEM::BondedAssembly<3> &);
+  template DEM::BondedAssembly<2>::Settings assembly_settings<2>(const BrazilianParameters &);
+  template DEM::BondedAssembly<3>::Settings assembly_settings<3>(const BrazilianParameters &);
+  template DEM::PackingReport run_packing_scene<2>(const PackingSceneParameters &);
+  template DEM::PackingReport run_packing_scene<3>(const PackingSceneParameters &);
+} // namespace Coupling

@@ -1,0 +1,185 @@
+/**
+ * @file scene_output.h
+ * Output pieces shared by the scenes (Brazilian test, calibration tests,
+ * elastic verification, packing): the output directory, summary.json, the
+ * time series (statistics.csv and results.h5), VTU frames of the particles,
+ * bonds and cracks, and the ETA of the progress line.
+ */
+#pragma once
+
+#include <dem/assembly.h>
+#include <dem/vtu_writer.h>
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace Coupling
+{
+  /**
+   * Create @p dir (and its parents) and check that a file can be written in it.
+   * @throws dealii::ExceptionBase naming Output/Directory, the value and the fix.
+   */
+  void
+  ensure_output_directory(const std::string &dir);
+
+  /** A flat JSON object written in the order the entries were added. */
+  class JsonSummary
+  {
+  public:
+    void
+    add(const std::string &key, const double value);
+    void
+    add(const std::string &key, const int value)
+    {
+      add_raw(key, std::to_string(value));
+    }
+    void
+    add(const std::string &key, const std::size_t value)
+    {
+      add_raw(key, std::to_string(value));
+    }
+    void
+    add(const std::string &key, const bool value)
+    {
+      add_raw(key, value ? "true" : "false");
+    }
+    void
+    add(const std::string &key, const std::string &value);
+    void
+    add(const std::string &key, const char *value)
+    {
+      add(key, std::string(value));
+    }
+    void
+    add(const std::string &key, const std::vector<double> &values);
+    /** The sizes every summary carries: n_particles, n_bonds, n_fe_dofs. */
+    void
+    add_model_size(const std::size_t n_particles, const std::size_t n_bonds, const std::size_t n_fe_dofs)
+    {
+      add("n_particles", n_particles);
+      add("n_bonds", n_bonds);
+      add("n_fe_dofs", n_fe_dofs);
+    }
+    /** Write the object to @p filename. @throws if it cannot be written. */
+    void
+    write(const std::string &filename) const;
+
+  private:
+    void
+    add_raw(const std::string &key, const std::string &json_value);
+    std::vector<std::pair<std::string, std::string>> entries_;
+  };
+
+  /**
+   * A time series: named columns (SI units in the names, e.g. "time_s") and
+   * rows of numbers.  write() produces DIR/statistics.csv (one row per record)
+   * and DIR/results.h5 with one dataset per column in the group /statistics.
+   */
+  class TimeSeries
+  {
+  public:
+    explicit TimeSeries(std::vector<std::string> names)
+      : names_(std::move(names))
+    {}
+    /** Append a row; its size must equal the number of columns. */
+    void
+    add_row(const std::vector<double> &row);
+    std::size_t
+    n_rows() const
+    {
+      return rows_.size();
+    }
+    const std::vector<double> &
+    row(const std::size_t i) const
+    {
+      return rows_[i];
+    }
+    /** Index of column @p name. @throws if there is none. */
+    std::size_t
+    column_index(const std::string &name) const;
+    /** The values of column @p name. */
+    std::vector<double>
+    column(const std::string &name) const;
+    /** statistics.csv and results.h5 (attributes: dimension and @p attributes) into @p dir. */
+    void
+    write(const std::string &dir, const int dimension,
+          const std::vector<std::pair<std::string, double>> &attributes = {}) const;
+
+  private:
+    std::vector<std::string>         names_;
+    std::vector<std::vector<double>> rows_;
+  };
+
+  /**
+   * VTU frames of an assembly: particles (with the Love–Weber stress),
+   * bonds and cracks into DIR/vtu/, collected by DIR/particles.pvd,
+   * DIR/bonds.pvd and DIR/cracks.pvd.
+   */
+  template <int dim>
+  class VtuFrames
+  {
+  public:
+    /** @param[in] dir output directory (vtu/ is created in it) */
+    explicit VtuFrames(const std::string &dir);
+    /** Register an existing frame (after a resume) without writing it. */
+    void
+    add_existing(const double time, const std::uint64_t step);
+    /** Write the frame of @p assembly now; @p crack_types as in DEM::write_cracks_vtu. */
+    void
+    write(const DEM::BondedAssembly<dim> &assembly, const std::vector<int> &crack_types);
+    /** Relative path of a frame file, e.g. vtu/particles_00000100.vtu. */
+    static std::string
+    frame_name(const std::string &kind, const std::uint64_t step);
+
+  private:
+    std::string                         dir_;
+    std::unique_ptr<DEM::PvdCollection> particles_, bonds_, cracks_;
+  };
+
+  /**
+   * Estimate of the remaining wall time of a loading run whose end is not known
+   * in advance (PHYSICS.md §6, DESIGN.md §7).  Before the peak the run ends at
+   * the latest at the displacement limit: ETA <= wall time so far times
+   * (limit - displacement) / displacement.  After the peak the load falls
+   * toward the stop fraction: the rate of that fall over the last updates
+   * gives a second bound, and the smaller one is shown, always as "ETA <= ..."
+   * (the run may stop sooner: at the peak drop).
+   */
+  class EtaEstimate
+  {
+  public:
+    /** @param[in] displacement_limit displacement (m) at which the run stops at the latest */
+    explicit EtaEstimate(const double displacement_limit)
+      : limit_(displacement_limit)
+    {}
+    /**
+     * Update with the current state and return the bound, s (a negative value:
+     * no estimate yet).
+     * @param[in] wall_time  wall time of the loading stage so far, s
+     * @param[in] displacement current displacement (> 0 in the loading direction), m
+     * @param[in] load       current load, N
+     * @param[in] peak       peak load so far, N
+     * @param[in] stop_load  load below which the run stops after the peak, N
+     */
+    double
+    update(const double wall_time, const double displacement, const double load, const double peak,
+           const double stop_load);
+    /** "ETA <= 1 min 20 s" or "ETA unknown". */
+    static std::string
+    format(const double seconds);
+
+  private:
+    double limit_;
+    double last_wall_ = -1., last_load_ = 0.;
+  };
+
+  /** Seconds since @p t0. */
+  inline double
+  seconds_since(const std::chrono::steady_clock::time_point &t0)
+  {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+} // namespace Coupling

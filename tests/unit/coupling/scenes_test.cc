@@ -1,0 +1,313 @@
+// The scenes beside the Brazilian test: packing (generate, save, reuse),
+// uniaxial compression and direct tension (PHYSICS.md 6), elastic
+// verification against Hondros (PHYSICS.md 5) with FE and DEM disks.
+//
+// Measured (Release, this machine; see also BENCHMARKS.md):
+//   UCS 12.5 x 25 mm, 190 particles, beta 0.1: E tangent 55.6 GPa, internal 66.6 GPa, nu 0.37
+//   UTS brittle: UTS / affine estimate 0.60; beta 0.1: 0.97
+//   Hondros FE (Q2, 4 refinements, 6464 DoFs): max error / sigma0 (rho <= 0.5) 2.2e-3 loaded, 1.4e-3 horizontal
+//   Hondros DEM (D 50 mm, 1150 particles): 0.43 loaded, 0.32 horizontal; noise (mirror circles) 0.09, 0.14
+#include <coupling/calibration_tests.h>
+#include <coupling/elastic_verification.h>
+#include <coupling/packing_scene.h>
+#include <coupling/scene_output.h>
+#include <dem/particle_io.h>
+
+#include "../temporary_directory.h"
+
+#include <mpi.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+using namespace Coupling;
+
+namespace
+{
+  /** The shared entries of a small, quick specimen. */
+  BrazilianParameters
+  small_material(const std::string &dir)
+  {
+    BrazilianParameters p;
+    p.dimension           = 2;
+    p.diameter            = 0.02;
+    p.thickness           = 0.01;
+    p.packing.min_radius  = 0.4e-3;
+    p.packing.seed        = 3;
+    p.output_directory    = dir;
+    p.write_vtu           = false;
+    p.quiet               = true;
+    p.statistics_interval = 20;
+    p.platen_speed        = 0.01;
+    p.stop_load_fraction  = 0.5;
+    return p;
+  }
+
+  CalibrationParameters
+  small_specimen(const std::string &dir, const CalibrationParameters::Test test)
+  {
+    CalibrationParameters c;
+    c.test                   = test;
+    c.shared                 = small_material(dir);
+    c.shared.packing.min_radius = 0.5e-3;
+    c.shared.thickness       = 0.025;
+    c.shared.platen_speed    = 0.0025; // peak after >~ 100 wave transits of the height
+    c.specimen.shape         = SpecimenParameters::Shape::box;
+    c.specimen.width         = 0.0125;
+    c.specimen.height        = 0.025;
+    return c;
+  }
+
+  std::string
+  read(const std::string &file)
+  {
+    std::ifstream     in(file);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+} // namespace
+
+TEST(SceneOutput, JsonAndEta)
+{
+  const Testing::TemporaryDirectory scratch;
+  const std::string dir = scratch.path().string();
+  JsonSummary       j;
+  j.add("scene", "a \"quoted\" name");
+  j.add("value", 1.5);
+  j.add("none", std::numeric_limits<double>::infinity());
+  j.add("list", std::vector<double>{1., 2.});
+  j.write(dir + "/s.json");
+  EXPECT_EQ(read(dir + "/s.json"),
+            "{\n  \"scene\": \"a \\\"quoted\\\" name\",\n  \"value\": 1.5,\n  \"none\": null,\n  \"list\": [1, 2]\n}\n");
+
+  // before the peak: linear extrapolation to the displacement limit
+  EtaEstimate eta(10.);
+  EXPECT_NEAR(eta.update(2., 1., 5., 5., 0.), 18., 1e-12);
+  // after the peak: the load fell 0.5 N/s; 2 N left to the stop load: 4 s (< 22.7 s to the limit)
+  EXPECT_NEAR(eta.update(4., 1.5, 4., 5., 2.), 4., 1e-12);
+  EXPECT_EQ(EtaEstimate::format(75.), "ETA <= 1 min 15 s");
+  EXPECT_EQ(EtaEstimate::format(-1.), "ETA unknown");
+}
+
+TEST(PackingScene, SavedPackingGivesTheSameBrazilianResult)
+{
+  const Testing::TemporaryDirectory scratch;
+  const std::string      dir = scratch.path().string();
+  PackingSceneParameters pp;
+  pp.shared                   = small_material(dir + "/packing");
+  pp.specimen.shape           = SpecimenParameters::Shape::disk;
+  pp.packing_file             = dir + "/packing.h5";
+  pp.shared.save_packing_file = pp.packing_file;
+  pp.text_file                = dir + "/packing.txt";
+  const auto report           = run_packing_scene<2>(pp);
+  ASSERT_TRUE(std::filesystem::exists(pp.packing_file));
+  ASSERT_TRUE(std::filesystem::exists(pp.text_file));
+  const std::string summary = read(dir + "/packing/summary.json");
+  EXPECT_NE(summary.find("\"n_particles\": " + std::to_string(report.n_particles)), std::string::npos);
+  EXPECT_NE(summary.find("\"porosity\""), std::string::npos);
+  // PHYSICS.md 3.6: 2D disks jam near n = 0.16; few floaters
+  EXPECT_GT(report.porosity, 0.1);
+  EXPECT_LT(report.porosity, 0.22);
+  EXPECT_LE(report.floater_fraction, pp.shared.packing.max_floater_fraction);
+  EXPECT_GT(report.mean_coordination, 3.);
+
+  // the same particles, bonds and forces as a fresh genesis with the same seed
+  {
+    DEM::BondedAssembly<2> g(assembly_settings<2>(pp.shared), {pp.shared.material});
+    DEM::BondedAssembly<2> l(assembly_settings<2>(pp.shared), {pp.shared.material});
+    SpecimenParameters     disk;
+    disk.shape                    = SpecimenParameters::Shape::disk;
+    BrazilianParameters from_file = pp.shared;
+    from_file.save_packing_file   = "";
+    from_file.packing_source      = BrazilianParameters::PackingSource::hdf5;
+    from_file.packing_file        = pp.packing_file;
+    BrazilianParameters fresh     = from_file;
+    fresh.packing_source          = BrazilianParameters::PackingSource::generate;
+    make_specimen<2>(fresh, disk, g);
+    make_specimen<2>(from_file, disk, l);
+    g.initialize();
+    l.initialize();
+    ASSERT_EQ(g.particles.size(), l.particles.size());
+    for (std::size_t i = 0; i < g.particles.size(); ++i)
+      {
+        EXPECT_EQ(g.particles.position[i], l.particles.position[i]) << i;
+        EXPECT_EQ(g.particles.velocity[i], l.particles.velocity[i]) << i;
+        // forces agree to rounding: the neighbour list of the genesis keeps its own pair
+        // order, a fresh one sorts differently, so the sums run in another order
+        EXPECT_LE((g.particles.force[i] - l.particles.force[i]).norm(), 1e-12 * g.particles.force[i].norm() + 1e-300)
+          << i;
+        EXPECT_EQ(g.particles.angular_velocity[i], l.particles.angular_velocity[i]) << i;
+        if (::testing::Test::HasFailure())
+          break;
+      }
+    EXPECT_EQ(g.time_step(), l.time_step());
+  }
+  // and the same test result
+  BrazilianParameters generated = pp.shared;
+  generated.save_packing_file   = "";
+  generated.output_directory    = dir + "/generated";
+  BrazilianParameters loaded    = generated;
+  loaded.packing_source         = BrazilianParameters::PackingSource::hdf5;
+  loaded.packing_file           = pp.packing_file;
+  loaded.output_directory       = dir + "/loaded";
+  BrazilianTest<2> a(generated), b(loaded);
+  const auto       ra = a.run();
+  const auto       rb = b.run();
+  ASSERT_EQ(ra.n_particles, rb.n_particles);
+  EXPECT_EQ(ra.n_bonds, rb.n_bonds);
+  EXPECT_EQ(rb.n_particles, report.n_particles);
+  // rounding differences grow in the breakage cascade (chaotic), so the peak
+  // agrees closely (measured 3.4e-5) but the post-peak step count does not
+  EXPECT_GT(ra.peak_load, 0.);
+  EXPECT_NEAR(rb.peak_load / ra.peak_load, 1., 1e-3);
+  EXPECT_NEAR(rb.displacement_at_peak / ra.displacement_at_peak, 1., 1e-2);
+  EXPECT_EQ(ra.failure_scenario, rb.failure_scenario);
+
+  // the text packing holds the same positions
+  DEM::ParticleStore<2> text;
+  DEM::import_packing_text<2>(pp.text_file, pp.shared.material.density, pp.shared.thickness, text);
+  ASSERT_EQ(text.size(), report.n_particles);
+  DEM::ParticleStore<2> saved;
+  DEM::BondStore<2>     bonds;
+  DEM::PackingInfo      info;
+  DEM::load_packing<2>(pp.packing_file, saved, bonds, info);
+  EXPECT_EQ(info.shape, "disk");
+  for (std::size_t i = 0; i < text.size(); ++i)
+    EXPECT_EQ(text.position[i], saved.position[i]);
+
+  // a box packing is refused by a scene that expects a disk
+  SpecimenParameters box;
+  box.shape = SpecimenParameters::Shape::box;
+  DEM::BondedAssembly<2> other(assembly_settings<2>(loaded), {loaded.material});
+  EXPECT_THROW(make_specimen<2>(loaded, box, other), dealii::ExceptionBase);
+}
+
+TEST(UniaxialCompression2D, StrengthElasticConstantsAndEnergy)
+{
+  const Testing::TemporaryDirectory scratch;
+  const std::string dir = scratch.path().string();
+  auto              c   = small_specimen(dir, CalibrationParameters::Test::uniaxial_compression);
+  c.shared.write_vtu    = true;
+  c.shared.platen_speed = 0.025; // peak (strain 3e-3) after ~250 wave transits of the height
+  CalibrationTest<2> test(c);
+  const auto         r = test.run();
+  EXPECT_TRUE(r.failed);
+  EXPECT_GT(r.peak_stress, 0.);
+  for (const char *f : {"summary.json", "statistics.csv", "results.h5", "events.csv", "cracks.pvd"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
+  // geometry measured from the particles
+  EXPECT_NEAR(r.height / 0.025, 1., 0.02);
+  EXPECT_NEAR(r.area, r.width * c.shared.thickness, 1e-15);
+  // secant at 50 % and tangent over 10-50 % agree in the linear range
+  EXPECT_NEAR(r.youngs_modulus_secant / r.youngs_modulus_tangent, 1., 0.05);
+  // independent estimate: average stress in a central circle over the strain of
+  // the middle third from the particle displacements.  The platen strain also
+  // holds the compliance of the unbonded particle-platen contacts at the ends, so
+  // the platen modulus is lower, by 10-20 % at this size (measured 17 %).
+  EXPECT_GT(r.youngs_modulus_tangent / r.youngs_modulus_internal, 0.75);
+  EXPECT_LT(r.youngs_modulus_tangent / r.youngs_modulus_internal, 1.0);
+  // Poisson's ratio of a 2D bonded disk assembly with kappa = 2.5: between 0 and 0.5 (measured 0.37)
+  EXPECT_GT(r.poisson_ratio, 0.1);
+  EXPECT_LT(r.poisson_ratio, 0.5);
+  EXPECT_LT(r.energy_balance_error, 0.02);
+  // compression is much stronger than the bond tensile strength
+  EXPECT_GT(r.peak_stress, 2. * c.shared.material.bond.tensile_strength);
+}
+
+TEST(DirectTension2D, BrittleUtsAgainstAffineEstimateAndSofteningEffect)
+{
+  const Testing::TemporaryDirectory scratch;
+  const std::string dir = scratch.path().string();
+  auto brittle = small_specimen(dir + "/brittle", CalibrationParameters::Test::direct_tension);
+  brittle.shared.material.bond.softening = std::numeric_limits<double>::infinity();
+  CalibrationTest<2> tb(brittle);
+  const auto         rb = tb.run();
+  EXPECT_TRUE(rb.failed);
+  EXPECT_GT(rb.n_grip_particles, 20u);
+  // Voigt (affine) estimate of the stress at the first bond break: an upper bound
+  // on the brittle UTS, since the real bond forces scatter around the affine ones
+  // and the first break starts the failure; the chain of breaks starts at
+  // 0.4-1 times it (measured 0.60)
+  const double ratio = rb.peak_stress / rb.affine_tensile_estimate;
+  EXPECT_GT(ratio, 0.4);
+  EXPECT_LT(ratio, 1.0);
+  // the energy of the grips' work is accounted for
+  EXPECT_LT(rb.energy_balance_error, 0.02);
+  // E from the grips and from the interior agree (no contact compliance at bonded grips)
+  EXPECT_NEAR(rb.youngs_modulus_tangent / rb.youngs_modulus_internal, 1., 0.1);
+
+  // softening bonds carry load beyond the onset: a higher UTS
+  auto soft = small_specimen(dir + "/soft", CalibrationParameters::Test::direct_tension);
+  soft.shared.material.bond.softening = 0.1;
+  CalibrationTest<2> ts(soft);
+  const auto         rs = ts.run();
+  EXPECT_GT(rs.peak_stress, 1.2 * rb.peak_stress);
+  EXPECT_NEAR(rs.youngs_modulus_tangent / rb.youngs_modulus_tangent, 1., 0.05); // same elastic bonds
+}
+
+TEST(ElasticVerification, FeDiskAgainstHondros)
+{
+  int initialized = 0;
+  MPI_Initialized(&initialized);
+  if (!initialized)
+    MPI_Init(nullptr, nullptr);
+  const Testing::TemporaryDirectory scratch;
+  const std::string             dir = scratch.path().string();
+  ElasticVerificationParameters p;
+  p.shared.output_directory = dir;
+  p.model                   = ElasticVerificationParameters::Model::fe;
+  p.n_points                = 11;
+  p.refinements             = 4;
+  ElasticVerification scene(p);
+  const auto          r = scene.run();
+  // PHYSICS.md 5.5: < 1 % of sigma0 for rho <= 0.5 (measured 2.2e-3 and 1.4e-3)
+  EXPECT_LT(r.max_error_loaded, 0.01);
+  EXPECT_LT(r.max_error_horizontal, 0.01);
+  EXPECT_GT(r.n_fe_dofs, 1000u);
+  EXPECT_NEAR(r.sigma0, 2. * p.half_angle * p.arc_pressure / M_PI, 1e-9 * r.sigma0);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/profiles.csv"));
+  // coarser mesh: larger error (the check can fail)
+  p.refinements = 2;
+  p.shared.output_directory = dir + "/coarse";
+  ElasticVerification coarse(p);
+  EXPECT_GT(coarse.run().max_error_loaded, r.max_error_loaded);
+}
+
+TEST(ElasticVerification, DemDiskAgainstHondros)
+{
+  const Testing::TemporaryDirectory scratch;
+  const std::string             dir = scratch.path().string();
+  ElasticVerificationParameters p;
+  p.shared                    = small_material(dir);
+  p.shared.diameter           = 0.05;
+  p.shared.thickness          = 0.025;
+  p.shared.packing.min_radius = 0.5e-3;
+  p.shared.packing.seed       = 1;
+  p.shared.statistics_interval = 100;
+  p.model                     = ElasticVerificationParameters::Model::dem;
+  ElasticVerification scene(p);
+  const auto          r = scene.run();
+  EXPECT_TRUE(r.equilibrium);
+  EXPECT_EQ(r.broken_bonds, 0u); // elastic
+  EXPECT_LT(r.energy_balance_error, 0.01);
+  // the arc forces sum to the exact resultant of the radial pressure, 2 p R t sin(alpha)
+  const double R = 0.5 * p.shared.diameter;
+  EXPECT_NEAR(r.applied_resultant / (2. * p.arc_pressure * R * p.shared.thickness * std::sin(p.half_angle)), 1.,
+              0.02);
+  // band: PHYSICS.md 5.5 expects +-5-10 % scatter of the local stress with circles of
+  // 5 d50; |sigma_yy| reaches 4.1 sigma0 at rho = 0.5, so 10 % of it plus the
+  // measured mirror-circle noise (0.09-0.14 sigma0 here) gives ~0.55 sigma0.
+  // Measured: 0.43 (loaded), 0.32 (horizontal); with half the particle size 0.15, 0.12.
+  EXPECT_LT(r.max_error_loaded, 0.41 + r.noise_loaded);
+  EXPECT_LT(r.max_error_horizontal, 0.41 + r.noise_horizontal);
+  // the centre: transverse tension and axial compression of the right size
+  const auto &c = r.profile.front();
+  EXPECT_NEAR(c.sigma_xx / c.hondros_avg_xx, 1., 0.2);
+  EXPECT_NEAR(c.sigma_yy / c.hondros_avg_yy, 1., 0.2);
+}
