@@ -4,7 +4,7 @@
 //
 // Measured (Release, this machine; see also BENCHMARKS.md):
 //   UCS 12.5 x 25 mm, 190 particles, beta 0.1: E tangent 55.6 GPa, internal 66.6 GPa, nu 0.37
-//   UTS brittle: UTS / affine estimate 0.60; beta 0.1: 0.97
+//   UTS brittle: UTS / affine estimate 0.60; beta 0.1: 0.97; UCS/UTS 3.2 (brittle), 11.1 (beta 0.1)
 //   Hondros FE (Q2, 4 refinements, 6464 DoFs): max error / sigma0 (rho <= 0.5) 2.2e-3 loaded, 1.4e-3 horizontal
 //   Hondros DEM (D 50 mm, 1150 particles): 0.43 loaded, 0.32 horizontal; noise (mirror circles) 0.09, 0.14
 #include <coupling/calibration_tests.h>
@@ -220,7 +220,7 @@ TEST(UniaxialCompression2D, StrengthElasticConstantsAndEnergy)
   EXPECT_GT(r.peak_stress, 2. * c.shared.material.bond.tensile_strength);
 }
 
-TEST(DirectTension2D, BrittleUtsAgainstAffineEstimateAndSofteningEffect)
+TEST(DirectTension2D, BrittleUtsAgainstAffineEstimateAndUcsOverUtsGrowsAsBetaDecreases)
 {
   const Testing::TemporaryDirectory scratch;
   const std::string dir = scratch.path().string();
@@ -233,9 +233,10 @@ TEST(DirectTension2D, BrittleUtsAgainstAffineEstimateAndSofteningEffect)
   // Voigt (affine) estimate of the stress at the first bond break: an upper bound
   // on the brittle UTS, since the real bond forces scatter around the affine ones
   // and the first break starts the failure; the chain of breaks starts at
-  // 0.4-1 times it (measured 0.60)
+  // 0.3-1 times it (measured 0.60 at this size; 0.42 for 25 x 50 mm: weakest
+  // link, more bonds near the extreme of the force distribution)
   const double ratio = rb.peak_stress / rb.affine_tensile_estimate;
-  EXPECT_GT(ratio, 0.4);
+  EXPECT_GT(ratio, 0.3);
   EXPECT_LT(ratio, 1.0);
   // the energy of the grips' work is accounted for
   EXPECT_LT(rb.energy_balance_error, 0.02);
@@ -249,6 +250,22 @@ TEST(DirectTension2D, BrittleUtsAgainstAffineEstimateAndSofteningEffect)
   const auto         rs = ts.run();
   EXPECT_GT(rs.peak_stress, 1.2 * rb.peak_stress);
   EXPECT_NEAR(rs.youngs_modulus_tangent / rb.youngs_modulus_tangent, 1., 0.05); // same elastic bonds
+
+  // PHYSICS.md 6 / Ma & Huang 2018: UCS/UTS grows as beta decreases (measured at this
+  // size: 3.2 brittle, 11.1 at beta = 0.1; BENCHMARKS.md has the sweep)
+  double ucs[2];
+  for (const bool is_brittle : {true, false})
+    {
+      auto c = small_specimen(dir + (is_brittle ? "/ucs_brittle" : "/ucs_soft"),
+                              CalibrationParameters::Test::uniaxial_compression);
+      c.shared.platen_speed            = 0.025;
+      c.shared.material.bond.softening = is_brittle ? std::numeric_limits<double>::infinity() : 0.1;
+      CalibrationTest<2> t(c);
+      ucs[is_brittle ? 0 : 1] = t.run().peak_stress;
+    }
+  const double ratio_brittle = ucs[0] / rb.peak_stress, ratio_soft = ucs[1] / rs.peak_stress;
+  EXPECT_GT(ratio_brittle, 1.5);
+  EXPECT_GT(ratio_soft, 2. * ratio_brittle);
 }
 
 TEST(ElasticVerification, FeDiskAgainstHondros)
