@@ -39,6 +39,24 @@ def column(rows, name):
     return [float(r[name]) for r in rows]
 
 
+def plot_events(fig, axes, events):
+    """Bond events at their contact points: by type on axes[0], breaks by time on axes[1]."""
+    styles = {"soft_onset": ("tab:orange", "softening onset", 4),
+              "break_tensile": ("tab:red", "tensile break", 10),
+              "break_shear": ("tab:blue", "shear break", 10)}
+    for kind, (colour, label, size) in styles.items():
+        sel = [e for e in events if e["type"] == kind]
+        axes[0].scatter([1e3 * float(e["x_m"]) for e in sel], [1e3 * float(e["y_m"]) for e in sel],
+                        s=size, c=colour, label="%s (%d)" % (label, len(sel)))
+    axes[0].legend(loc="upper right", fontsize=8)
+    axes[0].set_title("bond events by type", fontsize=9)
+    breaks = [e for e in events if e["type"] != "soft_onset"]
+    if breaks:
+        sc = axes[1].scatter([1e3 * float(e["x_m"]) for e in breaks], [1e3 * float(e["y_m"]) for e in breaks],
+                             s=10, c=[1e3 * float(e["time_s"]) for e in breaks], cmap="viridis")
+        fig.colorbar(sc, ax=axes[1], label="time (ms)")
+
+
 def brazilian(directory):
     stats = read_csv(os.path.join(directory, "statistics.csv"))
     events = read_csv(os.path.join(directory, "events.csv"))
@@ -83,20 +101,7 @@ def brazilian(directory):
         ax.set_ylim(-1.1 * radius, 1.1 * radius)
         ax.set_xlabel("x (mm)")
         ax.set_ylabel("y, load axis (mm)")
-    styles = {"soft_onset": ("tab:orange", "softening onset", 4),
-              "break_tensile": ("tab:red", "tensile break", 10),
-              "break_shear": ("tab:blue", "shear break", 10)}
-    for kind, (colour, label, size) in styles.items():
-        sel = [e for e in events if e["type"] == kind]
-        axes[0].scatter([1e3 * float(e["x_m"]) for e in sel], [1e3 * float(e["y_m"]) for e in sel],
-                        s=size, c=colour, label="%s (%d)" % (label, len(sel)))
-    axes[0].legend(loc="upper right", fontsize=8)
-    axes[0].set_title("bond events by type", fontsize=9)
-    breaks = [e for e in events if e["type"] != "soft_onset"]
-    if breaks:
-        sc = axes[1].scatter([1e3 * float(e["x_m"]) for e in breaks], [1e3 * float(e["y_m"]) for e in breaks],
-                             s=10, c=[1e3 * float(e["time_s"]) for e in breaks], cmap="viridis")
-        fig.colorbar(sc, ax=axes[1], label="time (ms)")
+    plot_events(fig, axes, events)
     axes[1].set_title("breaks by time", fontsize=9)
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
@@ -151,17 +156,7 @@ def stress_strain(directory, summary):
     plt.close(fig)
 
     fig, axes = plt.subplots(1, 2, figsize=(8, 6))
-    kinds = {"soft_onset": ("tab:orange", 4), "break_tensile": ("tab:red", 10), "break_shear": ("tab:blue", 10)}
-    for kind, (colour, size) in kinds.items():
-        sel = [e for e in events if e["type"] == kind]
-        axes[0].scatter([1e3 * float(e["x_m"]) for e in sel], [1e3 * float(e["y_m"]) for e in sel], s=size,
-                        c=colour, label="%s (%d)" % (kind, len(sel)))
-    axes[0].legend(fontsize=7)
-    breaks = [e for e in events if e["type"] != "soft_onset"]
-    if breaks:
-        sc = axes[1].scatter([1e3 * float(e["x_m"]) for e in breaks], [1e3 * float(e["y_m"]) for e in breaks],
-                             s=10, c=[1e3 * float(e["time_s"]) for e in breaks], cmap="viridis")
-        fig.colorbar(sc, ax=axes[1], label="time (ms)")
+    plot_events(fig, axes, events)
     for a in axes:
         a.set_aspect("equal")
         a.set_xlabel("x (mm)")

@@ -295,7 +295,8 @@ namespace Coupling
           {
             last_print = seconds_since(t_run);
             const double remaining =
-              eta.update(last_print, disp, load, peak, peak > 0. ? prm_.stop_load_fraction * peak : 0.);
+              eta.update(wall_time_before + last_print, disp, load, peak, // whole run, also after --resume
+                         peak > 0. ? prm_.stop_load_fraction * peak : 0.);
             std::cout << "  t = " << std::setprecision(4) << a.time() << " s, displacement " << disp * 1e6
                       << " um, load " << load << " N (peak " << peak << " N), broken bonds " << broken_now
                       << ", wall " << std::setprecision(3) << last_print << " s, " << EtaEstimate::format(remaining)
