@@ -6,7 +6,6 @@
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/parameter_handler.h>
 
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -180,9 +179,6 @@ namespace Coupling
     prm.leave_subsection();
     AssertThrow(packing_source == PackingSource::generate || !packing_file.empty(),
                 dealii::ExcMessage("Packing/Source = " + source + " needs Packing/File (now empty)."));
-    AssertThrow(packing_source == PackingSource::generate || std::filesystem::is_regular_file(packing_file),
-                dealii::ExcMessage("Packing/File = '" + packing_file + "' (Packing/Source = " + source +
-                                   ") does not exist; give an existing packing file (scene packing writes one)."));
 
     material = DEM::parse_material_parameters(prm);
     {

@@ -197,7 +197,7 @@ namespace Coupling
                                    std::string(shared.packing_source == BrazilianParameters::PackingSource::hdf5 ?
                                                  "hdf5" :
                                                  "text") +
-                                   ")."));
+                                   ", Packing/File = '" + shared.packing_file + "' is not read)."));
     packing_file = shared.save_packing_file.empty() ? shared.output_directory + "/packing.h5" :
                                                       shared.save_packing_file;
     shared.save_packing_file = packing_file;

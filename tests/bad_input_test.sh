@@ -26,8 +26,11 @@ for scene in "$@"; do
   expect_refusal "$s-integer" "Dimension" "$scene" --set "Dimension=4"
   expect_refusal "$s-relation" "Softening coefficient" "$scene" --set "Material/Bond/Softening coefficient=1e-6"
   expect_refusal "$s-unknown" "Tensile strenght" "$scene" --set "Material/Bond/Tensile strenght=1e6"
-  expect_refusal "$s-packing" "/no/such/packing.h5" "$scene" --set "Packing/Source=hdf5" --set "Packing/File=/no/such/packing.h5"
-  expect_refusal "$s-text" "/no/such/particles.txt" "$scene" --set "Packing/Source=text" --set "Packing/File=/no/such/particles.txt"
+  # a missing packing file (the FE-only elastic verification reads no packing)
+  if ! grep -qE '^[[:space:]]*set Model[[:space:]]*=[[:space:]]*FE' "$scene"; then
+    expect_refusal "$s-packing" "/no/such/packing.h5" "$scene" --set "Packing/Source=hdf5" --set "Packing/File=/no/such/packing.h5"
+    expect_refusal "$s-text" "/no/such/particles.txt" "$scene" --set "Packing/Source=text" --set "Packing/File=/no/such/particles.txt"
+  fi
   OUTDIR=/etc/passwd/out expect_refusal "$s-outdir" "not writable" "$scene"
   # every entry the scene sets (file names aside) refuses a malformed value and
   # names itself; an entry shared by several scenes is tried once
