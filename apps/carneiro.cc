@@ -93,7 +93,7 @@ main(int argc, char **argv)
   dealii::deal_II_exceptions::suppress_stacktrace_in_exceptions();
   if (argc > 1 && std::string(argv[1]) == "sweep")
     return Sweep::main(argc, argv);
-  // MPI for the FE platens (FEM::ElasticSolid's distributed mesh; one rank)
+  // MPI for every FE part (FEM::ElasticSolid's distributed mesh; one rank)
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   std::string              file, output, resume;
   std::vector<std::string> sets;

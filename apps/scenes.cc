@@ -81,12 +81,7 @@ namespace Apps
       int
       run(const std::function<bool()> &) override
       {
-        // the FE solid lives on an MPI communicator (one rank)
-        int    argc = 0;
-        char **argv = nullptr;
-        std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize> mpi;
-        if (p.model == Coupling::ElasticVerificationParameters::Model::fe)
-          mpi = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(argc, argv, 1);
+        // the FE solid lives on an MPI communicator (one rank), started by main()
         Coupling::ElasticVerification scene(p);
         const auto                    r = scene.run();
         std::cout << "Elastic verification (Hondros, alpha = " << p.half_angle << " rad, p = " << p.arc_pressure / 1e6
