@@ -301,11 +301,12 @@ namespace DEM
         const auto   a = neighbors_.pairs()[k].first, b = neighbors_.pairs()[k].second;
         const auto  &m = materials_[particles.material[a]];
         const auto   s = contact_stiffness<dim>(m.contact, particles.radius[a], particles.radius[b], t);
-        const double kt = std::max(s.normal, s.shear);
+        const double wp = pair_weight(a, b);
+        const double kt = wp * std::max(s.normal, s.shear);
         k_tran[a] += kt;
         k_tran[b] += kt;
-        k_rot[a] += s.shear * sq(particles.radius[a]);
-        k_rot[b] += s.shear * sq(particles.radius[b]);
+        k_rot[a] += wp * s.shear * sq(particles.radius[a]);
+        k_rot[b] += wp * s.shear * sq(particles.radius[b]);
       }
     for (const auto &bd : bonds)
       {
@@ -313,19 +314,21 @@ namespace DEM
           continue;
         const auto &m = materials_[particles.material[bd.a]];
         const auto  g = bond_geometry<dim>(m.bond, particles.radius[bd.a], particles.radius[bd.b], t);
-        const double kt = std::max(g.k_normal, g.k_shear);
+        const double wp = pair_weight(bd.a, bd.b);
+        const double kt = wp * std::max(g.k_normal, g.k_shear);
         k_tran[bd.a] += kt;
         k_tran[bd.b] += kt;
-        k_rot[bd.a] += g.k_shear * sq(particles.radius[bd.a]) + g.k_bending + g.k_twist;
-        k_rot[bd.b] += g.k_shear * sq(particles.radius[bd.b]) + g.k_bending + g.k_twist;
+        k_rot[bd.a] += wp * (g.k_shear * sq(particles.radius[bd.a]) + g.k_bending + g.k_twist);
+        k_rot[bd.b] += wp * (g.k_shear * sq(particles.radius[bd.b]) + g.k_bending + g.k_twist);
       }
     for (const auto &c : wall_candidates_)
       {
         const auto &m = materials_[particles.material[c.particle]];
         const auto  s = contact_stiffness<dim>(m.contact, particles.radius[c.particle],
                                                std::numeric_limits<double>::infinity(), t);
-        k_tran[c.particle] += std::max(s.normal, s.shear);
-        k_rot[c.particle] += s.shear * sq(particles.radius[c.particle]);
+        const double wp = pair_weight(c.particle, c.particle);
+        k_tran[c.particle] += wp * std::max(s.normal, s.shear);
+        k_rot[c.particle] += wp * s.shear * sq(particles.radius[c.particle]);
       }
     double dt = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < n; ++i)
@@ -337,8 +340,9 @@ namespace DEM
             // step is already safe when it first touches something
             const auto &m = materials_[particles.material[i]];
             const auto  s = contact_stiffness<dim>(m.contact, particles.radius[i], particles.radius[i], t);
-            ktr           = std::max(s.normal, s.shear);
-            kro           = s.shear * sq(particles.radius[i]);
+            const double wp = pair_weight(i, i);
+            ktr           = wp * std::max(s.normal, s.shear);
+            kro           = wp * s.shear * sq(particles.radius[i]);
           }
         dt = std::min(dt, std::sqrt(particles.mass[i] / ktr));
         if (kro > 0.)
@@ -487,7 +491,7 @@ namespace DEM
                 if (st.shear_force.norm_square() > 0.)
                   {
                     const auto &m = materials_[particles.material[a]];
-                    slip += 0.5 * st.shear_force.norm_square() /
+                    slip += pair_weight(a, b) * 0.5 * st.shear_force.norm_square() /
                             contact_stiffness<dim>(m.contact, r[a], r[b], t).shear;
                     st.shear_force = Vector<dim>();
                   }
@@ -510,13 +514,16 @@ namespace DEM
             const auto        s  = contact_stiffness<dim>(m.contact, r[a], r[b], t);
             st.shear_force       = rotate_into_plane<dim>(st.shear_force, nrm, spin_about(w[a], w[b], nrm, dt));
             const auto resp      = evaluate_point_contact<dim>(s, m.contact.friction, gap, nrm, vs * dt, st);
-            Vector<dim> f        = resp.force;
-            slip += resp.slip_work;
+            // bridging weight of the pair (exactly 1 without weights)
+            const double wp      = pair_weight(a, b);
+            Vector<dim> f        = wp * resp.force;
+            slip += wp * resp.slip_work;
             if (m.contact.normal_damping > 0. || m.contact.shear_damping > 0.)
               {
+                // dashpots of the weighted masses and stiffness: same damping ratio
                 const double      mc = particles.mass[a] * particles.mass[b] / (particles.mass[a] + particles.mass[b]);
-                const Vector<dim> fd = -(2. * m.contact.normal_damping * std::sqrt(mc * s.normal) * vn) * nrm -
-                                       (2. * m.contact.shear_damping * std::sqrt(mc * s.shear)) * vs;
+                const Vector<dim> fd = -(2. * m.contact.normal_damping * std::sqrt(mc * (wp * s.normal)) * vn) * nrm -
+                                       (2. * m.contact.shear_damping * std::sqrt(mc * (wp * s.shear))) * vs;
                 f += fd;
                 viscous -= (fd * vrel) * dt;
               }
@@ -587,20 +594,24 @@ namespace DEM
             kin.shear_increment    = (vrel - vn * nrm) * dt;
             kin.rotation_increment = (w[b] - w[a]) * dt;
             const auto resp        = evaluate_bond<dim>(m.bond, g, kin, bd.state);
-            diss += resp.dissipated;
+            // bridging weight of the bond (exactly 1 without weights)
+            const double             wp       = pair_weight(a, b);
+            const Vector<dim>        fb       = wp * resp.force;
+            const AngularVector<dim> mb       = wp * resp.moment;
+            diss += wp * resp.dissipated;
             bond_tension_[k]                  = resp.tension;
-            const AngularVector<dim> torque_a = cross(lever_a * nrm, -resp.force) - resp.moment;
-            const AngularVector<dim> torque_b = cross((-lever_b) * nrm, resp.force) + resp.moment;
+            const AngularVector<dim> torque_a = cross(lever_a * nrm, -fb) - mb;
+            const AngularVector<dim> torque_b = cross((-lever_b) * nrm, fb) + mb;
             if (scatter)
               {
-                particles.force[a] -= resp.force;
+                particles.force[a] -= fb;
                 particles.torque[a] += torque_a;
-                particles.force[b] += resp.force;
+                particles.force[b] += fb;
                 particles.torque[b] += torque_b;
               }
             else
               {
-                bond_force_[k]  = resp.force;
+                bond_force_[k]  = fb;
                 bond_torque_[k] = {{torque_a, torque_b}};
               }
             const std::uint8_t flags = (resp.soft_onset ? 1 : 0) | (resp.broke ? 2 : 0) |
@@ -697,7 +708,7 @@ namespace DEM
           {
             if (st.shear_force.norm_square() > 0.)
               {
-                energy_.friction += 0.5 * st.shear_force.norm_square() / s.shear;
+                energy_.friction += pair_weight(i, i) * 0.5 * st.shear_force.norm_square() / s.shear;
                 st.shear_force = Vector<dim>();
               }
             continue;
@@ -708,8 +719,9 @@ namespace DEM
         const Vector<dim> vs    = vrel - vn * nrm;
         st.shear_force          = rotate_into_plane<dim>(st.shear_force, nrm, 0.);
         const auto resp         = evaluate_point_contact<dim>(s, wl.friction, gap, nrm, vs * dt, st);
-        energy_.friction += resp.slip_work;
-        const Vector<dim> f = resp.force; // on the wall
+        const double wp = pair_weight(i, i);
+        energy_.friction += wp * resp.slip_work;
+        const Vector<dim> f = wp * resp.force; // on the wall
         particles.force[i] -= f;
         particles.torque[i] += cross(lever * nrm, -f);
         wl.force += f;
@@ -729,14 +741,55 @@ namespace DEM
   void
   BondedAssembly<dim>::begin_step()
   {
+    begin_motion(); // checks the time step
+    begin_forces();
+  }
+
+  template <int dim>
+  void
+  BondedAssembly<dim>::begin_motion()
+  {
     AssertThrow(dt_ > 0. && std::isfinite(dt_),
                 dealii::ExcMessage("DEM time step is " + std::to_string(dt_) +
                                    " s; call initialize() (and install bonds) before stepping."));
-    const double dt = dt_;
-    kick(0.5 * dt);
-    drift(dt);
+    kick(0.5 * dt_);
+    drift(dt_);
+  }
+
+  template <int dim>
+  void
+  BondedAssembly<dim>::begin_forces()
+  {
     update_neighbors(false);
     compute_forces();
+  }
+
+  template <int dim>
+  void
+  BondedAssembly<dim>::set_bridging_weights(const std::vector<double> &alpha)
+  {
+    const std::size_t n = particles.size();
+    AssertThrow(alpha.empty() || alpha.size() == n,
+                dealii::ExcMessage("set_bridging_weights: " + std::to_string(alpha.size()) +
+                                   " weights for " + std::to_string(n) + " particles."));
+    for (std::size_t i = 0; i < alpha.size(); ++i)
+      AssertThrow(alpha[i] >= minimum_bridging_weight && alpha[i] <= 1.,
+                  dealii::ExcMessage("Bridging weight of particle " + std::to_string(particles.id[i]) + " is " +
+                                     std::to_string(alpha[i]) + ", outside [" +
+                                     std::to_string(minimum_bridging_weight) + ", 1]."));
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        const double old_w = weight_.empty() ? 1. : weight_[i];
+        const double new_w = alpha.empty() ? 1. : alpha[i];
+        if (new_w != old_w)
+          {
+            particles.mass[i] *= new_w / old_w;
+            particles.inertia[i] *= new_w / old_w;
+          }
+      }
+    weight_ = alpha;
+    if (automatic_dt_ && n > 0)
+      dt_ = stable_time_step();
   }
 
   template <int dim>
@@ -835,7 +888,7 @@ namespace DEM
           continue;
         const auto &m = materials_[particles.material[a]];
         const auto  s = contact_stiffness<dim>(m.contact, particles.radius[a], particles.radius[b], t);
-        e.stored_contacts += stored_energy<dim>(s, s.normal * gap, contact_state_[k]);
+        e.stored_contacts += pair_weight(a, b) * stored_energy<dim>(s, s.normal * gap, contact_state_[k]);
       }
     for (std::size_t c = 0; c < wall_candidates_.size(); ++c)
       {
@@ -847,7 +900,7 @@ namespace DEM
           continue;
         const auto &m = materials_[particles.material[i]];
         const auto  s = contact_stiffness<dim>(m.contact, particles.radius[i], std::numeric_limits<double>::infinity(), t);
-        e.stored_contacts += stored_energy<dim>(s, s.normal * gap, wall_state_[c]);
+        e.stored_contacts += pair_weight(i, i) * stored_energy<dim>(s, s.normal * gap, wall_state_[c]);
       }
     for (const auto &bd : bonds)
       {
@@ -855,7 +908,7 @@ namespace DEM
           continue;
         const auto &m = materials_[particles.material[bd.a]];
         const auto  g = bond_geometry<dim>(m.bond, particles.radius[bd.a], particles.radius[bd.b], t);
-        e.stored_bonds += stored_energy<dim>(m.bond, g, bd.state);
+        e.stored_bonds += pair_weight(bd.a, bd.b) * stored_energy<dim>(m.bond, g, bd.state);
       }
     return e;
   }
@@ -952,13 +1005,14 @@ namespace DEM
         if (gap >= 0.)
           continue;
         const auto s = contact_stiffness<dim>(materials_[P.material[a]].contact, P.radius[a], P.radius[b], t);
-        f(a, b, (-(s.normal * gap) / d) * L + contact_state_[k].shear_force);
+        f(a, b, pair_weight(a, b) * ((-(s.normal * gap) / d) * L + contact_state_[k].shear_force));
       }
     for (std::size_t k = 0; k < bonds.size(); ++k)
       if (bonds[k].state.status != BondStatus::broken)
         {
           const Vector<dim> L = P.position[bonds[k].b] - P.position[bonds[k].a];
-          f(bonds[k].a, bonds[k].b, (-bond_tension_[k] / L.norm()) * L + bonds[k].state.shear_force);
+          f(bonds[k].a, bonds[k].b,
+            pair_weight(bonds[k].a, bonds[k].b) * ((-bond_tension_[k] / L.norm()) * L + bonds[k].state.shear_force));
         }
   }
 
@@ -1009,7 +1063,7 @@ namespace DEM
         const auto &m = materials_[particles.material[i]];
         const auto  st = contact_stiffness<dim>(m.contact, particles.radius[i],
                                                std::numeric_limits<double>::infinity(), settings_.thickness);
-        const Vector<dim> f_on_p = -(-(st.normal * gap) * nrm + wall_state_[c].shear_force);
+        const Vector<dim> f_on_p = -pair_weight(i, i) * (-(st.normal * gap) * nrm + wall_state_[c].shear_force);
         s[i] += dealii::outer_product((particles.radius[i] + 0.5 * gap) * nrm, f_on_p);
       }
     for (std::size_t i = 0; i < n; ++i)

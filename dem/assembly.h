@@ -170,6 +170,57 @@ namespace DEM
     void
     end_step();
 
+    /**
+     * The two parts of begin_step(), for couplings that correct positions
+     * between the drift and the force evaluation (bridging-zone position
+     * projection): begin_motion() = half kick + drift; begin_forces() =
+     * neighbour update + forces at t + dt.  begin_step() calls both.
+     */
+    void
+    begin_motion();
+    /** See begin_motion(). */
+    void
+    begin_forces();
+
+    /** @name Bridging weights (Arlequin / bridging domain, DESIGN.md §4)
+     *
+     * A per-particle weight alpha_p in [minimum_bridging_weight, 1] scales the
+     * particle's mass and inertia; a per-pair weight
+     * w_ab = (alpha_a + alpha_b) / 2 scales the force, torque, stored energy
+     * and dissipation of every bond and point contact (a particle–wall contact
+     * takes alpha_p).  The mean of the two weights is alpha at the middle of
+     * the bond for a linear ramp (the bridging-domain weight of an
+     * interaction, Xiao & Belytschko 2004), needs no geometry and costs an add
+     * and a multiply per pair.  The laws run on the unweighted state (so
+     * strengths, friction limits and softening are those of the full
+     * material, and a bond in the overlap breaks at the same opening); only
+     * what they return is weighted.  Mass and stiffness are scaled alike, so
+     * the stable time step changes little.  Without weights (the default)
+     * every weight is exactly 1 and results are bit-identical to an
+     * unweighted assembly.  Weights are not written to checkpoints (masses
+     * are, weighted): a coupled scene re-creates them from its geometry.
+     */
+    //@{
+    /** Smallest allowed particle weight: the mass of a particle at the FE-side
+     *  edge of the overlap stays >= 1 % of its own (no vanishing masses, no
+     *  vanishing stable time step). */
+    static constexpr double minimum_bridging_weight = 1e-2;
+
+    /** Set the weights (size particles.size(), each in
+     *  [minimum_bridging_weight, 1]); masses and inertias are rescaled by
+     *  alpha_new / alpha_old.  An empty vector removes the weights.  The
+     *  forces of the current step are not recomputed: call initialize()
+     *  afterwards (BridgingZone::initialize() does). */
+    void
+    set_bridging_weights(const std::vector<double> &alpha);
+    /** Per-particle weights (empty: none). */
+    const std::vector<double> &
+    bridging_weights() const
+    {
+      return weight_;
+    }
+    //@}
+
     /** Add work done on the assembly by an external agent (a coupling), J. */
     void
     add_boundary_work(const double work)
@@ -344,5 +395,14 @@ namespace DEM
 
     EnergyBudget                energy_;
     std::vector<BondEvent<dim>> events_;
+
+    /** Bridging weights alpha_p (empty: all 1). */
+    std::vector<double> weight_;
+    /** Weight of the pair (a, b), or of particle a against a wall (b = a). */
+    double
+    pair_weight(const std::uint32_t a, const std::uint32_t b) const
+    {
+      return weight_.empty() ? 1. : 0.5 * (weight_[a] + weight_[b]);
+    }
   };
 } // namespace DEM

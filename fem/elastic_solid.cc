@@ -101,6 +101,15 @@ namespace FEM
     assemble_stiffness();
     void
     assemble_lumped_mass();
+    /** Unconstrained row-sum (weighted) mass of every DoF, kg. */
+    void
+    nodal_mass(Vector<double> &full) const;
+    /** The bridging weight at @p x (1 without a weight function). */
+    double
+    weight_at(const Point<dim> &x) const
+    {
+      return weight ? weight(x) : 1.;
+    }
     /** Tractions, body force and point forces at @p t (unconstrained), N. */
     void
     assemble_external_force(const double t, Vector<double> &f) const;
@@ -135,6 +144,7 @@ namespace FEM
     std::vector<DisplacementCondition>                          displacement_conditions;
     std::vector<std::pair<types::boundary_id, TractionFunction>> traction_conditions;
     BodyForceFunction                                           body_force;
+    std::function<double(const Point<dim> &)>                   weight; ///< bridging weight w(x)
 
     std::vector<PrescribedDof> prescribed;
     std::vector<unsigned int>  dof_component;
@@ -199,7 +209,8 @@ namespace FEM
   ElasticSolid<dim>::Implementation::assemble_stiffness()
   {
     const QGauss<dim>  quadrature(fe.degree + 1);
-    FEValues<dim>      fe_values(mapping, fe, quadrature, update_gradients | update_JxW_values);
+    FEValues<dim>      fe_values(mapping, fe, quadrature,
+                            update_gradients | update_JxW_values | update_quadrature_points);
     const unsigned int n = fe.n_dofs_per_cell();
     FullMatrix<double> cell_matrix(n, n);
     std::vector<types::global_dof_index> dofs(n);
@@ -222,7 +233,7 @@ namespace FEM
                 eps[i] = fe_values[u].symmetric_gradient(i, q);
                 div[i] = fe_values[u].divergence(i, q);
               }
-            const double w = fe_values.JxW(q) * thickness_factor;
+            const double w = fe_values.JxW(q) * thickness_factor * weight_at(fe_values.quadrature_point(q));
             for (unsigned int i = 0; i < n; ++i)
               for (unsigned int j = 0; j <= i; ++j)
                 cell_matrix(i, j) += (2. * mu * (eps[i] * eps[j]) + lambda * div[i] * div[j]) * w;
@@ -241,13 +252,26 @@ namespace FEM
   void
   ElasticSolid<dim>::Implementation::assemble_lumped_mass()
   {
-    // Row-sum lumping: m_i = integral of rho phi_i, positive for FE_Q(1, 2)
-    // (tensor products of the 1D weights 1/2 and 1/6, 2/3, 1/6).
+    Vector<double> full;
+    nodal_mass(full);
+    // Hanging DoFs pass their mass to their masters (C^T M 1, the row sum of
+    // the condensed mass matrix); constrained rows become zero.
+    lumped_mass = full;
+    constraints.condense(lumped_mass);
+  }
+
+
+  template <int dim>
+  void
+  ElasticSolid<dim>::Implementation::nodal_mass(Vector<double> &full) const
+  {
+    // Row-sum lumping: m_i = integral of w rho phi_i, positive for FE_Q(1, 2)
+    // (tensor products of the 1D weights 1/2 and 1/6, 2/3, 1/6) and w = 1.
     const QGauss<dim>  quadrature(fe.degree + 1);
-    FEValues<dim>      fe_values(mapping, fe, quadrature, update_values | update_JxW_values);
+    FEValues<dim>      fe_values(mapping, fe, quadrature, update_values | update_JxW_values | update_quadrature_points);
     const unsigned int n = fe.n_dofs_per_cell();
     std::vector<types::global_dof_index> dofs(n);
-    Vector<double>                       full(dof_handler.n_dofs());
+    full.reinit(dof_handler.n_dofs());
     for (const auto &cell : dof_handler.active_cell_iterators())
       {
         if (!cell->is_locally_owned())
@@ -259,14 +283,16 @@ namespace FEM
             const unsigned int c = fe.system_to_component_index(i).first;
             double             m = 0.;
             for (unsigned int q = 0; q < quadrature.size(); ++q)
-              m += fe_values.shape_value_component(i, q, c) * fe_values.JxW(q);
+              {
+                const double w = weight_at(fe_values.quadrature_point(q));
+                AssertThrow(w >= 0. && w <= 1.,
+                            ExcMessage("ElasticSolid: the bridging weight is " + str(w) +
+                                       " at a quadrature point, outside [0, 1]."));
+                m += fe_values.shape_value_component(i, q, c) * fe_values.JxW(q) * w;
+              }
             full[dofs[i]] += prm.density * thickness_factor * m;
           }
       }
-    // Hanging DoFs pass their mass to their masters (C^T M 1, the row sum of
-    // the condensed mass matrix); constrained rows become zero.
-    lumped_mass = full;
-    constraints.condense(lumped_mass);
   }
 
 
@@ -582,6 +608,16 @@ namespace FEM
     for (const auto &d : m.prescribed)
       if (!m.constraints.is_constrained(d.index))
         m.constraints.add_line(d.index);
+    if (m.weight)
+      {
+        // bridging weight: DoFs with zero weighted mass (inside the DEM-only
+        // region) have zero stiffness too; fix them (see the header)
+        Vector<double> mass;
+        m.nodal_mass(mass);
+        for (types::global_dof_index i = 0; i < n_dofs; ++i)
+          if (mass[i] <= 0. && !m.constraints.is_constrained(i))
+            m.constraints.add_line(i);
+      }
     m.constraints.close();
 
     DynamicSparsityPattern dsp(n_dofs);
@@ -865,6 +901,151 @@ namespace FEM
         const unsigned int c = m.fe.system_to_component_index(i).first;
         m.point_forces[dofs[i]] += force[c] * m.fe.shape_value(i, reference);
       }
+  }
+
+  template <int dim>
+  void
+  ElasticSolid<dim>::set_weight_function(const std::function<double(const Point<dim> &)> &weight)
+  {
+    impl->weight    = weight;
+    impl->is_set_up = false;
+  }
+
+  template <int dim>
+  bool
+  ElasticSolid<dim>::is_constrained(const types::global_dof_index dof) const
+  {
+    return impl->constraints.is_constrained(dof);
+  }
+
+  template <int dim>
+  std::vector<double>
+  ElasticSolid<dim>::lumped_mass() const
+  {
+    AssertThrow(impl->dynamics, ExcMessage("ElasticSolid::lumped_mass(): call initialize_dynamics() first."));
+    return std::vector<double>(impl->lumped_mass.begin(), impl->lumped_mass.end());
+  }
+
+  template <int dim>
+  std::vector<std::vector<typename ElasticSolid<dim>::ShapeValue>>
+  ElasticSolid<dim>::shape_function_rows(const std::vector<Point<dim>> &points) const
+  {
+    const Implementation &               m = *impl;
+    std::vector<std::vector<ShapeValue>> rows(points.size());
+    std::vector<types::global_dof_index> dofs(m.fe.n_dofs_per_cell());
+    for (std::size_t p = 0; p < points.size(); ++p)
+      {
+        const auto  cells             = m.cells_around(points[p]);
+        const auto &[cell, reference] = cells.front();
+        cell->get_dof_indices(dofs);
+        for (unsigned int i = 0; i < m.fe.n_dofs_per_cell(); ++i)
+          {
+            const double value = m.fe.shape_value(i, reference);
+            if (std::abs(value) < 1e-14)
+              continue; // the point lies on a face or vertex of the cell
+            std::ostringstream where;
+            where << points[p];
+            AssertThrow(!m.hanging_constraints.is_constrained(dofs[i]),
+                        ExcMessage("ElasticSolid::shape_function_rows(): the point (" + where.str() +
+                                   ") m lies in a cell with hanging nodes; refine the FE mesh uniformly "
+                                   "in the bridging zone."));
+            rows[p].push_back({dofs[i], m.fe.system_to_component_index(i).first, value});
+          }
+      }
+    return rows;
+  }
+
+  template <int dim>
+  std::vector<typename ElasticSolid<dim>::SupportDof>
+  ElasticSolid<dim>::dofs_in_region(const std::function<bool(const Point<dim> &)> &inside) const
+  {
+    const Implementation &m = *impl;
+    AssertThrow(m.is_set_up, ExcMessage("ElasticSolid::dofs_in_region(): call setup() first."));
+    std::map<types::global_dof_index, Point<dim>> support;
+    DoFTools::map_dofs_to_support_points(m.mapping, m.dof_handler, support);
+    std::vector<SupportDof> result;
+    for (const auto &[dof, point] : support)
+      if (inside(point))
+        result.push_back({dof, m.dof_component[dof], point});
+    return result;
+  }
+
+  namespace
+  {
+    void
+    read_entries(const Vector<double> &field, const std::vector<types::global_dof_index> &dofs,
+                 std::vector<double> &values)
+    {
+      AssertDimension(values.size(), dofs.size());
+      for (std::size_t k = 0; k < dofs.size(); ++k)
+        values[k] = field[dofs[k]];
+    }
+
+    void
+    add_to_free_entries(Vector<double> &field, const AffineConstraints<double> &constraints,
+                        const std::vector<types::global_dof_index> &dofs, const std::vector<double> &delta)
+    {
+      AssertDimension(delta.size(), dofs.size());
+      for (std::size_t k = 0; k < dofs.size(); ++k)
+        if (!constraints.is_constrained(dofs[k]))
+          field[dofs[k]] += delta[k];
+    }
+  } // namespace
+
+  template <int dim>
+  void
+  ElasticSolid<dim>::read_velocities(const std::vector<types::global_dof_index> &dofs,
+                                     std::vector<double> &                       values) const
+  {
+    read_entries(impl->velocity, dofs, values);
+  }
+
+  template <int dim>
+  void
+  ElasticSolid<dim>::add_to_velocities(const std::vector<types::global_dof_index> &dofs,
+                                       const std::vector<double> &                 delta)
+  {
+    add_to_free_entries(impl->velocity, impl->constraints, dofs, delta);
+  }
+
+  template <int dim>
+  void
+  ElasticSolid<dim>::read_displacements(const std::vector<types::global_dof_index> &dofs,
+                                        std::vector<double> &                       values) const
+  {
+    read_entries(impl->solution, dofs, values);
+  }
+
+  template <int dim>
+  void
+  ElasticSolid<dim>::add_to_displacements(const std::vector<types::global_dof_index> &dofs,
+                                          const std::vector<double> &                 delta)
+  {
+    add_to_free_entries(impl->solution, impl->constraints, dofs, delta);
+  }
+
+  template <int dim>
+  double
+  ElasticSolid<dim>::kinetic_energy() const
+  {
+    const Implementation &m = *impl;
+    double                e = 0.;
+    if (m.lumped_mass.size() != m.velocity.size())
+      return 0.;
+    for (types::global_dof_index i = 0; i < m.velocity.size(); ++i)
+      if (!m.constraints.is_constrained(i))
+        e += 0.5 * m.lumped_mass[i] * m.velocity[i] * m.velocity[i];
+    return e;
+  }
+
+  template <int dim>
+  double
+  ElasticSolid<dim>::strain_energy() const
+  {
+    const Implementation &m = *impl;
+    Vector<double>        ku(m.solution.size());
+    m.stiffness.vmult(ku, m.solution);
+    return 0.5 * (m.solution * ku);
   }
 
   template <int dim>

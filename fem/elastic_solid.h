@@ -270,6 +270,87 @@ namespace FEM
     void
     add_point_force(const dealii::Point<dim> &point, const dealii::Tensor<1, dim> &force);
 
+    /** @name Bridging-zone access (coupling/bridging_zone.h, DESIGN.md §4)
+     *
+     * A weight w(x) in [0, 1] (w = 1 - alpha of the bridging zone) multiplies
+     * the integrands of the stiffness (hence the internal force and the strain
+     * energy) and of the lumped mass at the quadrature points. Degrees of
+     * freedom whose weighted mass is zero (all their cells lie where w = 0,
+     * i.e. inside the DEM-only region) carry no mass and no stiffness: setup()
+     * constrains them to zero displacement. They are exactly decoupled from
+     * the rest (their stiffness rows vanish), so this changes nothing else,
+     * keeps the mesh, its boundary ids and point location intact, and keeps
+     * the lumped mass and the static stiffness non-singular. Tractions, body
+     * and point forces are not weighted.
+     *
+     * A DoF index below is a global one (0..n_dofs()-1); "free" means not
+     * constrained (neither prescribed, hanging nor in the DEM-only region).
+     */
+    //@{
+    /** One nonzero of a shape-function row: N_dof(X) for a DoF of component @p component. */
+    struct ShapeValue
+    {
+      dealii::types::global_dof_index dof;
+      unsigned int                    component;
+      double                          value;
+    };
+    /** A DoF with its vector component and support point (reference configuration, m). */
+    struct SupportDof
+    {
+      dealii::types::global_dof_index dof;
+      unsigned int                    component;
+      dealii::Point<dim>              point;
+    };
+
+    /** Set the weight function (values in [0, 1]; checked at the quadrature
+     *  points in setup()). Call before setup(); an empty function removes it. */
+    void
+    set_weight_function(const std::function<double(const dealii::Point<dim> &)> &weight);
+
+    /** True if DoF @p dof is constrained (prescribed, hanging or zero-mass). */
+    bool
+    is_constrained(const dealii::types::global_dof_index dof) const;
+
+    /** Lumped (weighted) mass of every DoF, 0 on constrained DoFs, kg (per
+     *  model); valid after initialize_dynamics(). */
+    std::vector<double>
+    lumped_mass() const;
+
+    /**
+     * The nonzero shape-function values N_I(X) at each reference point of
+     * @p points (m): one sparse row per point, all components.
+     * @throws if a point is outside the mesh or a row touches a hanging DoF.
+     */
+    std::vector<std::vector<ShapeValue>>
+    shape_function_rows(const std::vector<dealii::Point<dim>> &points) const;
+
+    /** DoFs whose support point satisfies @p inside, in increasing DoF order. */
+    std::vector<SupportDof>
+    dofs_in_region(const std::function<bool(const dealii::Point<dim> &)> &inside) const;
+
+    /** values[k] = v[dofs[k]], m/s (values has the size of dofs). No allocation. */
+    void
+    read_velocities(const std::vector<dealii::types::global_dof_index> &dofs, std::vector<double> &values) const;
+    /** v[dofs[k]] += delta[k] on free DoFs (constrained ones are left alone), m/s. */
+    void
+    add_to_velocities(const std::vector<dealii::types::global_dof_index> &dofs, const std::vector<double> &delta);
+    /** values[k] = u[dofs[k]], m. */
+    void
+    read_displacements(const std::vector<dealii::types::global_dof_index> &dofs,
+                       std::vector<double> &                               values) const;
+    /** u[dofs[k]] += delta[k] on free DoFs, m: between begin_step() and
+     *  end_step(), so that end_step() evaluates the forces at the corrected
+     *  displacement. */
+    void
+    add_to_displacements(const std::vector<dealii::types::global_dof_index> &dofs, const std::vector<double> &delta);
+    /** 1/2 sum m_i v_i^2 over the free DoFs now (after any correction), J. */
+    double
+    kinetic_energy() const;
+    /** 1/2 u^T K u now (weighted stiffness), J. */
+    double
+    strain_energy() const;
+    //@}
+
     /** Current time, s. */
     double
     time() const;
