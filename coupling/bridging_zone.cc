@@ -10,403 +10,462 @@
 #include <map>
 #include <sstream>
 
-namespace Coupling {
-namespace {
-using SparseMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
-using Triplet = Eigen::Triplet<double>;
+namespace Coupling
+{
+  namespace
+  {
+    using SparseMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+    using Triplet      = Eigen::Triplet<double>;
 
-/** Shape-function values below this are treated as zero (point on a face). */
-constexpr double negligible_shape_value = 1e-12;
-} // namespace
+    /** Shape-function values below this are treated as zero (point on a face). */
+    constexpr double negligible_shape_value = 1e-12;
+  } // namespace
 
-template <int dim> class BridgingZone<dim>::Implementation {
-public:
-  Implementation(const Settings &settings, DEM::BondedAssembly<dim> &dem,
-                 FEM::ElasticSolid<dim> &fe, const WeightFunction &alpha,
-                 const AdviceFunction &advice)
-      : settings(settings), dem(dem), fe(fe), alpha(alpha), advice(advice) {}
+  template <int dim> class BridgingZone<dim>::Implementation
+  {
+  public:
+    Implementation(const Settings &settings, DEM::BondedAssembly<dim> &dem, FEM::ElasticSolid<dim> &fe,
+                   const WeightFunction &alpha, const AdviceFunction &advice)
+        : settings(settings)
+        , dem(dem)
+        , fe(fe)
+        , alpha(alpha)
+        , advice(advice)
+    {
+    }
 
-  /** The constraint system of one vector component. */
-  struct Component {
-    std::vector<dealii::types::global_dof_index>
-        fe_dofs; ///< FE columns after the particle columns
-    SparseMatrix G;
-    Eigen::VectorXd inverse_mass; ///< per column, 1/kg (0: infinite mass)
-    Eigen::VectorXd reference;    ///< FE displacements at initialize(), m
-    std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>
-        solver; // not copyable
-    // work space (no allocation per step)
-    Eigen::VectorXd q, g, lambda, correction;
-    std::vector<double> fe_values, fe_delta;
+    /** The constraint system of one vector component. */
+    struct Component
+    {
+      std::vector<dealii::types::global_dof_index> fe_dofs; ///< FE columns after the particle columns
+      SparseMatrix                                 G;
+      Eigen::VectorXd                              inverse_mass; ///< per column, 1/kg (0: infinite mass)
+      Eigen::VectorXd                              reference;    ///< FE displacements at initialize(), m
+      std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> solver; // not copyable
+      // work space (no allocation per step)
+      Eigen::VectorXd     q, g, lambda, correction;
+      std::vector<double> fe_values, fe_delta;
+    };
+
+    enum class Field
+    {
+      velocity,
+      displacement
+    };
+
+    void
+    initialize();
+    void
+    gather(Component &c, const unsigned int comp, const Field field) const;
+    /** Project @p field; for the displacements with @p dt > 0 the half-step
+     *  velocities get the same correction divided by dt. */
+    void
+    project(const Field field, const double dt = 0.);
+    double
+    mismatch(const Field field) const;
+    void
+    watch_damage();
+
+    Settings                  settings;
+    DEM::BondedAssembly<dim> &dem;
+    FEM::ElasticSolid<dim>   &fe;
+    WeightFunction            alpha;
+    AdviceFunction            advice;
+
+    std::vector<std::uint32_t>    particles; ///< constrained overlap particles
+    std::vector<DEM::Vector<dim>> reference_position;
+    std::vector<std::uint8_t>     in_overlap; ///< per particle: alpha(X_p) < 1
+    std::vector<Component>        components;
+    std::vector<DamageEvent>      damage;
+    std::size_t                   events_seen        = 0;
+    double                        overlap_width_hint = 0.;
+    bool                          initialized        = false;
   };
 
-  enum class Field { velocity, displacement };
+  template <int dim>
+  void
+  BridgingZone<dim>::Implementation::initialize()
+  {
+    auto             &P     = dem.particles;
+    const std::size_t n     = P.size();
+    const double      floor = DEM::BondedAssembly<dim>::minimum_bridging_weight;
+    const double      t     = dem.settings().thickness;
 
-  void initialize();
-  void gather(Component &c, const unsigned int comp, const Field field) const;
-  /** Project @p field; for the displacements with @p dt > 0 the half-step
-   *  velocities get the same correction divided by dt. */
-  void project(const Field field, const double dt = 0.);
-  double mismatch(const Field field) const;
-  void watch_damage();
-
-  Settings settings;
-  DEM::BondedAssembly<dim> &dem;
-  FEM::ElasticSolid<dim> &fe;
-  WeightFunction alpha;
-  AdviceFunction advice;
-
-  std::vector<std::uint32_t> particles; ///< constrained overlap particles
-  std::vector<DEM::Vector<dim>> reference_position;
-  std::vector<std::uint8_t> in_overlap; ///< per particle: alpha(X_p) < 1
-  std::vector<Component> components;
-  std::vector<DamageEvent> damage;
-  std::size_t events_seen = 0;
-  double overlap_width_hint = 0.;
-  bool initialized = false;
-};
-
-template <int dim> void BridgingZone<dim>::Implementation::initialize() {
-  auto &P = dem.particles;
-  const std::size_t n = P.size();
-  const double floor = DEM::BondedAssembly<dim>::minimum_bridging_weight;
-  const double t = dem.settings().thickness;
-
-  // --- weights --------------------------------------------------------------
-  std::vector<double> w(n);
-  in_overlap.assign(n, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double a = alpha(dealii::Point<dim>(P.position[i]));
-    AssertThrow(
-        a >= 0. && a <= 1. && std::isfinite(a),
-        dealii::ExcMessage("Bridging zone: the weight alpha at particle " +
-                           std::to_string(P.id[i]) + " is " +
-                           std::to_string(a) + ", outside [0, 1]."));
-    w[i] = std::max(a, floor);
-    in_overlap[i] = a < 1.;
-  }
-  // set_bridging_weights rescales by new/old: start from the unweighted masses
-  dem.set_bridging_weights({});
-  dem.set_bridging_weights(w);
-  dem.initialize(); // forces of the current step with the weights
-
-  // --- overlap particles and their shape-function rows
-  // --------------------------
-  std::vector<std::uint32_t> candidates;
-  std::vector<dealii::Point<dim>> points;
-  for (std::size_t i = 0; i < n; ++i)
-    if (in_overlap[i] && !P.fixed[i]) {
-      candidates.push_back(static_cast<std::uint32_t>(i));
-      points.emplace_back(P.position[i]);
-    }
-  const auto rows_all = fe.shape_function_rows(points);
-  // a particle whose FE cell has a constrained DoF (a zero-mass DoF at the
-  // edge of the DEM-only region, or a prescribed one) is left unconstrained:
-  // tying it to a fixed DoF would pin it
-  std::vector<std::vector<typename FEM::ElasticSolid<dim>::ShapeValue>> rows;
-  particles.clear();
-  reference_position.clear();
-  for (std::size_t k = 0; k < candidates.size(); ++k) {
-    bool free = true;
-    for (const auto &s : rows_all[k])
-      if (std::abs(s.value) > negligible_shape_value &&
-          fe.is_constrained(s.dof))
-        free = false;
-    if (!free)
-      continue;
-    particles.push_back(candidates[k]);
-    reference_position.push_back(P.position[candidates[k]]);
-    rows.push_back(rows_all[k]);
-  }
-  AssertThrow(!particles.empty(),
-              dealii::ExcMessage("Bridging zone: no particle lies in the "
-                                 "overlap (0 < alpha < 1 with free FE "
-                                 "nodes around it); widen the overlap or check "
-                                 "the DEM region and the mesh."));
-
-  const std::vector<double> fe_mass = fe.lumped_mass();
-  const std::size_t np = particles.size();
-  components.clear();
-  components.resize(dim);
-  for (unsigned int comp = 0; comp < dim; ++comp) {
-    Component &c = components[comp];
-    // FE columns of this component
-    std::map<dealii::types::global_dof_index, std::size_t> column;
-    for (const auto &row : rows)
-      for (const auto &s : row)
-        if (s.component == comp && std::abs(s.value) > negligible_shape_value &&
-            !column.count(s.dof))
-          column.emplace(s.dof, 0);
-    c.fe_dofs.clear();
-    for (auto &entry : column) {
-      entry.second = np + c.fe_dofs.size();
-      c.fe_dofs.push_back(entry.first);
-    }
-    const std::size_t n_cols = np + c.fe_dofs.size();
-    c.inverse_mass.resize(n_cols);
-    for (std::size_t k = 0; k < np; ++k)
-      c.inverse_mass[k] = 1. / P.mass[particles[k]];
-    for (std::size_t j = 0; j < c.fe_dofs.size(); ++j) {
-      const double m = fe_mass[c.fe_dofs[j]];
-      c.inverse_mass[np + j] = (m > 0. ? 1. / m : 0.);
-    }
-
-    std::vector<Triplet> triplets;
-    std::size_t n_rows = 0;
-    if (settings.constraint == BridgingConstraint::strong) {
-      n_rows = np;
-      for (std::size_t k = 0; k < np; ++k) {
-        triplets.emplace_back(k, k, 1.);
-        for (const auto &s : rows[k])
-          if (s.component == comp && std::abs(s.value) > negligible_shape_value)
-            triplets.emplace_back(k, column.at(s.dof), -s.value);
+    // --- weights --------------------------------------------------------------
+    std::vector<double> w(n);
+    in_overlap.assign(n, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        const double a = alpha(dealii::Point<dim>(P.position[i]));
+        AssertThrow(a >= 0. && a <= 1. && std::isfinite(a),
+                    dealii::ExcMessage("Bridging zone: the weight alpha at particle " + std::to_string(P.id[i]) +
+                                       " is " + std::to_string(a) + ", outside [0, 1]."));
+        w[i]          = std::max(a, floor);
+        in_overlap[i] = a < 1.;
       }
-    } else {
-      // one row per FE DoF I: sum_p V_p N_I(X_p) (sum_J N_J(X_p) v_J - v_p)
-      n_rows = c.fe_dofs.size();
-      for (std::size_t k = 0; k < np; ++k) {
-        const double r = P.radius[particles[k]];
-        const double V =
-            dim == 2 ? M_PI * r * r * t : 4. / 3. * M_PI * r * r * r;
-        for (const auto &si : rows[k]) {
-          if (si.component != comp ||
-              std::abs(si.value) <= negligible_shape_value)
-            continue;
-          const std::size_t row = column.at(si.dof) - np;
-          triplets.emplace_back(row, k, -V * si.value);
-          for (const auto &sj : rows[k])
-            if (sj.component == comp &&
-                std::abs(sj.value) > negligible_shape_value)
-              triplets.emplace_back(row, column.at(sj.dof),
-                                    V * si.value * sj.value);
+    // set_bridging_weights rescales by new/old: start from the unweighted masses
+    dem.set_bridging_weights({});
+    dem.set_bridging_weights(w);
+    dem.initialize(); // forces of the current step with the weights
+
+    // --- overlap particles and their shape-function rows
+    // --------------------------
+    std::vector<std::uint32_t>      candidates;
+    std::vector<dealii::Point<dim>> points;
+    for (std::size_t i = 0; i < n; ++i)
+      if (in_overlap[i] && !P.fixed[i])
+        {
+          candidates.push_back(static_cast<std::uint32_t>(i));
+          points.emplace_back(P.position[i]);
         }
+    const auto rows_all = fe.shape_function_rows(points);
+    // a particle whose FE cell has a constrained DoF (a zero-mass DoF at the
+    // edge of the DEM-only region, or a prescribed one) is left unconstrained:
+    // tying it to a fixed DoF would pin it
+    std::vector<std::vector<typename FEM::ElasticSolid<dim>::ShapeValue>> rows;
+    particles.clear();
+    reference_position.clear();
+    for (std::size_t k = 0; k < candidates.size(); ++k)
+      {
+        bool free = true;
+        for (const auto &s : rows_all[k])
+          if (std::abs(s.value) > negligible_shape_value && fe.is_constrained(s.dof))
+            free = false;
+        if (!free)
+          continue;
+        particles.push_back(candidates[k]);
+        reference_position.push_back(P.position[candidates[k]]);
+        rows.push_back(rows_all[k]);
       }
-    }
-    c.G.resize(n_rows, n_cols);
-    c.G.setFromTriplets(triplets.begin(),
-                        triplets.end()); // duplicates are summed
-    c.G.makeCompressed();
+    AssertThrow(!particles.empty(), dealii::ExcMessage("Bridging zone: no particle lies in the "
+                                                       "overlap (0 < alpha < 1 with free FE "
+                                                       "nodes around it); widen the overlap or check "
+                                                       "the DEM region and the mesh."));
 
-    const Eigen::SparseMatrix<double> H =
-        c.G * c.inverse_mass.asDiagonal() * c.G.transpose();
-    c.solver =
-        std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>(H);
-    AssertThrow(
-        c.solver->info() == Eigen::Success &&
-            c.solver->vectorD().minCoeff() > 0.,
-        dealii::ExcMessage("Bridging zone: the multiplier system G M^-1 G^T (" +
-                           std::to_string(n_rows) +
-                           " multipliers) is singular; with weak constraints "
-                           "every FE node in the overlap needs "
-                           "particles in its support: coarsen the FE mesh in "
-                           "the overlap, widen the overlap or "
-                           "use strong constraints."));
-    c.reference.resize(c.fe_dofs.size());
-    c.fe_values.assign(c.fe_dofs.size(), 0.);
-    c.fe_delta.assign(c.fe_dofs.size(), 0.);
-    fe.read_displacements(c.fe_dofs, c.fe_values);
-    for (std::size_t j = 0; j < c.fe_dofs.size(); ++j)
-      c.reference[j] = c.fe_values[j];
-    c.q.resize(n_cols);
-    c.g.resize(n_rows);
-    c.lambda.resize(n_rows);
-    c.correction.resize(n_cols);
+    const std::vector<double> fe_mass = fe.lumped_mass();
+    const std::size_t         np      = particles.size();
+    components.clear();
+    components.resize(dim);
+    for (unsigned int comp = 0; comp < dim; ++comp)
+      {
+        Component &c = components[comp];
+        // FE columns of this component
+        std::map<dealii::types::global_dof_index, std::size_t> column;
+        for (const auto &row : rows)
+          for (const auto &s : row)
+            if (s.component == comp && std::abs(s.value) > negligible_shape_value && !column.count(s.dof))
+              column.emplace(s.dof, 0);
+        c.fe_dofs.clear();
+        for (auto &entry : column)
+          {
+            entry.second = np + c.fe_dofs.size();
+            c.fe_dofs.push_back(entry.first);
+          }
+        const std::size_t n_cols = np + c.fe_dofs.size();
+        c.inverse_mass.resize(n_cols);
+        for (std::size_t k = 0; k < np; ++k)
+          c.inverse_mass[k] = 1. / P.mass[particles[k]];
+        for (std::size_t j = 0; j < c.fe_dofs.size(); ++j)
+          {
+            const double m         = fe_mass[c.fe_dofs[j]];
+            c.inverse_mass[np + j] = (m > 0. ? 1. / m : 0.);
+          }
+
+        std::vector<Triplet> triplets;
+        std::size_t          n_rows = 0;
+        if (settings.constraint == BridgingConstraint::strong)
+          {
+            n_rows = np;
+            for (std::size_t k = 0; k < np; ++k)
+              {
+                triplets.emplace_back(k, k, 1.);
+                for (const auto &s : rows[k])
+                  if (s.component == comp && std::abs(s.value) > negligible_shape_value)
+                    triplets.emplace_back(k, column.at(s.dof), -s.value);
+              }
+          }
+        else
+          {
+            // one row per FE DoF I: sum_p V_p N_I(X_p) (sum_J N_J(X_p) v_J - v_p)
+            n_rows = c.fe_dofs.size();
+            for (std::size_t k = 0; k < np; ++k)
+              {
+                const double r = P.radius[particles[k]];
+                const double V = dim == 2 ? M_PI * r * r * t : 4. / 3. * M_PI * r * r * r;
+                for (const auto &si : rows[k])
+                  {
+                    if (si.component != comp || std::abs(si.value) <= negligible_shape_value)
+                      continue;
+                    const std::size_t row = column.at(si.dof) - np;
+                    triplets.emplace_back(row, k, -V * si.value);
+                    for (const auto &sj : rows[k])
+                      if (sj.component == comp && std::abs(sj.value) > negligible_shape_value)
+                        triplets.emplace_back(row, column.at(sj.dof), V * si.value * sj.value);
+                  }
+              }
+          }
+        c.G.resize(n_rows, n_cols);
+        c.G.setFromTriplets(triplets.begin(),
+                            triplets.end()); // duplicates are summed
+        c.G.makeCompressed();
+
+        const Eigen::SparseMatrix<double> H = c.G * c.inverse_mass.asDiagonal() * c.G.transpose();
+        c.solver = std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>(H);
+        AssertThrow(c.solver->info() == Eigen::Success && c.solver->vectorD().minCoeff() > 0.,
+                    dealii::ExcMessage("Bridging zone: the multiplier system G M^-1 G^T (" +
+                                       std::to_string(n_rows) +
+                                       " multipliers) is singular; with weak constraints "
+                                       "every FE node in the overlap needs "
+                                       "particles in its support: coarsen the FE mesh in "
+                                       "the overlap, widen the overlap or "
+                                       "use strong constraints."));
+        c.reference.resize(c.fe_dofs.size());
+        c.fe_values.assign(c.fe_dofs.size(), 0.);
+        c.fe_delta.assign(c.fe_dofs.size(), 0.);
+        fe.read_displacements(c.fe_dofs, c.fe_values);
+        for (std::size_t j = 0; j < c.fe_dofs.size(); ++j)
+          c.reference[j] = c.fe_values[j];
+        c.q.resize(n_cols);
+        c.g.resize(n_rows);
+        c.lambda.resize(n_rows);
+        c.correction.resize(n_cols);
+      }
+
+    dem.set_time_step_limit(fe.stable_time_step());
+    events_seen = dem.events().size();
+    damage.clear();
+    initialized = true;
   }
 
-  dem.set_time_step_limit(fe.stable_time_step());
-  events_seen = dem.events().size();
-  damage.clear();
-  initialized = true;
-}
-
-template <int dim>
-void BridgingZone<dim>::Implementation::gather(Component &c,
-                                               const unsigned int comp,
-                                               const Field field) const {
-  const auto &P = dem.particles;
-  const std::size_t np = particles.size();
-  if (field == Field::velocity) {
-    for (std::size_t k = 0; k < np; ++k)
-      c.q[k] = P.velocity[particles[k]][comp];
-    fe.read_velocities(c.fe_dofs, c.fe_values);
-    for (std::size_t j = 0; j < c.fe_dofs.size(); ++j)
-      c.q[np + j] = c.fe_values[j];
-  } else {
-    for (std::size_t k = 0; k < np; ++k)
-      c.q[k] = P.position[particles[k]][comp] - reference_position[k][comp];
-    fe.read_displacements(c.fe_dofs, c.fe_values);
-    for (std::size_t j = 0; j < c.fe_dofs.size(); ++j)
-      c.q[np + j] = c.fe_values[j] - c.reference[j];
-  }
-}
-
-template <int dim>
-void BridgingZone<dim>::Implementation::project(const Field field,
-                                                const double dt) {
-  Assert(initialized, dealii::ExcInternalError());
-  auto &P = dem.particles;
-  const std::size_t np = particles.size();
-  for (unsigned int comp = 0; comp < dim; ++comp) {
-    Component &c = components[comp];
-    gather(c, comp, field);
-    c.g.noalias() = c.G * c.q;
-    c.lambda = c.solver->solve(c.g);
-    c.correction.noalias() = c.G.transpose() * c.lambda;
-    c.correction = c.correction.cwiseProduct(c.inverse_mass);
-    // the bond and contact laws are incremental (they integrate the
-    // relative velocity over the step), so a position correction must
-    // reach the half-step velocity too: x += dt v_1/2 then holds for the
-    // corrected x and v_1/2 (RATTLE's first half kick)
-    const double to_velocity =
-        (field == Field::displacement && dt > 0.) ? 1. / dt : 0.;
-    for (std::size_t k = 0; k < np; ++k) {
-      if (field == Field::velocity)
-        P.velocity[particles[k]][comp] -= c.correction[k];
-      else {
-        P.position[particles[k]][comp] -= c.correction[k];
-        P.velocity[particles[k]][comp] -= to_velocity * c.correction[k];
-      }
-    }
-    for (std::size_t j = 0; j < c.fe_dofs.size(); ++j)
-      c.fe_delta[j] = -c.correction[np + j];
+  template <int dim>
+  void
+  BridgingZone<dim>::Implementation::gather(Component &c, const unsigned int comp, const Field field) const
+  {
+    const auto       &P  = dem.particles;
+    const std::size_t np = particles.size();
     if (field == Field::velocity)
-      fe.add_to_velocities(c.fe_dofs, c.fe_delta);
-    else {
-      fe.add_to_displacements(c.fe_dofs, c.fe_delta);
-      if (to_velocity > 0.) {
-        for (auto &d : c.fe_delta)
-          d *= to_velocity;
-        fe.add_to_velocities(c.fe_dofs, c.fe_delta);
+      {
+        for (std::size_t k = 0; k < np; ++k)
+          c.q[k] = P.velocity[particles[k]][comp];
+        fe.read_velocities(c.fe_dofs, c.fe_values);
+        for (std::size_t j = 0; j < c.fe_dofs.size(); ++j)
+          c.q[np + j] = c.fe_values[j];
       }
-    }
+    else
+      {
+        for (std::size_t k = 0; k < np; ++k)
+          c.q[k] = P.position[particles[k]][comp] - reference_position[k][comp];
+        fe.read_displacements(c.fe_dofs, c.fe_values);
+        for (std::size_t j = 0; j < c.fe_dofs.size(); ++j)
+          c.q[np + j] = c.fe_values[j] - c.reference[j];
+      }
   }
-}
 
-template <int dim>
-double BridgingZone<dim>::Implementation::mismatch(const Field field) const {
-  double worst = 0.;
-  for (unsigned int comp = 0; comp < dim; ++comp) {
-    Component &c = const_cast<Component &>(components[comp]); // work space only
-    gather(c, comp, field);
-    const Eigen::VectorXd g = c.G * c.q;
-    const Eigen::VectorXd scale = c.G.cwiseAbs() * c.q.cwiseAbs();
-    const double s = scale.lpNorm<Eigen::Infinity>();
-    if (s > 0.)
-      worst = std::max(worst, g.lpNorm<Eigen::Infinity>() / s);
+  template <int dim>
+  void
+  BridgingZone<dim>::Implementation::project(const Field field, const double dt)
+  {
+    Assert(initialized, dealii::ExcInternalError());
+    auto             &P  = dem.particles;
+    const std::size_t np = particles.size();
+    for (unsigned int comp = 0; comp < dim; ++comp)
+      {
+        Component &c = components[comp];
+        gather(c, comp, field);
+        c.g.noalias()          = c.G * c.q;
+        c.lambda               = c.solver->solve(c.g);
+        c.correction.noalias() = c.G.transpose() * c.lambda;
+        c.correction           = c.correction.cwiseProduct(c.inverse_mass);
+        // the bond and contact laws are incremental (they integrate the
+        // relative velocity over the step), so a position correction must
+        // reach the half-step velocity too: x += dt v_1/2 then holds for the
+        // corrected x and v_1/2 (RATTLE's first half kick)
+        const double to_velocity = (field == Field::displacement && dt > 0.) ? 1. / dt : 0.;
+        for (std::size_t k = 0; k < np; ++k)
+          {
+            if (field == Field::velocity)
+              P.velocity[particles[k]][comp] -= c.correction[k];
+            else
+              {
+                P.position[particles[k]][comp] -= c.correction[k];
+                P.velocity[particles[k]][comp] -= to_velocity * c.correction[k];
+              }
+          }
+        for (std::size_t j = 0; j < c.fe_dofs.size(); ++j)
+          c.fe_delta[j] = -c.correction[np + j];
+        if (field == Field::velocity)
+          fe.add_to_velocities(c.fe_dofs, c.fe_delta);
+        else
+          {
+            fe.add_to_displacements(c.fe_dofs, c.fe_delta);
+            if (to_velocity > 0.)
+              {
+                for (auto &d : c.fe_delta)
+                  d *= to_velocity;
+                fe.add_to_velocities(c.fe_dofs, c.fe_delta);
+              }
+          }
+      }
   }
-  return worst;
-}
 
-template <int dim> void BridgingZone<dim>::Implementation::watch_damage() {
-  const auto &events = dem.events();
-  if (events.size() < events_seen) // the clock was reset
-    events_seen = 0;
-  for (; events_seen < events.size(); ++events_seen) {
-    const auto &ev = events[events_seen];
-    const auto &bd = dem.bonds[ev.bond];
-    if (!in_overlap[bd.a] && !in_overlap[bd.b])
-      continue;
-    DamageEvent d;
-    d.time = ev.time;
-    d.position = dealii::Point<dim>(ev.position);
-    d.broke = ev.type != DEM::BondEventType::soft_onset;
-    damage.push_back(d);
-    if (settings.stop_on_damage) {
-      std::ostringstream s;
-      s << "Bridging zone: a bond " << (d.broke ? "broke" : "started softening")
-        << " inside the overlap at (" << d.position << ") m, t = " << d.time
-        << " s; the elastic FE far field cannot follow damage there, so the "
-           "results would be wrong. "
-        << (advice
-                ? advice(d.position)
-                : std::string("Enlarge the DEM region to contain this point."));
-      AssertThrow(false, dealii::ExcMessage(s.str()));
-    }
+  template <int dim>
+  double
+  BridgingZone<dim>::Implementation::mismatch(const Field field) const
+  {
+    double worst = 0.;
+    for (unsigned int comp = 0; comp < dim; ++comp)
+      {
+        Component &c = const_cast<Component &>(components[comp]); // work space only
+        gather(c, comp, field);
+        const Eigen::VectorXd g     = c.G * c.q;
+        const Eigen::VectorXd scale = c.G.cwiseAbs() * c.q.cwiseAbs();
+        const double          s     = scale.lpNorm<Eigen::Infinity>();
+        if (s > 0.)
+          worst = std::max(worst, g.lpNorm<Eigen::Infinity>() / s);
+      }
+    return worst;
   }
-}
 
-// ---------------------------------------------------------------------------
+  template <int dim>
+  void
+  BridgingZone<dim>::Implementation::watch_damage()
+  {
+    const auto &events = dem.events();
+    if (events.size() < events_seen) // the clock was reset
+      events_seen = 0;
+    for (; events_seen < events.size(); ++events_seen)
+      {
+        const auto &ev = events[events_seen];
+        const auto &bd = dem.bonds[ev.bond];
+        if (!in_overlap[bd.a] && !in_overlap[bd.b])
+          continue;
+        DamageEvent d;
+        d.time     = ev.time;
+        d.position = dealii::Point<dim>(ev.position);
+        d.broke    = ev.type != DEM::BondEventType::soft_onset;
+        damage.push_back(d);
+        if (settings.stop_on_damage)
+          {
+            std::ostringstream s;
+            s << "Bridging zone: a bond " << (d.broke ? "broke" : "started softening")
+              << " inside the overlap at (" << d.position << ") m, t = " << d.time
+              << " s; the elastic FE far field cannot follow damage there, so the "
+                 "results would be wrong. "
+              << (advice ? advice(d.position) : std::string("Enlarge the DEM region to contain this point."));
+            AssertThrow(false, dealii::ExcMessage(s.str()));
+          }
+      }
+  }
 
-template <int dim>
-BridgingZone<dim>::BridgingZone(const Settings &settings,
-                                DEM::BondedAssembly<dim> &dem,
-                                FEM::ElasticSolid<dim> &fe,
-                                const WeightFunction &alpha,
-                                const AdviceFunction &advice)
-    : impl(std::make_unique<Implementation>(settings, dem, fe, alpha, advice)) {
-  AssertThrow(static_cast<bool>(alpha),
-              dealii::ExcMessage("BridgingZone: empty weight function."));
-  fe.set_weight_function(
-      [alpha](const dealii::Point<dim> &x) { return 1. - alpha(x); });
-}
+  // ---------------------------------------------------------------------------
 
-template <int dim> BridgingZone<dim>::~BridgingZone() = default;
+  template <int dim>
+  BridgingZone<dim>::BridgingZone(const Settings &settings, DEM::BondedAssembly<dim> &dem,
+                                  FEM::ElasticSolid<dim> &fe, const WeightFunction &alpha,
+                                  const AdviceFunction &advice)
+      : impl(std::make_unique<Implementation>(settings, dem, fe, alpha, advice))
+  {
+    AssertThrow(static_cast<bool>(alpha), dealii::ExcMessage("BridgingZone: empty weight function."));
+    fe.set_weight_function([alpha](const dealii::Point<dim> &x) {
+      return 1. - alpha(x);
+    });
+  }
 
-template <int dim> void BridgingZone<dim>::initialize() { impl->initialize(); }
+  template <int dim> BridgingZone<dim>::~BridgingZone() = default;
 
-template <int dim> double BridgingZone<dim>::step() {
-  AssertThrow(
-      impl->initialized,
-      dealii::ExcMessage("BridgingZone::step(): call initialize() first."));
-  auto &dem = impl->dem;
-  auto &fe = impl->fe;
-  const double dt =
-      dem.time_step(); // end_step() may update it for the next step
-  dem.begin_motion();
-  fe.begin_step(dt);
-  impl->project(Implementation::Field::displacement, dt);
-  dem.begin_forces();
-  dem.end_step();
-  fe.end_step();
-  impl->project(Implementation::Field::velocity);
-  impl->watch_damage();
-  return dt;
-}
+  template <int dim>
+  void
+  BridgingZone<dim>::initialize()
+  {
+    impl->initialize();
+  }
 
-template <int dim> void BridgingZone<dim>::project_velocities() {
-  impl->project(Implementation::Field::velocity);
-}
+  template <int dim>
+  double
+  BridgingZone<dim>::step()
+  {
+    AssertThrow(impl->initialized, dealii::ExcMessage("BridgingZone::step(): call initialize() first."));
+    auto        &dem = impl->dem;
+    auto        &fe  = impl->fe;
+    const double dt  = dem.time_step(); // end_step() may update it for the next step
+    dem.begin_motion();
+    fe.begin_step(dt);
+    impl->project(Implementation::Field::displacement, dt);
+    dem.begin_forces();
+    dem.end_step();
+    fe.end_step();
+    impl->project(Implementation::Field::velocity);
+    impl->watch_damage();
+    return dt;
+  }
 
-template <int dim> void BridgingZone<dim>::project_displacements() {
-  impl->project(Implementation::Field::displacement);
-}
+  template <int dim>
+  void
+  BridgingZone<dim>::project_velocities()
+  {
+    impl->project(Implementation::Field::velocity);
+  }
 
-template <int dim> double BridgingZone<dim>::velocity_mismatch() const {
-  return impl->mismatch(Implementation::Field::velocity);
-}
+  template <int dim>
+  void
+  BridgingZone<dim>::project_displacements()
+  {
+    impl->project(Implementation::Field::displacement);
+  }
 
-template <int dim> double BridgingZone<dim>::displacement_mismatch() const {
-  return impl->mismatch(Implementation::Field::displacement);
-}
+  template <int dim>
+  double
+  BridgingZone<dim>::velocity_mismatch() const
+  {
+    return impl->mismatch(Implementation::Field::velocity);
+  }
 
-template <int dim> double BridgingZone<dim>::total_energy() const {
-  const auto e = impl->dem.energy();
-  return e.kinetic + e.stored_bonds + e.stored_contacts +
-         impl->fe.kinetic_energy() + impl->fe.strain_energy();
-}
+  template <int dim>
+  double
+  BridgingZone<dim>::displacement_mismatch() const
+  {
+    return impl->mismatch(Implementation::Field::displacement);
+  }
 
-template <int dim> double BridgingZone<dim>::dissipated_energy() const {
-  return impl->dem.energy().total_dissipated() +
-         impl->fe.energy_balance().damping_work;
-}
+  template <int dim>
+  double
+  BridgingZone<dim>::total_energy() const
+  {
+    const auto e = impl->dem.energy();
+    return e.kinetic + e.stored_bonds + e.stored_contacts + impl->fe.kinetic_energy() + impl->fe.strain_energy();
+  }
 
-template <int dim> std::size_t BridgingZone<dim>::n_overlap_particles() const {
-  return impl->particles.size();
-}
+  template <int dim>
+  double
+  BridgingZone<dim>::dissipated_energy() const
+  {
+    return impl->dem.energy().total_dissipated() + impl->fe.energy_balance().damping_work;
+  }
 
-template <int dim> std::size_t BridgingZone<dim>::n_multipliers() const {
-  std::size_t n = 0;
-  for (const auto &c : impl->components)
-    n += c.G.rows();
-  return n;
-}
+  template <int dim>
+  std::size_t
+  BridgingZone<dim>::n_overlap_particles() const
+  {
+    return impl->particles.size();
+  }
 
-template <int dim>
-const std::vector<typename BridgingZone<dim>::DamageEvent> &
-BridgingZone<dim>::damage_events() const {
-  return impl->damage;
-}
+  template <int dim>
+  std::size_t
+  BridgingZone<dim>::n_multipliers() const
+  {
+    std::size_t n = 0;
+    for (const auto &c : impl->components)
+      n += c.G.rows();
+    return n;
+  }
 
-template class BridgingZone<2>;
-template class BridgingZone<3>;
+  template <int dim>
+  const std::vector<typename BridgingZone<dim>::DamageEvent> &
+  BridgingZone<dim>::damage_events() const
+  {
+    return impl->damage;
+  }
+
+  template class BridgingZone<2>;
+  template class BridgingZone<3>;
 } // namespace Coupling

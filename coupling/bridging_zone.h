@@ -18,134 +18,149 @@
 #include <string>
 #include <vector>
 
-namespace Coupling {
-/** How the two velocity fields are tied in the overlap. */
-enum class BridgingConstraint {
-  /** One constraint per overlap particle p and component:
-   *  v_p - sum_I N_I(X_p) v_I = 0. */
-  strong,
-  /** One multiplier per FE node I in the overlap and component, the
-   *  particle-quadrature L2 form of the velocity mismatch:
-   *  sum_p V_p N_I(X_p) (sum_J N_J(X_p) v_J - v_p) = 0
-   *  (V_p the particle volume).  It ties the particles to the FE field only
-   *  on average over each node's support, so particle motion shorter than
-   *  the FE mesh is not constrained (and not reflected). */
-  weak
-};
-
-/**
- * Coupled explicit time stepping of a DEM assembly and an FE solid with a
- * bridging zone (DESIGN.md §3-4).
- *
- * Weights: alpha(x) in [0, 1] is 1 in the DEM-only region and 0 in the
- * FE-only region.  Particle masses and pair forces are weighted by alpha
- * (DEM::BondedAssembly::set_bridging_weights(), floored at
- * DEM::BondedAssembly::minimum_bridging_weight), FE mass and stiffness by
- * w = 1 - alpha (FEM::ElasticSolid::set_weight_function()).
- *
- * Constraints: with G the constraint matrix at the reference positions
- * (particle positions and FE mesh at initialize()), M the weighted masses
- * (particles, lumped FE) and H = G M^-1 G^T (assembled and factorised once
- * per component with a sparse LDL^T), each step projects in the mass metric
- * onto G q = 0:
- *   q <- q - M^-1 G^T lambda,  H lambda = G q.
- * The projection is applied to the displacements after the drift (before
- * the forces at t + dt are evaluated) and to the velocities after the
- * second half kick.  For linear constraints this is RATTLE (Andersen 1983):
- * symplectic, so the energy of the coupled system does not drift, and the
- * two displacement fields stay compatible (G u = 0 to round-off).  A
- * velocity-only correction would let them drift apart by
- * dt^2/2 G M^-1 F per step, which does not vanish at static equilibrium
- * (the multipliers carry the load across the overlap).
- * Prescribed FE DoFs and fixed particles act as infinite masses.
- *
- * One step (step()):
- *   dem.begin_motion(); fe.begin_step(dt);  position projection;
- *   dem.begin_forces(); dem.end_step(); fe.end_step();  velocity projection;
- *   damage watch.
- * Cost per step: two sparse solves per component with the stored
- * factorisation, O(overlap DoFs), no allocation.
- *
- * Damage watch: a bond with a particle in the overlap that starts softening
- * or breaks invalidates the coupling (the FE far field is elastic); it is
- * recorded in damage_events() and, by default, stops the run with a message
- * saying how large the DEM region must be.
- *
- * Use: construct (sets the FE weight function: before fe.setup()), build
- * the FE (setup(), initialize_dynamics()), then initialize() (sets the DEM
- * weights, builds and factorises the constraint system, caps the DEM time
- * step at the FE stable step), then step() repeatedly.
- *
- * @tparam dim 2 or 3
- */
-template <int dim> class BridgingZone {
-public:
-  /** alpha(x), x in m, values in [0, 1]. */
-  using WeightFunction = std::function<double(const dealii::Point<dim> &)>;
-  /** Advice for a damage event at @p x (m): how large the DEM region must be.
-   */
-  using AdviceFunction = std::function<std::string(const dealii::Point<dim> &)>;
-
-  struct Settings {
-    BridgingConstraint constraint = BridgingConstraint::weak;
-    /** Stop (throw) when a bond in the overlap softens or breaks. */
-    bool stop_on_damage = true;
-  };
-
-  /** A bond event inside the overlap. */
-  struct DamageEvent {
-    double time = 0.;            ///< s
-    dealii::Point<dim> position; ///< contact point, m
-    bool broke = false;
+namespace Coupling
+{
+  /** How the two velocity fields are tied in the overlap. */
+  enum class BridgingConstraint
+  {
+    /** One constraint per overlap particle p and component:
+     *  v_p - sum_I N_I(X_p) v_I = 0. */
+    strong,
+    /** One multiplier per FE node I in the overlap and component, the
+     *  particle-quadrature L2 form of the velocity mismatch:
+     *  sum_p V_p N_I(X_p) (sum_J N_J(X_p) v_J - v_p) = 0
+     *  (V_p the particle volume).  It ties the particles to the FE field only
+     *  on average over each node's support, so particle motion shorter than
+     *  the FE mesh is not constrained (and not reflected). */
+    weak
   };
 
   /**
-   * @param[in] alpha the weight; particles with alpha(X_p) < 1 are the overlap
-   *            particles (alpha is floored for them at the DEM minimum)
-   * @param[in] advice optional text for the damage message
-   * Sets the FE weight function 1 - alpha: construct before fe.setup().
+   * Coupled explicit time stepping of a DEM assembly and an FE solid with a
+   * bridging zone (DESIGN.md §3-4).
+   *
+   * Weights: alpha(x) in [0, 1] is 1 in the DEM-only region and 0 in the
+   * FE-only region.  Particle masses and pair forces are weighted by alpha
+   * (DEM::BondedAssembly::set_bridging_weights(), floored at
+   * DEM::BondedAssembly::minimum_bridging_weight), FE mass and stiffness by
+   * w = 1 - alpha (FEM::ElasticSolid::set_weight_function()).
+   *
+   * Constraints: with G the constraint matrix at the reference positions
+   * (particle positions and FE mesh at initialize()), M the weighted masses
+   * (particles, lumped FE) and H = G M^-1 G^T (assembled and factorised once
+   * per component with a sparse LDL^T), each step projects in the mass metric
+   * onto G q = 0:
+   *   q <- q - M^-1 G^T lambda,  H lambda = G q.
+   * The projection is applied to the displacements after the drift (before
+   * the forces at t + dt are evaluated) and to the velocities after the
+   * second half kick.  For linear constraints this is RATTLE (Andersen 1983):
+   * symplectic, so the energy of the coupled system does not drift, and the
+   * two displacement fields stay compatible (G u = 0 to round-off).  A
+   * velocity-only correction would let them drift apart by
+   * dt^2/2 G M^-1 F per step, which does not vanish at static equilibrium
+   * (the multipliers carry the load across the overlap).
+   * Prescribed FE DoFs and fixed particles act as infinite masses.
+   *
+   * One step (step()):
+   *   dem.begin_motion(); fe.begin_step(dt);  position projection;
+   *   dem.begin_forces(); dem.end_step(); fe.end_step();  velocity projection;
+   *   damage watch.
+   * Cost per step: two sparse solves per component with the stored
+   * factorisation, O(overlap DoFs), no allocation.
+   *
+   * Damage watch: a bond with a particle in the overlap that starts softening
+   * or breaks invalidates the coupling (the FE far field is elastic); it is
+   * recorded in damage_events() and, by default, stops the run with a message
+   * saying how large the DEM region must be.
+   *
+   * Use: construct (sets the FE weight function: before fe.setup()), build
+   * the FE (setup(), initialize_dynamics()), then initialize() (sets the DEM
+   * weights, builds and factorises the constraint system, caps the DEM time
+   * step at the FE stable step), then step() repeatedly.
+   *
+   * @tparam dim 2 or 3
    */
-  BridgingZone(const Settings &settings, DEM::BondedAssembly<dim> &dem,
-               FEM::ElasticSolid<dim> &fe, const WeightFunction &alpha,
-               const AdviceFunction &advice = AdviceFunction());
-  ~BridgingZone();
+  template <int dim> class BridgingZone
+  {
+  public:
+    /** alpha(x), x in m, values in [0, 1]. */
+    using WeightFunction = std::function<double(const dealii::Point<dim> &)>;
+    /** Advice for a damage event at @p x (m): how large the DEM region must be.
+     */
+    using AdviceFunction = std::function<std::string(const dealii::Point<dim> &)>;
 
-  /** Weights, constraint matrix and factorisation, time-step cap (after
-   *  fe.initialize_dynamics() and with the particles in their reference
-   *  positions). @throws if no particle is in the overlap or the
-   *  multiplier system is singular (too few particles per FE node). */
-  void initialize();
+    struct Settings
+    {
+      BridgingConstraint constraint = BridgingConstraint::weak;
+      /** Stop (throw) when a bond in the overlap softens or breaks. */
+      bool stop_on_damage = true;
+    };
 
-  /** One coupled step of the DEM's current time step; returns it, s. */
-  double step();
+    /** A bond event inside the overlap. */
+    struct DamageEvent
+    {
+      double             time = 0.; ///< s
+      dealii::Point<dim> position;  ///< contact point, m
+      bool               broke = false;
+    };
 
-  /** Project the current velocities onto the constraint (also done by step()).
-   */
-  void project_velocities();
-  /** Project the current displacements onto the constraint (also done by
-   * step()). */
-  void project_displacements();
+    /**
+     * @param[in] alpha the weight; particles with alpha(X_p) < 1 are the overlap
+     *            particles (alpha is floored for them at the DEM minimum)
+     * @param[in] advice optional text for the damage message
+     * Sets the FE weight function 1 - alpha: construct before fe.setup().
+     */
+    BridgingZone(const Settings &settings, DEM::BondedAssembly<dim> &dem, FEM::ElasticSolid<dim> &fe,
+                 const WeightFunction &alpha, const AdviceFunction &advice = AdviceFunction());
+    ~BridgingZone();
 
-  /** Max over components of |G v| / (sum |G| |v|) for the velocities now. */
-  double velocity_mismatch() const;
-  /** Same for the displacements from the reference state. */
-  double displacement_mismatch() const;
+    /** Weights, constraint matrix and factorisation, time-step cap (after
+     *  fe.initialize_dynamics() and with the particles in their reference
+     *  positions). @throws if no particle is in the overlap or the
+     *  multiplier system is singular (too few particles per FE node). */
+    void
+    initialize();
 
-  /** Energy of the coupled system now: weighted DEM kinetic + stored,
-   *  weighted FE kinetic + strain, J. */
-  double total_energy() const;
-  /** Energy dissipated since the accounting started: DEM friction, dashpots,
-   *  local damping and bond damage, FE local damping, J.  Without boundary
-   *  work, total_energy() + dissipated_energy() is conserved. */
-  double dissipated_energy() const;
+    /** One coupled step of the DEM's current time step; returns it, s. */
+    double
+    step();
 
-  std::size_t n_overlap_particles() const;
-  /** Number of multipliers (all components). */
-  std::size_t n_multipliers() const;
-  const std::vector<DamageEvent> &damage_events() const;
+    /** Project the current velocities onto the constraint (also done by step()).
+     */
+    void
+    project_velocities();
+    /** Project the current displacements onto the constraint (also done by
+     * step()). */
+    void
+    project_displacements();
 
-private:
-  class Implementation;
-  std::unique_ptr<Implementation> impl;
-};
+    /** Max over components of |G v| / (sum |G| |v|) for the velocities now. */
+    double
+    velocity_mismatch() const;
+    /** Same for the displacements from the reference state. */
+    double
+    displacement_mismatch() const;
+
+    /** Energy of the coupled system now: weighted DEM kinetic + stored,
+     *  weighted FE kinetic + strain, J. */
+    double
+    total_energy() const;
+    /** Energy dissipated since the accounting started: DEM friction, dashpots,
+     *  local damping and bond damage, FE local damping, J.  Without boundary
+     *  work, total_energy() + dissipated_energy() is conserved. */
+    double
+    dissipated_energy() const;
+
+    std::size_t
+    n_overlap_particles() const;
+    /** Number of multipliers (all components). */
+    std::size_t
+    n_multipliers() const;
+    const std::vector<DamageEvent> &
+    damage_events() const;
+
+  private:
+    class Implementation;
+    std::unique_ptr<Implementation> impl;
+  };
 } // namespace Coupling

@@ -12,51 +12,64 @@
 
 #include <string>
 
-namespace Coupling {
-struct DemRegion {
-  enum class Shape {
-    whole_disk, ///< particles everywhere, no far field
-    band,       ///< |x| <= w/2, joined to disks of radius r around the platen
-                ///< contacts (0, +-D/2)
-    disk        ///< |(x, y)| <= r
+namespace Coupling
+{
+  struct DemRegion
+  {
+    enum class Shape
+    {
+      whole_disk, ///< particles everywhere, no far field
+      band,       ///< |x| <= w/2, joined to disks of radius r around the platen
+                  ///< contacts (0, +-D/2)
+      disk        ///< |(x, y)| <= r
+    };
+    enum class Ramp
+    {
+      linear, ///< alpha = s
+      cubic   ///< alpha = 3 s^2 - 2 s^3 (zero slope at both edges)
+    };
+    Shape  shape         = Shape::band;
+    Ramp   ramp          = Ramp::cubic;
+    double disk_diameter = 0.05;  ///< D, m
+    double band_width    = 0.01;  ///< w, m (band)
+    double zone_radius   = 0.005; ///< r: crushed zones (band) or the DEM disk (disk), m
+    double overlap_width = 0.004; ///< W, m
+    /** Smallest overlap width in mean particle diameters accepted by check(). */
+    static constexpr double minimum_overlap_diameters = 3.;
+
+    /** Distance (m) from @p x to the DEM-only region R (0 inside). */
+    template <int dim>
+    double
+    distance(const dealii::Point<dim> &x) const;
+
+    /** The bridging weight: 1 in R, ramp(1 - distance/W) in the overlap, 0
+     * beyond. */
+    template <int dim>
+    double
+    alpha(const dealii::Point<dim> &x) const;
+
+    /** True where particles are kept: alpha(x) > 0. */
+    template <int dim>
+    bool
+    has_particles(const dealii::Point<dim> &x) const
+    {
+      return alpha(x) > 0.;
+    }
+
+    /**
+     * Check the entries against the packing: positive sizes, the overlap at
+     * least minimum_overlap_diameters mean particle diameters wide, the
+     * region inside the disk.
+     * @throws dealii::ExceptionBase naming the entry ("DEM region/..."), its
+     *         value, the limit and the fix.
+     */
+    void
+    check(const double mean_particle_diameter) const;
+
+    /** What the region must become to contain damage at @p x (for the
+     *  bridging zone's damage message). */
+    template <int dim>
+    std::string
+    advice(const dealii::Point<dim> &x) const;
   };
-  enum class Ramp {
-    linear, ///< alpha = s
-    cubic   ///< alpha = 3 s^2 - 2 s^3 (zero slope at both edges)
-  };
-  Shape shape = Shape::band;
-  Ramp ramp = Ramp::cubic;
-  double disk_diameter = 0.05; ///< D, m
-  double band_width = 0.01;    ///< w, m (band)
-  double zone_radius =
-      0.005; ///< r: crushed zones (band) or the DEM disk (disk), m
-  double overlap_width = 0.004; ///< W, m
-  /** Smallest overlap width in mean particle diameters accepted by check(). */
-  static constexpr double minimum_overlap_diameters = 3.;
-
-  /** Distance (m) from @p x to the DEM-only region R (0 inside). */
-  template <int dim> double distance(const dealii::Point<dim> &x) const;
-
-  /** The bridging weight: 1 in R, ramp(1 - distance/W) in the overlap, 0
-   * beyond. */
-  template <int dim> double alpha(const dealii::Point<dim> &x) const;
-
-  /** True where particles are kept: alpha(x) > 0. */
-  template <int dim> bool has_particles(const dealii::Point<dim> &x) const {
-    return alpha(x) > 0.;
-  }
-
-  /**
-   * Check the entries against the packing: positive sizes, the overlap at
-   * least minimum_overlap_diameters mean particle diameters wide, the
-   * region inside the disk.
-   * @throws dealii::ExceptionBase naming the entry ("DEM region/..."), its
-   *         value, the limit and the fix.
-   */
-  void check(const double mean_particle_diameter) const;
-
-  /** What the region must become to contain damage at @p x (for the
-   *  bridging zone's damage message). */
-  template <int dim> std::string advice(const dealii::Point<dim> &x) const;
-};
 } // namespace Coupling

@@ -8,23 +8,27 @@
 using Coupling::DemRegion;
 using P2 = dealii::Point<2>;
 
-namespace {
-DemRegion band() {
-  DemRegion r;
-  r.shape = DemRegion::Shape::band;
-  r.ramp = DemRegion::Ramp::linear;
-  r.disk_diameter = 0.1;
-  r.band_width = 0.02;
-  r.zone_radius = 0.015;
-  r.overlap_width = 0.006;
-  return r;
-}
+namespace
+{
+  DemRegion
+  band()
+  {
+    DemRegion r;
+    r.shape         = DemRegion::Shape::band;
+    r.ramp          = DemRegion::Ramp::linear;
+    r.disk_diameter = 0.1;
+    r.band_width    = 0.02;
+    r.zone_radius   = 0.015;
+    r.overlap_width = 0.006;
+    return r;
+  }
 } // namespace
 
 // Band |x| <= 10 mm joined to disks of 15 mm at (0, +-50 mm), overlap 6 mm:
 // alpha = 1 inside, 1 - d/W in the overlap (linear), 0 beyond; the crushed
 // zones widen the DEM region near the platens.
-TEST(DemRegion, BandWithCrushedZonesLinearRamp) {
+TEST(DemRegion, BandWithCrushedZonesLinearRamp)
+{
   const auto r = band();
   EXPECT_EQ(r.alpha(P2(0., 0.)), 1.);
   EXPECT_EQ(r.alpha(P2(0.01, 0.)), 1.);
@@ -41,7 +45,8 @@ TEST(DemRegion, BandWithCrushedZonesLinearRamp) {
 
 // The cubic ramp 3 s^2 - 2 s^3 takes the same values at the edges and the
 // middle, with zero slope at both edges (central differences).
-TEST(DemRegion, CubicRampIsSmooth) {
+TEST(DemRegion, CubicRampIsSmooth)
+{
   auto r = band();
   r.ramp = DemRegion::Ramp::cubic;
   EXPECT_NEAR(r.alpha(P2(0.013, 0.)), 0.5, 1e-12);
@@ -52,11 +57,12 @@ TEST(DemRegion, CubicRampIsSmooth) {
 }
 
 // Disk of radius r and the whole disk.
-TEST(DemRegion, DiskAndWholeDisk) {
+TEST(DemRegion, DiskAndWholeDisk)
+{
   DemRegion r;
-  r.shape = DemRegion::Shape::disk;
-  r.ramp = DemRegion::Ramp::linear;
-  r.zone_radius = 0.01;
+  r.shape         = DemRegion::Shape::disk;
+  r.ramp          = DemRegion::Ramp::linear;
+  r.zone_radius   = 0.01;
   r.overlap_width = 0.004;
   EXPECT_EQ(r.alpha(P2(0.006, 0.008)), 1.); // |x| = 10 mm
   EXPECT_NEAR(r.alpha(dealii::Point<3>(0., 0.012, 0.003)), 0.5, 1e-12);
@@ -67,22 +73,24 @@ TEST(DemRegion, DiskAndWholeDisk) {
 
 // An overlap narrower than 3 mean diameters, a band that leaves no FE far
 // field, and the damage advice name the entry and the needed value.
-TEST(DemRegion, ChecksAndAdvice) {
+TEST(DemRegion, ChecksAndAdvice)
+{
   auto r = band();
   EXPECT_NO_THROW(r.check(0.002));
-  try {
-    r.check(0.0025); // 3 x 2.5 mm = 7.5 mm > 6 mm
-    FAIL();
-  } catch (const dealii::ExceptionBase &e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("DEM region/Overlap width = 0.006"), std::string::npos)
-        << what;
-    EXPECT_NE(what.find("0.0075"), std::string::npos) << what;
-  }
+  try
+    {
+      r.check(0.0025); // 3 x 2.5 mm = 7.5 mm > 6 mm
+      FAIL();
+    }
+  catch (const dealii::ExceptionBase &e)
+    {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("DEM region/Overlap width = 0.006"), std::string::npos) << what;
+      EXPECT_NE(what.find("0.0075"), std::string::npos) << what;
+    }
   r.band_width = 0.09;
   EXPECT_THROW(r.check(0.001), dealii::ExceptionBase);
-  r = band();
+  r                   = band();
   const std::string a = r.advice(P2(0.012, 0.));
-  EXPECT_NE(a.find("Band width' to at least 0.036"), std::string::npos)
-      << a; // 2 (12 + 6) mm
+  EXPECT_NE(a.find("Band width' to at least 0.036"), std::string::npos) << a; // 2 (12 + 6) mm
 }
