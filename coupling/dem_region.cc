@@ -114,6 +114,23 @@ namespace Coupling
     return s.str();
   }
 
+  std::string
+  far_field_constants_warning(const double E_given, const double nu_given, const double E_measured,
+                              const double nu_measured, const double tolerance)
+  {
+    const double dE  = std::abs(E_given - E_measured) / E_measured;
+    const double dnu = std::abs(nu_given - nu_measured) / std::max(std::abs(nu_measured), 0.05);
+    if (dE <= tolerance && dnu <= tolerance)
+      return "";
+    std::ostringstream s;
+    s.precision(4);
+    s << "Far field: the given E = " << E_given << " Pa and nu = " << nu_given
+      << " differ from those measured on the packing (E = " << E_measured << " Pa, nu = " << nu_measured
+      << ") by " << 100. * dE << " % and " << 100. * dnu << " % (more than " << 100. * tolerance
+      << " %); the overlap will reflect waves and distort stresses. Use the measured values.";
+    return s.str();
+  }
+
   template double
   DemRegion::distance<2>(const dealii::Point<2> &) const;
   template double

@@ -72,4 +72,15 @@ namespace Coupling
     std::string
     advice(const dealii::Point<dim> &x) const;
   };
+  /**
+   * The far field must carry the packing's own elastic constants (DESIGN.md
+   * §4). Compare user-given E (Pa) and nu with the ones measured on the
+   * packing (e.g. by coupling/elastic_calibration): a warning text naming
+   * both when either differs by more than @p tolerance (relative; nu by
+   * |nu_given - nu_measured| / max(|nu_measured|, 0.05)), empty otherwise.
+   */
+  std::string
+  far_field_constants_warning(const double youngs_modulus_given, const double poisson_ratio_given,
+                              const double youngs_modulus_measured, const double poisson_ratio_measured,
+                              const double tolerance = 0.05);
 } // namespace Coupling

@@ -94,3 +94,14 @@ TEST(DemRegion, ChecksAndAdvice)
   const std::string a = r.advice(P2(0.012, 0.));
   EXPECT_NE(a.find("Band width' to at least 0.036"), std::string::npos) << a; // 2 (12 + 6) mm
 }
+
+// Far-field constants given by the user against the measured ones: silent
+// within 5 %, a warning naming both pairs beyond.
+TEST(DemRegion, FarFieldConstantsWarning)
+{
+  EXPECT_EQ(Coupling::far_field_constants_warning(16.9e9, 0.252, 16.7e9, 0.25), "");
+  const std::string w = Coupling::far_field_constants_warning(20e9, 0.25, 16.7e9, 0.25);
+  EXPECT_NE(w.find("1.67e+10"), std::string::npos) << w;
+  EXPECT_NE(w.find("2e+10"), std::string::npos) << w;
+  EXPECT_NE(Coupling::far_field_constants_warning(16.7e9, 0.3, 16.7e9, 0.25), "");
+}
