@@ -286,9 +286,13 @@ TEST(PlatenContact, FrictionAndHistoryAcrossFacets)
       EXPECT_NEAR(-c.normal_force, F_n, 1e-9 * F_n);
       // the particle moves +x relative to the platen: friction on it points -x
       if (s < 0.99 * s_stick)
-        EXPECT_NEAR(dem.particles.force[0][0], -k_s * s, 1e-9 * k_s * s) << "step " << step;
+        {
+          EXPECT_NEAR(dem.particles.force[0][0], -k_s * s, 1e-9 * k_s * s) << "step " << step;
+        }
       else if (s > 1.01 * s_stick)
-        EXPECT_NEAR(dem.particles.force[0][0], -mu * F_n, 1e-9 * F_n) << "step " << step;
+        {
+          EXPECT_NEAR(dem.particles.force[0][0], -mu * F_n, 1e-9 * F_n) << "step " << step;
+        }
     }
   // the stick phase (s_stick = 2.5 mu delta = 2 um) extends past the node at 0.5 mm
   EXPECT_TRUE(crossed_sticking);

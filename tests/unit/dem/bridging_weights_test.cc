@@ -186,7 +186,9 @@ TYPED_TEST(BridgingWeightsTest, GradedWeightsConserveMomentumAndEnergy)
               "weights %.3g, none %.3g\n",
               a.energy().balance_error(), v.energy().balance_error());
   if (dim == 2)
-    EXPECT_LT(a.energy().balance_error(), 1e-4);
+    {
+      EXPECT_LT(a.energy().balance_error(), 1e-4);
+    }
   EXPECT_LT(a.energy().balance_error(), 1.5 * v.energy().balance_error() + 1e-5);
 }
 
