@@ -127,6 +127,14 @@ if(TARGET carneiro)
   set_tests_properties(sweep_example PROPERTIES TIMEOUT 300)
 endif()
 
+# Hybrid disk: the damage watch stops a run whose DEM band is too narrow, naming the entries.
+if(TARGET carneiro)
+  add_test(NAME hybrid_damage_watch
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/hybrid_damage_test.sh $<TARGET_FILE:carneiro>
+            ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/hybrid_damage_test)
+  set_tests_properties(hybrid_damage_watch PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
+endif()
+
 # Bad input at the program level: exit code 1, a message naming the entry or
 # file and what is allowed, no summary written, for every example scene.
 if(TARGET carneiro)

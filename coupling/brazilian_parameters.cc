@@ -135,6 +135,33 @@ namespace Coupling
     prm.declare_entry("Ramp time", "1e-4", Double(0.), "Smooth start of the platen speed, s.");
     prm.leave_subsection();
 
+    prm.enter_subsection("DEM region");
+    prm.declare_entry("Shape", "whole disk", Selection("whole disk|band"),
+                      "whole disk: particles everywhere (no far field); band: particles only in a band of "
+                      "'Band width' along the loaded diameter joined to crushed zones of 'Zone radius' under the "
+                      "platens, plus the overlap; an elastic FE far field (subsection Far field) elsewhere (2D).");
+    prm.declare_entry("Band width", "0.01", Double(0.), "Width w of the DEM band along the loaded diameter, m.");
+    prm.declare_entry("Zone radius", "0.005", Double(0.), "Radius r of the DEM zones around the platen contacts, m.");
+    prm.declare_entry("Overlap width", "0.004", Double(0.),
+                      "Width W of the bridging overlap around the DEM region, m (>= 3 mean particle diameters).");
+    prm.declare_entry("Ramp", "cubic", Selection("linear|cubic"),
+                      "Bridging weight across the overlap: linear or cubic (zero slope at both edges).");
+    prm.leave_subsection();
+    prm.enter_subsection("Far field");
+    prm.declare_entry("Constraint", "weak", Selection("weak|strong"),
+                      "Lagrange-multiplier tie of the velocities in the overlap: weak (one multiplier per FE node) "
+                      "or strong (one per overlap particle).");
+    prm.declare_entry("Mesh refinements", "4", Integer(1, 8),
+                      "Uniform refinements of the far-field disk mesh (4: cells of about D/40).");
+    prm.declare_entry("Young's modulus", "0", Double(0.),
+                      "E of the far field, Pa (plane stress); 0: measured on the packing (recommended).");
+    prm.declare_entry("Poisson's ratio", "-1", Double(-1., 0.49),
+                      "nu of the far field; -1: measured on the packing (recommended).");
+    prm.declare_entry("Calibration strain", "1e-4", Double(1e-7, 1e-3),
+                      "Strain amplitude of the elastic calibration of the packing.");
+    prm.declare_entry("Stop on damage", "true", Bool(),
+                      "Stop when a bond softens or breaks in the overlap (the far field is elastic).");
+    prm.leave_subsection();
     prm.enter_subsection("Loading");
     prm.declare_entry("Stop load fraction", "0.5", Double(0., 1.),
                       "Stop after the peak once the load falls below this fraction of the peak load.");
@@ -216,6 +243,22 @@ namespace Coupling
                                    " m/s is far from quasi-static for this disk (more than 5% of D per 0.1 ms); "
                                    "lower it."));
 
+    prm.enter_subsection("DEM region");
+    hybrid.region.shape = prm.get("Shape") == "band" ? DemRegion::Shape::band : DemRegion::Shape::whole_disk;
+    hybrid.region.band_width    = prm.get_double("Band width");
+    hybrid.region.zone_radius   = prm.get_double("Zone radius");
+    hybrid.region.overlap_width = prm.get_double("Overlap width");
+    hybrid.region.ramp = prm.get("Ramp") == "linear" ? DemRegion::Ramp::linear : DemRegion::Ramp::cubic;
+    hybrid.region.disk_diameter = diameter;
+    prm.leave_subsection();
+    prm.enter_subsection("Far field");
+    hybrid.constraint = prm.get("Constraint") == "strong" ? BridgingConstraint::strong : BridgingConstraint::weak;
+    hybrid.refinements        = static_cast<unsigned int>(prm.get_integer("Mesh refinements"));
+    hybrid.youngs_modulus     = prm.get_double("Young's modulus");
+    hybrid.poisson_ratio      = prm.get_double("Poisson's ratio");
+    hybrid.calibration_strain = prm.get_double("Calibration strain");
+    hybrid.stop_on_damage     = prm.get_bool("Stop on damage");
+    prm.leave_subsection();
     prm.enter_subsection("Loading");
     stop_load_fraction = prm.get_double("Stop load fraction");
     max_platen_strain  = prm.get_double("Maximum platen strain");

@@ -204,8 +204,27 @@ namespace Coupling
         place_platens();
         if (prm_.time_step > 0.)
           a.set_time_step(prm_.time_step);
+        if (prm_.hybrid.enabled())
+          {
+            AssertThrow(!platens_, dealii::ExcMessage("A hybrid disk (DEM region/Shape = band) with FE platens is not "
+                                                      "available yet; use Platens/Type = rigid flat or rigid jaw."));
+            hybrid_ = std::make_unique<HybridDisk<dim>>(prm_.hybrid, a, prm_.diameter, prm_.thickness,
+                                                        result.packing.porosity, prm_.local_damping);
+            if (!hybrid_->warning().empty())
+              std::cerr << hybrid_->warning() << std::endl;
+            if (!prm_.quiet)
+              std::cout << "  hybrid disk: " << a.particles.size() << " of " << hybrid_->n_particles_all()
+                        << " particles kept, " << hybrid_->n_overlap_particles() << " in the overlap, "
+                        << hybrid_->n_dofs() << " far-field DoFs; far field E = " << hybrid_->youngs_modulus() / 1e9
+                        << " GPa, nu = " << hybrid_->poisson_ratio() << " (measured: " << hybrid_->measured().summary()
+                        << ")" << std::endl;
+            result.n_particles = a.particles.size();
+            result.n_bonds     = a.bonds.size();
+          }
         a.reset_clock();
         a.reset_energy_accounting();
+        if (hybrid_)
+          hybrid_->reset_energy_accounting();
         crack_type.assign(a.bonds.size(), -1);
       }
     else
@@ -213,6 +232,9 @@ namespace Coupling
         AssertThrow(!fe_platens(),
                     dealii::ExcMessage("--resume: checkpoints do not hold the state of FE platens (Platens/Type = FE "
                                        "flat, FE jaw or mesh); rerun the scene from the start."));
+        AssertThrow(!prm_.hybrid.enabled(),
+                    dealii::ExcMessage("--resume: checkpoints do not hold the state of a hybrid disk's far field "
+                                       "(DEM region/Shape = band); rerun the scene from the start."));
         AssertThrow(std::filesystem::exists(resume_from),
                     dealii::ExcMessage("--resume: there is no checkpoint '" + resume_from +
                                        "'; a run writes one every Output/Checkpoint interval steps, when it is "
@@ -271,6 +293,8 @@ namespace Coupling
       vtu->write(a, crack_type);
       if (platens_)
         platens_->write_vtu(dir, a.time());
+      if (hybrid_)
+        hybrid_->write_vtu(dir, a.time());
     };
 
     std::ofstream events(dir + "/events.csv");
@@ -295,8 +319,8 @@ namespace Coupling
     if (resume_from.empty())
       frame();
     auto checkpoint = [&]() {
-      if (platens_)
-        return; // FE platen state is not checkpointed (--resume refuses such runs)
+      if (platens_ || hybrid_)
+        return; // FE state is not checkpointed (--resume refuses such runs)
       std::map<std::string, std::vector<double>> x;
       x["scene"] = {peak, disp_at_peak, static_cast<double>(peak_step), peak_time,
                     static_cast<double>(result.broken_at_peak), static_cast<double>(broken_now),
@@ -329,6 +353,8 @@ namespace Coupling
           r.contact_load_bottom = platens_->contact_load(false);
           r.balance_error       = platens_->energy(a).balance_error;
         }
+      if (hybrid_)
+        r.balance_error = hybrid_->balance_error();
       result.records.push_back(r);
     };
     double last_print = 0.;
@@ -341,6 +367,8 @@ namespace Coupling
         const auto t_step = std::chrono::steady_clock::now();
         if (platens_)
           platens_->step(a);
+        else if (hybrid_)
+          hybrid_->step();
         else
           a.step();
         time_stepping += seconds_since(t_step);
@@ -409,9 +437,9 @@ namespace Coupling
         if (interrupted_ && interrupted_())
           {
             checkpoint();
-            if (platens_)
+            if (platens_ || hybrid_)
               throw RunInterrupted("interrupted at step " + std::to_string(a.step_number()) +
-                                   "; runs with FE platens write no checkpoint and cannot be resumed");
+                                   "; runs with FE platens or a far field write no checkpoint and cannot be resumed");
             throw RunInterrupted("interrupted at step " + std::to_string(a.step_number()) +
                                  "; checkpoint written to " + dir + "/checkpoint.h5; continue with --resume " + dir);
           }
@@ -449,7 +477,9 @@ namespace Coupling
     result.nominal_strength     = 2. * peak / (M_PI * D * t);
     result.displacement_at_peak = disp_at_peak;
     result.broken_at_end        = broken_now;
-    result.energy_balance_error = platens_ ? platens_->energy(a).balance_error : a.energy().balance_error();
+    result.energy_balance_error = platens_ ? platens_->energy(a).balance_error :
+                                  hybrid_  ? hybrid_->balance_error() :
+                                             a.energy().balance_error();
     if (platens_)
       {
         const auto parts = platens_->timings();
@@ -590,7 +620,7 @@ namespace Coupling
         << "  \"thickness_m\": " << t << ",\n"
         << "  \"n_particles\": " << result.n_particles << ",\n"
         << "  \"n_bonds\": " << result.n_bonds << ",\n"
-        << "  \"n_fe_dofs\": " << (platens_ ? platens_->n_dofs() : 0) << ",\n"
+        << "  \"n_fe_dofs\": " << (platens_ ? platens_->n_dofs() : 0) + (hybrid_ ? hybrid_->n_dofs() : 0) << ",\n"
         << "  \"packing_porosity\": " << result.packing.porosity << ",\n"
         << "  \"packing_mean_coordination\": " << result.packing.mean_coordination << ",\n"
         << "  \"time_step_s\": " << result.time_step << ",\n"
@@ -618,7 +648,7 @@ namespace Coupling
         << "  \"crack_spans_disk_before_peak\": " << (verdict.crack_spans_disk_before_peak ? "true" : "false")
         << ",\n"
         << "  \"crack_front_direction\": " << json_string(verdict.front_direction) << ",\n"
-        << fe_platen_summary(result.peak_contact_load)
+        << fe_platen_summary(result.peak_contact_load) << (hybrid_ ? hybrid_->summary() : std::string())
         << "  \"energy_balance_error\": " << result.energy_balance_error << "\n"
         << "}\n";
     }

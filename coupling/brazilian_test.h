@@ -12,6 +12,7 @@
 #pragma once
 
 #include <coupling/fe_platens.h>
+#include <coupling/hybrid_disk.h>
 #include <dem/assembly.h>
 #include <dem/material.h>
 #include <dem/packing.h>
@@ -83,6 +84,7 @@ namespace Coupling
     double     platen_speed      = 0.05; ///< each platen, m/s
     double     ramp_time         = 1e-4; ///< smooth start, s
     FePlatenParameters fe_platens;       ///< Platens/FE (Type = FE flat, FE jaw, mesh)
+    HybridParameters   hybrid;           ///< DEM region and Far field (hybrid disk)
 
     double        stop_load_fraction    = 0.5;  ///< stop after the peak when P < fraction * P_max
     double        max_platen_strain     = 0.05; ///< stop when the platen–platen displacement / D exceeds this
@@ -205,5 +207,6 @@ namespace Coupling
     std::size_t              top_ = 0, bottom_ = 1;
     /** Elastic platens (Type = FE flat, FE jaw, mesh); null for rigid platens. */
     std::unique_ptr<FePlatens<dim>> platens_;
+    std::unique_ptr<HybridDisk<dim>> hybrid_;
   };
 } // namespace Coupling

@@ -1,0 +1,219 @@
+#include <coupling/hybrid_disk.h>
+
+#include <dem/vtu_writer.h>
+#include <fem/meshes.h>
+
+#include <deal.II/base/exceptions.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace Coupling
+{
+  template <int dim>
+  void
+  keep_particles(DEM::BondedAssembly<dim> &a, const std::vector<std::uint8_t> &keep)
+  {
+    auto &            P = a.particles;
+    const std::size_t n = P.size();
+    AssertThrow(keep.size() == n, dealii::ExcMessage("keep_particles: one flag per particle is needed."));
+    std::vector<std::uint32_t> index(n, ~std::uint32_t(0));
+    std::size_t                m = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (keep[i])
+        {
+          index[i]              = static_cast<std::uint32_t>(m);
+          P.position[m]         = P.position[i];
+          P.velocity[m]         = P.velocity[i];
+          P.angular_velocity[m] = P.angular_velocity[i];
+          P.force[m]            = P.force[i];
+          P.torque[m]           = P.torque[i];
+          P.radius[m]           = P.radius[i];
+          P.mass[m]             = P.mass[i];
+          P.inertia[m]          = P.inertia[i];
+          P.material[m]         = P.material[i];
+          P.id[m]               = P.id[i];
+          P.fixed[m]            = P.fixed[i];
+          ++m;
+        }
+    P.position.resize(m);
+    P.velocity.resize(m);
+    P.angular_velocity.resize(m);
+    P.force.resize(m);
+    P.torque.resize(m);
+    P.radius.resize(m);
+    P.mass.resize(m);
+    P.inertia.resize(m);
+    P.material.resize(m);
+    P.id.resize(m);
+    P.fixed.resize(m);
+    std::size_t k = 0;
+    for (std::size_t b = 0; b < a.bonds.size(); ++b)
+      {
+        const auto &bd = a.bonds[b];
+        if (index[bd.a] == ~std::uint32_t(0) || index[bd.b] == ~std::uint32_t(0))
+          continue;
+        a.bonds[k]   = bd;
+        a.bonds[k].a = index[bd.a];
+        a.bonds[k].b = index[bd.b];
+        ++k;
+      }
+    a.bonds.resize(k);
+    a.initialize();
+  }
+
+  template <int dim>
+  HybridDisk<dim>::HybridDisk(const HybridParameters &parameters, DEM::BondedAssembly<dim> &a,
+                              const double diameter, const double thickness, const double porosity,
+                              const double local_damping)
+    : dem_(a)
+    , prm_(parameters)
+  {
+    AssertThrow(dim == 2,
+                dealii::ExcMessage("DEM region/Shape = band or disk (a hybrid disk with an FE far field) is "
+                                   "available in 2D only so far; use Dimension = 2 or DEM region/Shape = whole disk."));
+    AssertThrow(prm_.enabled(), dealii::ExcMessage("HybridDisk: DEM region/Shape = whole disk needs no far field."));
+    auto &P = a.particles;
+    n_all_  = P.size();
+    double mean_r = 0.;
+    for (std::size_t i = 0; i < P.size(); ++i)
+      mean_r += P.radius[i];
+    mean_r /= std::max<std::size_t>(1, P.size());
+    prm_.region.disk_diameter = diameter;
+    prm_.region.check(2. * mean_r);
+    AssertThrow(prm_.region.shape == DemRegion::Shape::band,
+                dealii::ExcMessage("DEM region/Shape = disk leaves the platen contacts in the FE far field, but the "
+                                   "platens act on particles only; use Shape = band (a band along the loaded "
+                                   "diameter joined to crushed zones under the platens)."));
+
+    // far-field constants: measured on the whole packing, or given (with a warning)
+    ElasticCalibrationParameters cal;
+    cal.strain = prm_.calibration_strain;
+    measured_  = measure_elastic_constants<dim>(a, cal);
+    E_         = prm_.youngs_modulus > 0. ? prm_.youngs_modulus : measured_.youngs_modulus;
+    nu_        = prm_.poisson_ratio >= 0. ? prm_.poisson_ratio : measured_.poisson_ratio;
+    if (prm_.youngs_modulus > 0. || prm_.poisson_ratio >= 0.)
+      warning_ = far_field_constants_warning(E_, nu_, measured_.youngs_modulus, measured_.poisson_ratio);
+
+    // particles only where alpha > 0
+    std::vector<std::uint8_t> keep(P.size());
+    for (std::size_t i = 0; i < P.size(); ++i)
+      {
+        dealii::Point<dim> x;
+        for (int d = 0; d < dim; ++d)
+          x[d] = P.position[i][d];
+        keep[i] = prm_.region.has_particles(x) ? 1 : 0;
+      }
+    keep_particles(a, keep);
+
+    // the far field: the whole disk, weighted by 1 - alpha
+    FEM::ElasticSolidParameters fp;
+    fp.youngs_modulus   = E_;
+    fp.poisson_ratio    = nu_;
+    fp.density          = a.materials().front().density * (1. - porosity);
+    fp.degree           = 1;
+    fp.plane_model      = FEM::Analytical::PlaneModel::plane_stress;
+    fp.thickness        = thickness;
+    fp.local_damping    = local_damping;
+    fp.time_step_safety = a.settings().time_step_safety;
+    fe_                 = std::make_unique<FEM::ElasticSolid<dim>>(fp, MPI_COMM_WORLD);
+    typename BridgingZone<dim>::Settings zs;
+    zs.constraint     = prm_.constraint;
+    zs.stop_on_damage = prm_.stop_on_damage;
+    const DemRegion region = prm_.region;
+    zone_ = std::make_unique<BridgingZone<dim>>(
+      zs, a, *fe_, [region](const dealii::Point<dim> &x) { return region.alpha(x); },
+      [region](const dealii::Point<dim> &x) { return region.advice(x); });
+    FEM::DiskMeshParameters mp;
+    mp.radius               = 0.5 * diameter;
+    mp.thickness            = thickness;
+    mp.half_angle           = M_PI / 4.; // arcs are not loaded: no local refinement, no hanging nodes
+    mp.n_global_refinements = prm_.refinements;
+    mp.min_elements_per_arc = 1;
+    FEM::make_disk<dim>(fe_->triangulation(), mp);
+    fe_->setup();
+    fe_->initialize_dynamics();
+    zone_->initialize();
+    reset_energy_accounting();
+  }
+
+  template <int dim>
+  void
+  HybridDisk<dim>::reset_energy_accounting()
+  {
+    initial_energy_    = zone_->total_energy() + zone_->dissipated_energy();
+    initial_wall_work_ = dem_.energy().boundary_work;
+  }
+
+  template <int dim>
+  HybridDisk<dim>::~HybridDisk() = default;
+
+  template <int dim>
+  void
+  HybridDisk<dim>::step()
+  {
+    zone_->step();
+  }
+
+  template <int dim>
+  double
+  HybridDisk<dim>::balance_error() const
+  {
+    const double lhs   = initial_energy_ + dem_.energy().boundary_work - initial_wall_work_;
+    const double rhs   = zone_->total_energy() + zone_->dissipated_energy();
+    const double scale = std::max({std::abs(lhs), std::abs(rhs), 1e-300});
+    return std::abs(lhs - rhs) / scale;
+  }
+
+  template <int dim>
+  void
+  HybridDisk<dim>::write_vtu(const std::string &directory, const double time)
+  {
+    if (!pvd_)
+      pvd_ = std::make_unique<DEM::PvdCollection>(directory + "/far_field.pvd");
+    const std::string record = fe_->write_vtu(directory + "/vtu", "far_field", n_frames_++);
+    pvd_->add(time, record.substr(directory.size() + 1));
+  }
+
+  template <int dim>
+  std::size_t
+  HybridDisk<dim>::n_dofs() const
+  {
+    return fe_->n_dofs();
+  }
+
+  template <int dim>
+  std::size_t
+  HybridDisk<dim>::n_overlap_particles() const
+  {
+    return zone_->n_overlap_particles();
+  }
+
+  template <int dim>
+  std::string
+  HybridDisk<dim>::summary() const
+  {
+    std::ostringstream s;
+    s << std::setprecision(10);
+    s << "  \"hybrid\": true,\n"
+      << "  \"hybrid_particles_of_the_whole_disk\": " << n_all_ << ",\n"
+      << "  \"hybrid_overlap_particles\": " << zone_->n_overlap_particles() << ",\n"
+      << "  \"hybrid_multipliers\": " << zone_->n_multipliers() << ",\n"
+      << "  \"far_field_youngs_modulus_Pa\": " << E_ << ",\n"
+      << "  \"far_field_poisson_ratio\": " << nu_ << ",\n"
+      << "  \"measured_youngs_modulus_Pa\": " << measured_.youngs_modulus << ",\n"
+      << "  \"measured_poisson_ratio\": " << measured_.poisson_ratio << ",\n"
+      << "  \"measured_tension_compression_ratio\": " << measured_.tension_compression_ratio << ",\n"
+      << "  \"far_field_warning\": \"" << warning_ << "\",\n";
+    return s.str();
+  }
+
+  template class HybridDisk<2>;
+  template class HybridDisk<3>;
+  template void
+  keep_particles<2>(DEM::BondedAssembly<2> &, const std::vector<std::uint8_t> &);
+  template void
+  keep_particles<3>(DEM::BondedAssembly<3> &, const std::vector<std::uint8_t> &);
+} // namespace Coupling

@@ -1,0 +1,138 @@
+/**
+ * @file hybrid_disk.h
+ * A hybrid Brazilian disk: particles only in the DEM region (DemRegion: the
+ * loaded band and the crushed zones under the platens, or a central disk)
+ * plus its overlap, an elastic FE far field of the whole disk carrying the
+ * packing's own measured elastic constants, and a BridgingZone tying the two
+ * in the overlap (DESIGN.md §3–4).
+ *
+ * Built from a generated all-particle disk: the elastic constants are
+ * measured on it (coupling/elastic_calibration.h), then the particles with
+ * alpha = 0 are removed with their bonds, the far field is meshed (a disk of
+ * quadrilaterals without hanging nodes, plane stress with the disk thickness
+ * in 2D) and weighted by 1 − alpha, and the multiplier system is factorised.
+ * The platens act on the particles (the DEM region must reach the platen
+ * contacts: DemRegion::band or whole_disk).
+ */
+#pragma once
+
+#include <coupling/bridging_zone.h>
+#include <coupling/dem_region.h>
+#include <coupling/elastic_calibration.h>
+
+#include <dem/assembly.h>
+
+#include <memory>
+#include <string>
+
+namespace DEM
+{
+  class PvdCollection;
+}
+
+namespace Coupling
+{
+  /** DEM region and Far field subsections of a Brazilian scene. */
+  struct HybridParameters
+  {
+    DemRegion          region;           ///< shape whole_disk = no far field
+    BridgingConstraint constraint = BridgingConstraint::weak;
+    unsigned int       refinements = 4;  ///< uniform refinements of the far-field disk mesh
+    double             youngs_modulus = 0.; ///< 0: measured on the packing
+    double             poisson_ratio  = -1.; ///< < 0: measured on the packing
+    double             calibration_strain = 1e-4;
+    bool               stop_on_damage = true;
+
+    bool
+    enabled() const
+    {
+      return region.shape != DemRegion::Shape::whole_disk;
+    }
+  };
+
+  template <int dim>
+  class HybridDisk
+  {
+  public:
+    /**
+     * Measure the constants on @p assembly (the whole disk), cut it down to
+     * the DEM region and overlap, and build the far field and the coupling.
+     * Call after the platens are placed (assembly initialised, walls set).
+     * @param porosity of the packing, for the far field's density rho (1 − n)
+     * @throws dealii::ExceptionBase for bad entries (named), a DEM region that
+     *         does not reach the platens, or a singular multiplier system.
+     */
+    HybridDisk(const HybridParameters &parameters, DEM::BondedAssembly<dim> &assembly, const double diameter,
+               const double thickness, const double porosity, const double local_damping);
+    ~HybridDisk();
+
+    /** One coupled step (DEM, FE, constraint projections, damage watch). */
+    void
+    step();
+
+    /** Start the energy balance from now (after the DEM's own reset). */
+    void
+    reset_energy_accounting();
+
+    /** |E0 + wall work − (coupled energy + dissipated)| / scale of the coupled system. */
+    double
+    balance_error() const;
+
+    /** Far-field fields as vtu/far_field_NNNN.pvtu with far_field.pvd. */
+    void
+    write_vtu(const std::string &directory, const double time);
+
+    std::size_t
+    n_dofs() const;
+    std::size_t
+    n_overlap_particles() const;
+    /** Particles of the whole disk before the cut. */
+    std::size_t
+    n_particles_all() const
+    {
+      return n_all_;
+    }
+    const ElasticConstants &
+    measured() const
+    {
+      return measured_;
+    }
+    double
+    youngs_modulus() const
+    {
+      return E_;
+    }
+    double
+    poisson_ratio() const
+    {
+      return nu_;
+    }
+    /** Empty, or the warning that given constants differ from the measured ones. */
+    const std::string &
+    warning() const
+    {
+      return warning_;
+    }
+    /** summary.json lines (each "  \"key\": value,\n"). */
+    std::string
+    summary() const;
+
+  private:
+    DEM::BondedAssembly<dim> &               dem_;
+    HybridParameters                          prm_;
+    ElasticConstants                          measured_;
+    double                                    E_ = 0., nu_ = 0.;
+    std::string                               warning_;
+    std::size_t                               n_all_ = 0;
+    std::unique_ptr<FEM::ElasticSolid<dim>>   fe_;
+    std::unique_ptr<BridgingZone<dim>>        zone_;
+    std::unique_ptr<DEM::PvdCollection>       pvd_;
+    unsigned int                              n_frames_ = 0;
+    double                                    initial_energy_ = 0., initial_wall_work_ = 0.;
+  };
+
+  /** Keep the particles with keep[i] != 0 and the bonds between them (indices remapped). */
+  template <int dim>
+  void
+  keep_particles(DEM::BondedAssembly<dim> &assembly, const std::vector<std::uint8_t> &keep);
+} // namespace Coupling
