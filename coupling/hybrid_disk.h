@@ -35,6 +35,10 @@ namespace Coupling
   /** DEM region and Far field subsections of a Brazilian scene. */
   struct HybridParameters
   {
+    HybridParameters()
+    {
+      region.shape = DemRegion::Shape::whole_disk; // all particles unless a scene asks for a far field
+    }
     DemRegion          region;           ///< shape whole_disk = no far field
     BridgingConstraint constraint = BridgingConstraint::weak;
     unsigned int       refinements = 4;  ///< uniform refinements of the far-field disk mesh
