@@ -22,6 +22,40 @@
 
 namespace Coupling
 {
+  namespace
+  {
+    /** Rigid-body spin of the particles about the z axis through their mass
+     *  centre (the disk axis), rad/s: sum m (r x v)_z / sum m (r_x^2 + r_y^2). */
+    template <int dim>
+    double
+    rigid_rotation_rate(const DEM::BondedAssembly<dim> &a)
+    {
+      const auto &P = a.particles;
+      double      m = 0., cx = 0., cy = 0., px = 0., py = 0.;
+      for (std::size_t i = 0; i < P.size(); ++i)
+        {
+          m += P.mass[i];
+          cx += P.mass[i] * P.position[i][0];
+          cy += P.mass[i] * P.position[i][1];
+          px += P.mass[i] * P.velocity[i][0];
+          py += P.mass[i] * P.velocity[i][1];
+        }
+      if (m <= 0.)
+        return 0.;
+      cx /= m;
+      cy /= m;
+      double L = 0., J = 0.;
+      for (std::size_t i = 0; i < P.size(); ++i)
+        {
+          const double rx = P.position[i][0] - cx, ry = P.position[i][1] - cy;
+          const double vx = P.velocity[i][0] - px / m, vy = P.velocity[i][1] - py / m;
+          L += P.mass[i] * (rx * vy - ry * vx);
+          J += P.mass[i] * (rx * rx + ry * ry);
+        }
+      return J > 0. ? L / J : 0.;
+    }
+  } // namespace
+
   template <int dim>
   BrazilianTest<dim>::BrazilianTest(const BrazilianParameters &parameters)
     : prm_(parameters)
@@ -193,6 +227,8 @@ namespace Coupling
     std::size_t   n_events_done = 0, broken_now = 0;
     double        peak = 0., disp_at_peak = 0., peak_time = 0., wall_time_before = 0.;
     std::uint64_t peak_step = 0;
+    std::vector<double> rim_speed; // per record: rigid-rotation rim speed, m/s
+    bool                spin_warned = false;
     std::vector<int>    crack_type;
     std::vector<double> event_annotation; // (displacement, load) per event
     std::vector<double> frames;           // (time, step) per VTU frame
@@ -269,6 +305,8 @@ namespace Coupling
           }
         for (const double v : x.at("crack_type"))
           crack_type.push_back(static_cast<int>(v));
+        if (x.count("rim_speed"))
+          rim_speed = x.at("rim_speed");
         event_annotation = x.at("event_annotation");
         frames           = x.at("frames");
         AssertThrow(crack_type.size() == a.bonds.size() && event_annotation.size() == 2 * n_events_done,
@@ -336,6 +374,7 @@ namespace Coupling
                                r.stored, r.boundary_work, r.dissipated, r.local_damping, r.viscous, r.friction,
                                r.bond_damage, r.balance_error});
       x["crack_type"].assign(crack_type.begin(), crack_type.end());
+      x["rim_speed"] = rim_speed;
       x["event_annotation"] = event_annotation;
       x["frames"]           = frames;
       a.save_state(dir + "/checkpoint.h5", x);
@@ -356,6 +395,22 @@ namespace Coupling
       if (hybrid_)
         r.balance_error = hybrid_->balance_error();
       result.records.push_back(r);
+      {
+        // before the peak (still loading): afterwards fragments may spin
+        const double rim = 0.5 * D * std::abs(rigid_rotation_rate(a));
+        rim_speed.push_back(rim);
+        if (0.5 * (pt + pb) >= 0.95 * peak && !spin_warned && rim > prm_.platen_speed)
+          {
+            spin_warned = true;
+            std::cerr << "Warning: the disk rotates as a rigid body (rim speed " << rim << " m/s, "
+                      << rim / prm_.platen_speed << "x the platen speed, at t = " << a.time()
+                      << " s): the platens cannot hold its rotation (Platens/Friction coefficient = "
+                      << prm_.platen_friction
+                      << "); the load is then not quasi-static. Give the platens friction (rock on steel: "
+                         "0.2-0.5)."
+                      << std::endl;
+          }
+      }
     };
     double last_print = 0.;
     EtaEstimate eta(prm_.max_platen_strain * D);
@@ -472,6 +527,9 @@ namespace Coupling
                       {"VTU frames", time_vtu},
                       {"checkpoints", time_checkpoint},
                       {"loading stage, total (this process)", seconds_since(t_run)}};
+    for (std::size_t k = 0; k < rim_speed.size() && k < result.records.size(); ++k)
+      if (result.records[k].step <= peak_step)
+        result.max_rigid_rim_speed = std::max(result.max_rigid_rim_speed, rim_speed[k]);
     result.steps                = a.step_number();
     result.peak_load            = peak;
     result.nominal_strength     = 2. * peak / (M_PI * D * t);
@@ -637,6 +695,7 @@ namespace Coupling
         << "  \"mean_platen_imbalance_before_peak\": " << result.mean_platen_imbalance_before_peak << ",\n"
         << "  \"max_platen_imbalance_before_peak\": " << result.max_platen_imbalance_before_peak << ",\n"
         << "  \"peak_time_over_wave_transit_time\": " << result.peak_time_over_transit_time << ",\n"
+        << "  \"max_rigid_rotation_rim_speed_m_s\": " << result.max_rigid_rim_speed << ",\n"
         << "  \"failure_scenario\": " << json_string(verdict.scenario) << ",\n"
         << "  \"failure_reason\": " << json_string(verdict.reason) << ",\n"
         << "  \"failure_nucleus_zone\": " << json_string(verdict.nucleus_zone) << ",\n"

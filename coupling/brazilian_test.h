@@ -157,6 +157,12 @@ namespace Coupling
     std::vector<std::pair<std::string, double>> timings; ///< wall time by part, s
     /** FE platens: peak of the mean contact-force load over all steps, N (0 for rigid platens). */
     double        peak_contact_load = 0.;
+    /** Largest rim speed |omega| D/2 of the disk's rigid-body rotation
+     *  (omega = sum m (r x v) / sum m |r|^2 about the mass centre, sampled at
+     *  the statistics rows before the peak), m/s.  Frictionless flat platens
+     *  cannot hold the rotation, and asymmetric contact couples spin the disk
+     *  up; above the platen speed the run prints a warning. */
+    double        max_rigid_rim_speed = 0.;
   };
 
   template <int dim>

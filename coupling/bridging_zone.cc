@@ -44,7 +44,7 @@ namespace Coupling
       std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> solver; // not copyable
       // work space (no allocation per step)
       Eigen::VectorXd     q, g, lambda, correction;
-      std::vector<double> fe_values, fe_delta;
+      std::vector<double> fe_values, fe_delta, fe_offset;
     };
 
     enum class Field
@@ -222,6 +222,7 @@ namespace Coupling
         c.reference.resize(c.fe_dofs.size());
         c.fe_values.assign(c.fe_dofs.size(), 0.);
         c.fe_delta.assign(c.fe_dofs.size(), 0.);
+        c.fe_offset.assign(c.fe_dofs.size(), 0.);
         fe.read_displacements(c.fe_dofs, c.fe_values);
         for (std::size_t j = 0; j < c.fe_dofs.size(); ++j)
           c.reference[j] = c.fe_values[j];
@@ -232,6 +233,8 @@ namespace Coupling
       }
 
     dem.set_time_step_limit(fe.stable_time_step());
+    // local damping sees the constraint forces (set by each projection)
+    dem.damping_force_offsets().assign(P.size(), DEM::Vector<dim>());
     events_seen = dem.events().size();
     damage.clear();
     initialized = true;
@@ -281,18 +284,33 @@ namespace Coupling
         // reach the half-step velocity too: x += dt v_1/2 then holds for the
         // corrected x and v_1/2 (RATTLE's first half kick)
         const double to_velocity = (field == Field::displacement && dt > 0.) ? 1. / dt : 0.;
+        // the constraint force of this projection, m dv / (h/2): the unbalanced
+        // force seen by the local damping of the next half kick is F + F_c
+        const double h        = dem.time_step();
+        const double to_force = (field == Field::velocity ? 1. : to_velocity) * 2. / h;
+        auto        &offset   = dem.damping_force_offsets();
         for (std::size_t k = 0; k < np; ++k)
           {
+            const std::uint32_t i = particles[k];
             if (field == Field::velocity)
-              P.velocity[particles[k]][comp] -= c.correction[k];
+              P.velocity[i][comp] -= c.correction[k];
             else
               {
-                P.position[particles[k]][comp] -= c.correction[k];
-                P.velocity[particles[k]][comp] -= to_velocity * c.correction[k];
+                P.position[i][comp] -= c.correction[k];
+                P.velocity[i][comp] -= to_velocity * c.correction[k];
               }
+            if (!offset.empty() && to_force > 0.)
+              offset[i][comp] = -P.mass[i] * to_force * c.correction[k];
           }
         for (std::size_t j = 0; j < c.fe_dofs.size(); ++j)
           c.fe_delta[j] = -c.correction[np + j];
+        if (!offset.empty() && to_force > 0.)
+          {
+            // the same for the FE DoFs: m_I dv_I / (h/2)
+            for (std::size_t j = 0; j < c.fe_dofs.size(); ++j)
+              c.fe_offset[j] = (c.inverse_mass[np + j] > 0. ? c.fe_delta[j] * to_force / c.inverse_mass[np + j] : 0.);
+            fe.set_damping_force_offsets(c.fe_dofs, c.fe_offset);
+          }
         if (field == Field::velocity)
           fe.add_to_velocities(c.fe_dofs, c.fe_delta);
         else

@@ -61,6 +61,18 @@ namespace Coupling
    * (the multipliers carry the load across the overlap).
    * Prescribed FE DoFs and fixed particles act as infinite masses.
    *
+   * Local damping: PFC damping acts on the unbalanced force, and for a tied
+   * DoF that is F + F_c with F_c the constraint force, not F alone (in
+   * quasi-static loading the multipliers carry the load across the overlap,
+   * so F alone is large at equilibrium).  Each projection's constraint force
+   * m dv/(h/2) is handed to the next half kick of both solids
+   * (DEM::BondedAssembly::damping_force_offsets(),
+   * FEM::ElasticSolid::set_damping_force_offsets()).  Damping |F| alone
+   * dragged the overlap like a viscous glue: on the 2D Brazilian disk
+   * (D = 50 mm, band 30 mm) the energy balance error grew to 2.8e-3 in 2e4
+   * steps (9.5 % at failure) and the disk was held against rigid rotation;
+   * with the constraint forces it is 3e-6, as without damping.
+   *
    * One step (step()):
    *   dem.begin_motion(); fe.begin_step(dt);  position projection;
    *   dem.begin_forces(); dem.end_step(); fe.end_step();  velocity projection;

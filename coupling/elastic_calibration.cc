@@ -25,6 +25,7 @@ namespace Coupling
           "(0, 1)");
     check(tolerance > 0. && tolerance <= 0.1, "Tolerance", tolerance, "(0, 0.1]");
     check(max_steps >= 100, "Maximum steps", static_cast<double>(max_steps), "[100, inf)");
+    check(local_damping >= 0. && local_damping < 1., "Local damping", local_damping, "[0, 1)");
   }
 
   std::string
@@ -121,6 +122,7 @@ namespace Coupling
 
     auto run_case = [&](const unsigned int k, const double sign) {
       DEM::BondedAssembly<dim> a = specimen;
+      a.set_local_damping(prm.local_damping);
       a.walls.clear();
       a.initialize();
       a.set_time_step(a.time_step() > 0. ? std::min(a.time_step(), a.stable_time_step()) : a.stable_time_step());

@@ -53,6 +53,10 @@ namespace Coupling
     double tolerance = 1e-4;
     /** Hard limit on the relaxation steps of one strain case. */
     std::uint64_t max_steps = 200000;
+    /** PFC local damping of the relaxations, in [0, 1): the calibration is
+     *  quasi-static whatever damping the specimen's own run uses (a dynamic
+     *  run with little damping would not settle). */
+    double local_damping = 0.7;
 
     /** @throws dealii::ExceptionBase naming the entry, the value and the range. */
     void

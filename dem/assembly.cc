@@ -384,6 +384,10 @@ namespace DEM
     const std::size_t n     = particles.size();
     const double      alpha = settings_.local_damping;
     const std::size_t nc    = n_chunks(n);
+    AssertThrow(damping_offset_.empty() || damping_offset_.size() == n,
+                dealii::ExcMessage("damping_force_offsets(): " + std::to_string(damping_offset_.size()) +
+                                   " offsets for " + std::to_string(n) + " particles."));
+    const bool offsets = !damping_offset_.empty() && alpha > 0.;
     chunk_sums_.assign(nc, {{0., 0., 0., 0.}});
 #pragma omp parallel for schedule(static) if (n >= settings_.min_parallel_size)
     for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(nc); ++c)
@@ -395,7 +399,13 @@ namespace DEM
             if (particles.fixed[i])
               continue;
             const Vector<dim> v0 = particles.velocity[i];
-            const Vector<dim> f  = damped(particles.force[i], v0, alpha);
+            Vector<dim>       f  = damped(particles.force[i], v0, alpha);
+            if (offsets)
+              {
+                // damp the unbalanced force F + F_offset; apply F + F_d
+                const Vector<dim> fr = particles.force[i] + damping_offset_[i];
+                f                    = particles.force[i] + (damped(fr, v0, alpha) - fr);
+              }
             const Vector<dim> v1 = v0 + (h / particles.mass[i]) * f;
             particles.velocity[i] = v1;
             const auto w0 = particles.angular_velocity[i];
@@ -777,17 +787,31 @@ namespace DEM
                   dealii::ExcMessage("Bridging weight of particle " + std::to_string(particles.id[i]) + " is " +
                                      std::to_string(alpha[i]) + ", outside [" +
                                      std::to_string(minimum_bridging_weight) + ", 1]."));
+    // mass weights: alpha_p raised to the largest weight of the particle's
+    // bonds, so that no particle has more weighted stiffness per weighted
+    // mass than unweighted and the stable step is not cut (with alpha_p alone
+    // a particle at the floor bonded to one at alpha = 0.1 would get 5.5x
+    // the stiffness per mass)
+    std::vector<double> mass_weight = alpha;
+    if (!alpha.empty())
+      for (const auto &bd : bonds)
+        {
+          const double wp      = 0.5 * (alpha[bd.a] + alpha[bd.b]);
+          mass_weight[bd.a] = std::max(mass_weight[bd.a], wp);
+          mass_weight[bd.b] = std::max(mass_weight[bd.b], wp);
+        }
     for (std::size_t i = 0; i < n; ++i)
       {
-        const double old_w = weight_.empty() ? 1. : weight_[i];
-        const double new_w = alpha.empty() ? 1. : alpha[i];
+        const double old_w = mass_weight_.empty() ? 1. : mass_weight_[i];
+        const double new_w = mass_weight.empty() ? 1. : mass_weight[i];
         if (new_w != old_w)
           {
             particles.mass[i] *= new_w / old_w;
             particles.inertia[i] *= new_w / old_w;
           }
       }
-    weight_ = alpha;
+    weight_      = alpha;
+    mass_weight_ = mass_weight;
     if (automatic_dt_ && n > 0)
       dt_ = stable_time_step();
   }
@@ -816,6 +840,15 @@ namespace DEM
     time_step_limit_ = limit;
     if (automatic_dt_ && particles.size() > 0)
       dt_ = stable_time_step();
+  }
+
+  template <int dim>
+  void
+  BondedAssembly<dim>::set_local_damping(const double alpha)
+  {
+    AssertThrow(alpha >= 0. && alpha < 1.,
+                dealii::ExcMessage("local damping = " + std::to_string(alpha) + ": must be in [0, 1)."));
+    settings_.local_damping = alpha;
   }
 
   template <int dim>

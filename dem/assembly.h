@@ -107,6 +107,22 @@ namespace DEM
     {
       return settings_;
     }
+    /** Change the PFC local damping coefficient (Settings::local_damping) from
+     *  the next step on, e.g. for a quasi-static relaxation of a copy of a
+     *  dynamic assembly. @throws if @p alpha is outside [0, 1). */
+    void
+    set_local_damping(const double alpha);
+    /** Forces not in particles.force that act on the particles all the same,
+     *  per particle, N: local damping uses |force + offset| as the unbalanced
+     *  force (the offset itself is not applied).  A bridging zone sets its
+     *  constraint forces here, so that a particle held in equilibrium by the
+     *  multipliers is not damped as if its internal force were unbalanced.
+     *  Empty (the default): no offsets.  Resize to particles.size() to use. */
+    std::vector<Vector<dim>> &
+    damping_force_offsets()
+    {
+      return damping_offset_;
+    }
     std::vector<Material> &
     materials()
     {
@@ -185,7 +201,8 @@ namespace DEM
     /** @name Bridging weights (Arlequin / bridging domain, DESIGN.md §4)
      *
      * A per-particle weight alpha_p in [minimum_bridging_weight, 1] scales the
-     * particle's mass and inertia; a per-pair weight
+     * particle's mass and inertia, raised to the largest weight of its bonds
+     * (see below); a per-pair weight
      * w_ab = (alpha_a + alpha_b) / 2 scales the force, torque, stored energy
      * and dissipation of every bond and point contact (a particle–wall contact
      * takes alpha_p).  The mean of the two weights is alpha at the middle of
@@ -194,8 +211,13 @@ namespace DEM
      * and a multiply per pair.  The laws run on the unweighted state (so
      * strengths, friction limits and softening are those of the full
      * material, and a bond in the overlap breaks at the same opening); only
-     * what they return is weighted.  Mass and stiffness are scaled alike, so
-     * the stable time step changes little.  Without weights (the default)
+     * what they return is weighted.  The mass weight max(alpha_p, w_ab over
+     * the particle's bonds) keeps every particle's weighted stiffness per
+     * weighted mass at or below the unweighted one, so the stable time step is
+     * not cut (with alpha_p alone a particle at the floor bonded to one at
+     * alpha = 0.1 gets 5.5x the stiffness per mass, and the hybrid Brazilian
+     * disk needed 1.5x the steps); the overlap then carries up to half a
+     * weight step of extra mass, which only the dynamics sees.  Without weights (the default)
      * every weight is exactly 1 and results are bit-identical to an
      * unweighted assembly.  Weights are not written to checkpoints (masses
      * are, weighted): a coupled scene re-creates them from its geometry.
@@ -366,6 +388,7 @@ namespace DEM
     check_stability();
 
     Settings              settings_;
+    std::vector<Vector<dim>> damping_offset_; ///< see damping_force_offsets()
     std::vector<Material> materials_;
     double                dt_           = 0.;
     double                time_step_limit_ = 0.;
@@ -398,6 +421,9 @@ namespace DEM
 
     /** Bridging weights alpha_p (empty: all 1). */
     std::vector<double> weight_;
+    /** Weights of the masses and inertias: max(alpha_p, weights of the
+     *  particle's bonds) (empty: all 1). */
+    std::vector<double> mass_weight_;
     /** Weight of the pair (a, b), or of particle a against a wall (b = a). */
     double
     pair_weight(const std::uint32_t a, const std::uint32_t b) const

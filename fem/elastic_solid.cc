@@ -168,6 +168,7 @@ namespace FEM
     Vector<double> internal_force; ///< K u, N
     Vector<double> net_force;      ///< C^T (f_ext - K u), zero on constrained DoFs, N
     Vector<double> point_forces;   ///< from add_point_force(), N
+    Vector<double> damping_offset; ///< set_damping_force_offsets(): empty or one per DoF, N
     Vector<double> prescribed_now; ///< g(t) at the current time, m
     double         step_dt = 0.;   ///< time step of the step begun by begin_step(), s
     bool           in_step = false;
@@ -457,7 +458,8 @@ namespace FEM
   {
     // Half kick with PFC local damping per nodal component, F_d = -alpha |F| sign(v);
     // the damping work over the kick is F_d . (v0 + v1)/2 h.
-    const double alpha = prm.local_damping;
+    const double alpha   = prm.local_damping;
+    const bool   offsets = damping_offset.size() == solution.size();
     for (types::global_dof_index i = 0; i < solution.size(); ++i)
       {
         if (constraints.is_constrained(i))
@@ -465,7 +467,7 @@ namespace FEM
         const double v0   = velocity[i];
         const double f    = net_force[i];
         const double sign = static_cast<double>((v0 > 0.) - (v0 < 0.));
-        const double fd   = -alpha * std::abs(f) * sign;
+        const double fd   = -alpha * std::abs(offsets ? f + damping_offset[i] : f) * sign;
         const double v1   = v0 + h * (f + fd) / lumped_mass[i];
         velocity[i]       = v1;
         energy.damping_work -= fd * 0.5 * (v0 + v1) * h;
@@ -1009,6 +1011,19 @@ namespace FEM
                                        const std::vector<double> &                 delta)
   {
     add_to_free_entries(impl->velocity, impl->constraints, dofs, delta);
+  }
+
+  template <int dim>
+  void
+  ElasticSolid<dim>::set_damping_force_offsets(const std::vector<types::global_dof_index> &dofs,
+                                               const std::vector<double>                   &offsets)
+  {
+    AssertThrow(dofs.size() == offsets.size(),
+                ExcMessage("set_damping_force_offsets(): one offset per DoF is needed."));
+    if (impl->damping_offset.size() != impl->solution.size())
+      impl->damping_offset.reinit(impl->solution.size());
+    for (std::size_t k = 0; k < dofs.size(); ++k)
+      impl->damping_offset[dofs[k]] = offsets[k];
   }
 
   template <int dim>

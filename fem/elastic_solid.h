@@ -335,6 +335,14 @@ namespace FEM
     /** v[dofs[k]] += delta[k] on free DoFs (constrained ones are left alone), m/s. */
     void
     add_to_velocities(const std::vector<dealii::types::global_dof_index> &dofs, const std::vector<double> &delta);
+    /** Forces acting on DoFs dofs[k] outside this solid (constraint forces of a
+     *  bridging zone), N: from now on the local damping of those DoFs uses
+     *  |F + offset| as the unbalanced force (the offset is not applied).  The
+     *  first call allocates one entry per DoF (zero elsewhere); no allocation
+     *  after that. */
+    void
+    set_damping_force_offsets(const std::vector<dealii::types::global_dof_index> &dofs,
+                              const std::vector<double>                           &offsets);
     /** values[k] = u[dofs[k]], m. */
     void
     read_displacements(const std::vector<dealii::types::global_dof_index> &dofs,
