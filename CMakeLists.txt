@@ -120,6 +120,11 @@ if(TARGET carneiro)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/resume_test.sh $<TARGET_FILE:carneiro>
             ${CMAKE_CURRENT_SOURCE_DIR}/tests/resume_small.prm ${CMAKE_CURRENT_BINARY_DIR}/resume_test)
   set_tests_properties(resume_after_interrupt PROPERTIES TIMEOUT 600)
+  # the same for a calibration scene (direct tension: grips, gauge and time series in the checkpoint)
+  add_test(NAME resume_after_interrupt_direct_tension
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/resume_test.sh $<TARGET_FILE:carneiro>
+            ${CMAKE_CURRENT_SOURCE_DIR}/tests/resume_tension_small.prm ${CMAKE_CURRENT_BINARY_DIR}/resume_tension_test)
+  set_tests_properties(resume_after_interrupt_direct_tension PROPERTIES TIMEOUT 600)
   # carneiro sweep: --jobs, collection into sweep.csv, restart, validation, a failing variant.
   add_test(NAME sweep_example
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/sweep_test.sh $<TARGET_FILE:carneiro>
@@ -145,7 +150,9 @@ if(TARGET carneiro)
             ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_fe_platens_2d.prm
             ${CMAKE_CURRENT_SOURCE_DIR}/apps/uniaxial_2d.prm ${CMAKE_CURRENT_SOURCE_DIR}/apps/direct_tension_2d.prm
             ${CMAKE_CURRENT_SOURCE_DIR}/apps/hondros_fe_2d.prm ${CMAKE_CURRENT_SOURCE_DIR}/apps/hondros_dem_2d.prm
-            ${CMAKE_CURRENT_SOURCE_DIR}/apps/packing_2d.prm)
+            ${CMAKE_CURRENT_SOURCE_DIR}/apps/packing_2d.prm
+            ${CMAKE_CURRENT_SOURCE_DIR}/apps/hondros_hybrid_2d.prm
+            ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_hybrid_2d.prm)
   set_tests_properties(bad_input_refused PROPERTIES TIMEOUT 1200)
 endif()
 

@@ -26,7 +26,13 @@ carneiro_example_of_kind(direct_tension_2d direct_tension_2d.prm calibration
   "Specimen/Width=0.0125;Specimen/Height=0.025")
 carneiro_example_of_kind(hondros_fe_2d hondros_fe_2d.prm hondros_fe "")
 carneiro_example_of_kind(hondros_dem_2d hondros_dem_2d.prm hondros_dem "")
+# DEM core in an FE far field (coupling/hybrid_setup.h), full size: about 12 s.
+carneiro_example_of_kind(hondros_hybrid_2d hondros_hybrid_2d.prm hondros_hybrid "")
 carneiro_example_of_kind(packing_2d packing_2d.prm packing "Disk/Diameter=0.025")
+# Hybrid disk (DEM band + crushed zones, FE far field): D = 40 mm with the band and zones
+# scaled to keep the process zone out of the overlap, platens twice as fast: about 45 s.
+carneiro_example(brazilian_hybrid_2d brazilian_hybrid_2d.prm
+  "Disk/Diameter=0.04;DEM region/Band width=0.028;DEM region/Zone radius=0.012;Platens/Speed=0.025;Output/VTU interval=0")
 # Elastic FE flat platens (steel), back faces driven: about 50 s.
 carneiro_example(brazilian_fe_platens_2d brazilian_fe_platens_2d.prm "Output/VTU interval=0")
 

@@ -12,6 +12,7 @@
 #include "sweep.h"
 
 #include <coupling/brazilian_test.h>
+#include <coupling/scene_output.h>
 
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/mpi.h>
@@ -204,9 +205,11 @@ main(int argc, char **argv)
         p.parse(prm);
       else
         {
-          AssertThrow(resume.empty(), dealii::ExcMessage("--resume: Scene = " + scene +
-                                                         " writes no checkpoints; run it again instead."));
           other_scene = Apps::make_scene(prm, scene);
+          AssertThrow(resume.empty() || other_scene->resumable(),
+                      dealii::ExcMessage("--resume: Scene = " + scene +
+                                         " writes no checkpoints (a short relaxation or generation); run it again "
+                                         "instead."));
           p.output_directory = other_scene->output_directory();
         }
     }
@@ -234,9 +237,9 @@ main(int argc, char **argv)
       used.close();
       std::signal(SIGINT, on_stop_signal);
       std::signal(SIGTERM, on_stop_signal);
+      const std::string checkpoint = resume.empty() ? std::string() : Coupling::checkpoint_file(resume);
       if (other_scene)
-        return other_scene->run([]() { return stop_requested != 0; });
-      const std::string checkpoint = resume.empty() ? std::string() : resume + "/checkpoint.h5";
+        return other_scene->run([]() { return stop_requested != 0; }, checkpoint);
       return p.dimension == 2 ? run_brazilian<2>(p, checkpoint) : run_brazilian<3>(p, checkpoint);
     }
   catch (const Coupling::RunFailed &e)

@@ -180,15 +180,19 @@ def stress_profiles(directory, summary):
         for comp, colour in [("xx", "tab:blue"), ("yy", "tab:red")]:
             ax.plot(rho, [float(r["hondros_sigma_%s_Pa" % comp]) / s0 for r in sel], "-", color=colour,
                     label="Hondros sigma_%s" % comp)
-            if summary["model"] == "DEM":
-                ax.plot(rho, [float(r["hondros_circle_sigma_%s_Pa" % comp]) / s0 for r in sel], ":", color=colour,
+            # each point says which model measured it (hybrid: DEM core circles and FE far-field points)
+            dem = [r for r in sel if r.get("model", summary["model"]) == "DEM"]
+            fe = [r for r in sel if r.get("model", summary["model"]) != "DEM"]
+            if dem:
+                ax.plot([float(r["rho"]) for r in dem], [float(r["hondros_circle_sigma_%s_Pa" % comp]) / s0
+                                                         for r in dem], ":", color=colour,
                         label="Hondros, circle average")
-                ax.errorbar(rho, [float(r["sigma_%s_Pa" % comp]) / s0 for r in sel],
-                            yerr=[float(r["noise_sigma_%s_Pa" % comp]) / s0 for r in sel], fmt="o", color=colour,
+                ax.errorbar([float(r["rho"]) for r in dem], [float(r["sigma_%s_Pa" % comp]) / s0 for r in dem],
+                            yerr=[float(r["noise_sigma_%s_Pa" % comp]) / s0 for r in dem], fmt="o", color=colour,
                             ms=4, label="DEM sigma_%s (+- mirror noise)" % comp)
-            else:
-                ax.plot(rho, [float(r["sigma_%s_Pa" % comp]) / s0 for r in sel], "o", color=colour, ms=4,
-                        label="FE sigma_%s" % comp)
+            if fe:
+                ax.plot([float(r["rho"]) for r in fe], [float(r["sigma_%s_Pa" % comp]) / s0 for r in fe], "s",
+                        color=colour, ms=4, mfc="none", label="FE sigma_%s" % comp)
         error = summary["max_error_%s_diameter" % diameter]
         ax.set_title("%s diameter: max error %.3g sigma0 (rho <= 0.5)" % (diameter, error), fontsize=9)
         ax.set_xlabel("rho = r/R")

@@ -34,19 +34,24 @@ namespace Apps
         directory = p.shared.output_directory;
       }
       int
-      run(const std::function<bool()> &interrupted) override
+      run(const std::function<bool()> &interrupted, const std::string &resume_from) override
       {
-        return p.shared.dimension == 2 ? run_dim<2>(interrupted) : run_dim<3>(interrupted);
+        return p.shared.dimension == 2 ? run_dim<2>(interrupted, resume_from) : run_dim<3>(interrupted, resume_from);
+      }
+      bool
+      resumable() const override
+      {
+        return true;
       }
 
     private:
       template <int dim>
       int
-      run_dim(const std::function<bool()> &interrupted)
+      run_dim(const std::function<bool()> &interrupted, const std::string &resume_from)
       {
         Coupling::CalibrationTest<dim> test(p);
         test.set_interrupt_check(interrupted);
-        const auto r   = test.run();
+        const auto r   = test.run(resume_from);
         const bool ucs = p.test == Coupling::CalibrationParameters::Test::uniaxial_compression;
         std::cout << (ucs ? "Uniaxial compression" : "Direct tension") << " (" << dim << "D): " << r.n_particles
                   << " particles, " << r.n_bonds << " bonds, specimen " << r.width * 1e3 << " x "
@@ -79,13 +84,16 @@ namespace Apps
         directory = p.shared.output_directory;
       }
       int
-      run(const std::function<bool()> &) override
+      run(const std::function<bool()> &, const std::string &) override
       {
         // the FE solid lives on an MPI communicator (one rank), started by main()
         Coupling::ElasticVerification scene(p);
         const auto                    r = scene.run();
         std::cout << "Elastic verification (Hondros, alpha = " << p.half_angle << " rad, p = " << p.arc_pressure / 1e6
-                  << " MPa), " << (p.model == Coupling::ElasticVerificationParameters::Model::fe ? "FE" : "DEM")
+                  << " MPa), "
+                  << (p.model == Coupling::ElasticVerificationParameters::Model::fe     ? "FE" :
+                      p.model == Coupling::ElasticVerificationParameters::Model::hybrid ? "hybrid" :
+                                                                                          "DEM")
                   << ": " << r.n_fe_dofs << " FE DoFs, " << r.n_particles << " particles\n"
                   << "  max |error|/sigma0, rho <= 0.5: loaded diameter " << r.max_error_loaded
                   << ", horizontal diameter " << r.max_error_horizontal << "\n"
@@ -110,7 +118,7 @@ namespace Apps
         directory = p.shared.output_directory;
       }
       int
-      run(const std::function<bool()> &) override
+      run(const std::function<bool()> &, const std::string &) override
       {
         const auto r = p.shared.dimension == 2 ? Coupling::run_packing_scene<2>(p) : Coupling::run_packing_scene<3>(p);
         std::cout << "Packing (" << p.shared.dimension << "D, " << p.specimen.shape_name() << "): " << r.n_particles

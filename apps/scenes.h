@@ -29,9 +29,17 @@ namespace Apps
       return directory;
     }
     /** Run, print the results and make the plots; returns the exit code (0).
-     *  @p interrupted is polled by long runs (SIGINT/SIGTERM). */
+     *  @p interrupted is polled by long runs (SIGINT/SIGTERM); @p resume_from
+     *  is a checkpoint to continue from (empty: start afresh; only when
+     *  resumable()). */
     virtual int
-    run(const std::function<bool()> &interrupted) = 0;
+    run(const std::function<bool()> &interrupted, const std::string &resume_from) = 0;
+    /** True if the scene writes checkpoints and run() can continue from one. */
+    virtual bool
+    resumable() const
+    {
+      return false;
+    }
 
   protected:
     std::string directory; ///< set by the derived class after parsing

@@ -136,12 +136,15 @@ namespace Coupling
     prm.leave_subsection();
 
     prm.enter_subsection("DEM region");
-    prm.declare_entry("Shape", "whole disk", Selection("whole disk|band"),
+    prm.declare_entry("Shape", "whole disk", Selection("whole disk|band|disk"),
                       "whole disk: particles everywhere (no far field); band: particles only in a band of "
                       "'Band width' along the loaded diameter joined to crushed zones of 'Zone radius' under the "
-                      "platens, plus the overlap; an elastic FE far field (subsection Far field) elsewhere (2D).");
+                      "platens, plus the overlap; an elastic FE far field (subsection Far field) elsewhere (2D); "
+                      "disk: particles only in a central disk of radius 'Zone radius' plus the overlap (Scene = "
+                      "elastic verification, Model = hybrid: the FE far field carries the arc pressure).");
     prm.declare_entry("Band width", "0.01", Double(0.), "Width w of the DEM band along the loaded diameter, m.");
-    prm.declare_entry("Zone radius", "0.005", Double(0.), "Radius r of the DEM zones around the platen contacts, m.");
+    prm.declare_entry("Zone radius", "0.005", Double(0.),
+                      "Radius r of the DEM zones around the platen contacts (band) or of the DEM disk (disk), m.");
     prm.declare_entry("Overlap width", "0.004", Double(0.),
                       "Width W of the bridging overlap around the DEM region, m (>= 3 mean particle diameters).");
     prm.declare_entry("Ramp", "cubic", Selection("linear|cubic"),
@@ -244,7 +247,12 @@ namespace Coupling
                                    "lower it."));
 
     prm.enter_subsection("DEM region");
-    hybrid.region.shape = prm.get("Shape") == "band" ? DemRegion::Shape::band : DemRegion::Shape::whole_disk;
+    {
+      const std::string shape = prm.get("Shape");
+      hybrid.region.shape     = shape == "band" ? DemRegion::Shape::band :
+                                shape == "disk" ? DemRegion::Shape::disk :
+                                                  DemRegion::Shape::whole_disk;
+    }
     hybrid.region.band_width    = prm.get_double("Band width");
     hybrid.region.zone_radius   = prm.get_double("Zone radius");
     hybrid.region.overlap_width = prm.get_double("Overlap width");

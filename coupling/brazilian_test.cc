@@ -235,12 +235,8 @@ namespace Coupling
         AssertThrow(!prm_.hybrid.enabled(),
                     dealii::ExcMessage("--resume: checkpoints do not hold the state of a hybrid disk's far field "
                                        "(DEM region/Shape = band); rerun the scene from the start."));
-        AssertThrow(std::filesystem::exists(resume_from),
-                    dealii::ExcMessage("--resume: there is no checkpoint '" + resume_from +
-                                       "'; a run writes one every Output/Checkpoint interval steps, when it is "
-                                       "interrupted and when it reaches Loading/Maximum steps."));
-        auto x = a.load_state(resume_from);
-        AssertThrow(x.count("scene") && x.at("scene").size() == 15,
+        auto x = load_checkpoint(a, resume_from, "scene"); // coupling/scene_output.h
+        AssertThrow(x.at("scene").size() == 15,
                     dealii::ExcMessage("The checkpoint '" + resume_from + "' holds no Brazilian-test state."));
         const auto &s            = x.at("scene");
         peak                     = s[0];
@@ -338,7 +334,7 @@ namespace Coupling
       x["crack_type"].assign(crack_type.begin(), crack_type.end());
       x["event_annotation"] = event_annotation;
       x["frames"]           = frames;
-      a.save_state(dir + "/checkpoint.h5", x);
+      a.save_state(checkpoint_file(dir), x);
       events.flush();
     };
     auto record = [&](const double disp_top, const double disp_bot, const double pt, const double pb) {
@@ -440,8 +436,7 @@ namespace Coupling
             if (platens_ || hybrid_)
               throw RunInterrupted("interrupted at step " + std::to_string(a.step_number()) +
                                    "; runs with FE platens or a far field write no checkpoint and cannot be resumed");
-            throw RunInterrupted("interrupted at step " + std::to_string(a.step_number()) +
-                                 "; checkpoint written to " + dir + "/checkpoint.h5; continue with --resume " + dir);
+            throw RunInterrupted(interruption_message(a.step_number(), dir));
           }
         if (!dropped && disp <= prm_.max_platen_strain * D && a.step_number() >= prm_.max_steps)
           {

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 
 namespace Coupling
 {
@@ -111,7 +112,7 @@ namespace Coupling
 
   template <int dim>
   CalibrationResult
-  CalibrationTest<dim>::run()
+  CalibrationTest<dim>::run(const std::string &resume_from)
   {
     CalibrationResult  result;
     const auto &       sp      = prm_.shared;
@@ -123,122 +124,205 @@ namespace Coupling
     auto &a = assembly_;
     auto &P = a.particles;
 
-    const auto t_genesis   = std::chrono::steady_clock::now();
-    result.packing         = make_specimen<dim>(sp, prm_.specimen, a);
-    result.genesis_wall_time = seconds_since(t_genesis);
-    result.n_particles     = P.size();
-    result.n_bonds         = a.bonds.size();
-    AssertThrow(P.size() > 0, dealii::ExcMessage("The specimen has no particles."));
-
-    // geometry measured from the particles
-    DEM::Vector<dim> lo, hi, centre;
-    for (unsigned int d = 0; d < dim; ++d)
-      {
-        lo[d] = 1e300;
-        hi[d] = -1e300;
-      }
-    double mean_radius = 0.;
-    for (std::size_t i = 0; i < P.size(); ++i)
-      {
-        for (unsigned int d = 0; d < dim; ++d)
-          {
-            lo[d] = std::min(lo[d], P.position[i][d] - P.radius[i]);
-            hi[d] = std::max(hi[d], P.position[i][d] + P.radius[i]);
-          }
-        mean_radius += P.radius[i] / P.size();
-      }
-    centre        = 0.5 * (lo + hi);
-    result.width  = hi[0] - lo[0];
-    result.height = hi[axis] - lo[axis];
-    if (dim == 2)
-      result.area = result.width * sp.thickness;
-    else if (axis == 2)
-      result.area = 0.25 * M_PI * result.width * result.width;
-    else
-      result.area = result.width * (hi[2] - lo[2]);
-
-    StrainGauge<dim> gauge;
-    gauge.axis = axis;
-    for (std::size_t i = 0; i < P.size(); ++i)
-      if (std::abs(P.position[i][axis] - centre[axis]) <= result.height / 6.)
-        {
-          gauge.particles.push_back(static_cast<std::uint32_t>(i));
-          gauge.x0.push_back(P.position[i]);
-        }
-    const double stress_radius = 0.4 * result.width;
-
-    // loading devices: platens (compression) or grips (tension)
+    // the specimen, its geometry, gauge and loading devices (kept in checkpoints)
+    DEM::Vector<dim>              lo, hi, centre;
+    StrainGauge<dim>              gauge;
     std::vector<std::uint32_t>    top_grip, bottom_grip;
     std::vector<DEM::Vector<dim>> grip_force_old;
-    if (tension)
-      {
-        const double g = prm_.specimen.grip_thickness * 2. * mean_radius;
-        for (std::size_t i = 0; i < P.size(); ++i)
-          {
-            const double y = P.position[i][axis];
-            if (y + P.radius[i] > hi[axis] - g)
-              top_grip.push_back(static_cast<std::uint32_t>(i));
-            else if (y - P.radius[i] < lo[axis] + g)
-              bottom_grip.push_back(static_cast<std::uint32_t>(i));
-          }
-        for (const auto *grip : {&top_grip, &bottom_grip})
-          for (const auto i : *grip)
-            {
-              P.fixed[i]            = 1;
-              P.velocity[i]         = DEM::Vector<dim>();
-              P.angular_velocity[i] = {};
-            }
-        result.n_grip_particles = top_grip.size() + bottom_grip.size();
-        result.gauge_length     = result.height - 2. * g;
-        a.walls.clear();
-      }
-    else
-      {
-        DEM::Wall<dim> top, bottom;
-        top.name = "top platen";
-        bottom.name = "bottom platen";
-        top.friction = bottom.friction = sp.platen_friction;
-        top.ramp_time = bottom.ramp_time = sp.ramp_time;
-        top.point[axis]       = hi[axis];
-        top.normal[axis]      = -1.;
-        top.velocity[axis]    = -sp.platen_speed;
-        bottom.point[axis]    = lo[axis];
-        bottom.normal[axis]   = 1.;
-        bottom.velocity[axis] = sp.platen_speed;
-        a.walls = {top, bottom};
-        result.gauge_length = result.height;
-      }
-    a.initialize();
-    if (sp.time_step > 0.)
-      a.set_time_step(sp.time_step);
-    a.reset_clock();
-    a.reset_energy_accounting();
-    result.time_step = a.time_step();
-
-    // affine (Voigt) estimate of the stress at the first bond break in tension
-    {
-      const auto & bm = a.materials()[0].bond;
-      double       sum = 0.;
-      for (const auto &b : a.bonds)
-        {
-          const DEM::Vector<dim> l  = P.position[b.b] - P.position[b.a];
-          const double           L  = l.norm();
-          const double           rb = bm.radius_multiplier * std::min(P.radius[b.a], P.radius[b.b]);
-          const double           A  = dim == 2 ? 2. * rb * sp.thickness : M_PI * rb * rb;
-          const double           n  = l[axis] / L;
-          sum += bm.tensile_strength * A * L * n * n * n * n;
-        }
-      result.affine_tensile_estimate = sum / (result.area * result.height);
-    }
-
+    // the loop's own state, kept in checkpoints
+    double        peak = 0., strain_at_peak = 0., wall_time_before = 0.;
+    double        load_top = 0., load_bottom = 0., displacement = 0.;
+    std::uint64_t peak_step = 0;
+    std::size_t   broken_now = 0, n_events_done = 0;
+    std::vector<int>    crack_type;
+    std::vector<double> event_annotation; // (strain, stress) per event
+    std::vector<double> frames;           // (time, step) per VTU frame
+    gauge.axis = axis;
     TimeSeries series({"step", "time_s", "platen_displacement_m", "axial_strain", "load_top_N", "load_bottom_N",
                        "axial_stress_Pa", "internal_axial_strain", "lateral_strain", "internal_axial_stress_Pa",
                        "bonds_intact", "bonds_softening", "bonds_broken", "kinetic_J", "stored_J",
                        "boundary_work_J", "dissipated_J", "energy_balance_error"});
+    if (resume_from.empty())
+      {
+        const auto t_genesis   = std::chrono::steady_clock::now();
+        result.packing         = make_specimen<dim>(sp, prm_.specimen, a);
+        result.genesis_wall_time = seconds_since(t_genesis);
+        result.n_particles     = P.size();
+        result.n_bonds         = a.bonds.size();
+        AssertThrow(P.size() > 0, dealii::ExcMessage("The specimen has no particles."));
+
+        // geometry measured from the particles
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            lo[d] = 1e300;
+            hi[d] = -1e300;
+          }
+        double mean_radius = 0.;
+        for (std::size_t i = 0; i < P.size(); ++i)
+          {
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                lo[d] = std::min(lo[d], P.position[i][d] - P.radius[i]);
+                hi[d] = std::max(hi[d], P.position[i][d] + P.radius[i]);
+              }
+            mean_radius += P.radius[i] / P.size();
+          }
+        centre        = 0.5 * (lo + hi);
+        result.width  = hi[0] - lo[0];
+        result.height = hi[axis] - lo[axis];
+        if (dim == 2)
+          result.area = result.width * sp.thickness;
+        else if (axis == 2)
+          result.area = 0.25 * M_PI * result.width * result.width;
+        else
+          result.area = result.width * (hi[2] - lo[2]);
+
+        for (std::size_t i = 0; i < P.size(); ++i)
+          if (std::abs(P.position[i][axis] - centre[axis]) <= result.height / 6.)
+            {
+              gauge.particles.push_back(static_cast<std::uint32_t>(i));
+              gauge.x0.push_back(P.position[i]);
+            }
+
+        // loading devices: platens (compression) or grips (tension)
+        if (tension)
+          {
+            const double g = prm_.specimen.grip_thickness * 2. * mean_radius;
+            for (std::size_t i = 0; i < P.size(); ++i)
+              {
+                const double y = P.position[i][axis];
+                if (y + P.radius[i] > hi[axis] - g)
+                  top_grip.push_back(static_cast<std::uint32_t>(i));
+                else if (y - P.radius[i] < lo[axis] + g)
+                  bottom_grip.push_back(static_cast<std::uint32_t>(i));
+              }
+            for (const auto *grip : {&top_grip, &bottom_grip})
+              for (const auto i : *grip)
+                {
+                  P.fixed[i]            = 1;
+                  P.velocity[i]         = DEM::Vector<dim>();
+                  P.angular_velocity[i] = {};
+                }
+            result.n_grip_particles = top_grip.size() + bottom_grip.size();
+            result.gauge_length     = result.height - 2. * g;
+            a.walls.clear();
+          }
+        else
+          {
+            DEM::Wall<dim> top, bottom;
+            top.name = "top platen";
+            bottom.name = "bottom platen";
+            top.friction = bottom.friction = sp.platen_friction;
+            top.ramp_time = bottom.ramp_time = sp.ramp_time;
+            top.point[axis]       = hi[axis];
+            top.normal[axis]      = -1.;
+            top.velocity[axis]    = -sp.platen_speed;
+            bottom.point[axis]    = lo[axis];
+            bottom.normal[axis]   = 1.;
+            bottom.velocity[axis] = sp.platen_speed;
+            a.walls = {top, bottom};
+            result.gauge_length = result.height;
+          }
+        a.initialize();
+        if (sp.time_step > 0.)
+          a.set_time_step(sp.time_step);
+        a.reset_clock();
+        a.reset_energy_accounting();
+        result.time_step = a.time_step();
+
+        // affine (Voigt) estimate of the stress at the first bond break in tension
+        {
+          const auto & bm = a.materials()[0].bond;
+          double       sum = 0.;
+          for (const auto &b : a.bonds)
+            {
+              const DEM::Vector<dim> l  = P.position[b.b] - P.position[b.a];
+              const double           L  = l.norm();
+              const double           rb = bm.radius_multiplier * std::min(P.radius[b.a], P.radius[b.b]);
+              const double           A  = dim == 2 ? 2. * rb * sp.thickness : M_PI * rb * rb;
+              const double           n  = l[axis] / L;
+              sum += bm.tensile_strength * A * L * n * n * n * n;
+            }
+          result.affine_tensile_estimate = sum / (result.area * result.height);
+        }
+        crack_type.assign(a.bonds.size(), -1);
+        grip_force_old.assign(top_grip.size() + bottom_grip.size(), DEM::Vector<dim>());
+      }
+    else
+      {
+        auto x = load_checkpoint(a, resume_from, "calibration"); // coupling/scene_output.h
+        const auto &c = x.at("calibration");
+        AssertThrow(c.size() == 26 + 3 * dim,
+                    dealii::ExcMessage("The checkpoint '" + resume_from + "' holds no " +
+                                       (tension ? "direct tension" : "uniaxial compression") + " state."));
+        std::size_t k = 0;
+        const auto next = [&]() { return c[k++]; };
+        AssertThrow(static_cast<int>(next()) == static_cast<int>(prm_.test),
+                    dealii::ExcMessage("The checkpoint '" + resume_from + "' was written by the other calibration "
+                                       "test; resume it with its own Scene."));
+        peak                     = next();
+        strain_at_peak           = next();
+        peak_step                = static_cast<std::uint64_t>(next());
+        broken_now               = static_cast<std::size_t>(next());
+        n_events_done            = static_cast<std::size_t>(next());
+        result.broken_at_peak    = static_cast<std::size_t>(next());
+        result.failed            = next() != 0.;
+        displacement             = next();
+        load_top                 = next();
+        load_bottom              = next();
+        wall_time_before         = next();
+        result.genesis_wall_time = next();
+        result.n_particles       = static_cast<std::size_t>(next());
+        result.n_bonds           = static_cast<std::size_t>(next());
+        result.n_grip_particles  = static_cast<std::size_t>(next());
+        result.width             = next();
+        result.height            = next();
+        result.area              = next();
+        result.gauge_length      = next();
+        result.affine_tensile_estimate   = next();
+        result.packing.porosity          = next();
+        result.packing.mean_stress       = next();
+        result.packing.mean_coordination = next();
+        result.packing.floater_fraction  = next();
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            lo[d]     = next();
+            hi[d]     = next();
+            centre[d] = next();
+          }
+        AssertThrow(static_cast<std::size_t>(next()) == a.bonds.size(),
+                    dealii::ExcMessage("The checkpoint '" + resume_from + "' is inconsistent."));
+        for (const double i : x.at("gauge_particles"))
+          gauge.particles.push_back(static_cast<std::uint32_t>(i));
+        const auto unflatten = [](const std::vector<double> &flat) {
+          std::vector<DEM::Vector<dim>> v(flat.size() / dim);
+          for (std::size_t i = 0; i < v.size(); ++i)
+            for (unsigned int d = 0; d < dim; ++d)
+              v[i][d] = flat[dim * i + d];
+          return v;
+        };
+        gauge.x0       = unflatten(x.at("gauge_x0"));
+        grip_force_old = unflatten(x.at("grip_force_old"));
+        for (const double i : x.at("top_grip"))
+          top_grip.push_back(static_cast<std::uint32_t>(i));
+        for (const double i : x.at("bottom_grip"))
+          bottom_grip.push_back(static_cast<std::uint32_t>(i));
+        for (const double v : x.at("crack_type"))
+          crack_type.push_back(static_cast<int>(v));
+        event_annotation = x.at("event_annotation");
+        frames           = x.at("frames");
+        append_rows(series, x.at("statistics"));
+        AssertThrow(crack_type.size() == a.bonds.size() && event_annotation.size() == 2 * n_events_done &&
+                      gauge.x0.size() == gauge.particles.size() &&
+                      grip_force_old.size() == top_grip.size() + bottom_grip.size(),
+                    dealii::ExcMessage("The checkpoint '" + resume_from + "' is inconsistent."));
+      }
+    result.time_step           = a.time_step();
+    const double stress_radius = 0.4 * result.width;
+
     std::vector<double> xs, us;
     xs.reserve(gauge.particles.size());
     us.reserve(gauge.particles.size());
-    double load_top = 0., load_bottom = 0., displacement = 0.;
     auto   record = [&]() {
       const auto   e      = a.energy();
       const auto   c      = a.bond_counts();
@@ -253,29 +337,78 @@ namespace Coupling
     };
 
     std::unique_ptr<VtuFrames<dim>> vtu;
-    std::vector<int>                crack_type(a.bonds.size(), -1);
     if (sp.write_vtu)
       {
         vtu = std::make_unique<VtuFrames<dim>>(dir);
-        vtu->write(a, crack_type);
+        for (std::size_t k = 0; k + 1 < frames.size(); k += 2)
+          vtu->add_existing(frames[k], static_cast<std::uint64_t>(frames[k + 1]));
       }
+    const auto frame = [&]() {
+      if (!vtu)
+        return;
+      frames.push_back(a.time());
+      frames.push_back(static_cast<double>(a.step_number()));
+      vtu->write(a, crack_type);
+    };
+    if (resume_from.empty())
+      frame();
     std::ofstream events(dir + "/events.csv");
     AssertThrow(events.good(), dealii::ExcMessage("Cannot write " + dir + "/events.csv"));
     events << "step,time_s,type,x_m,y_m" << (dim == 3 ? ",z_m" : "") << ",bond_radius_m,axial_strain,axial_stress_Pa\n"
            << std::setprecision(10);
+    const auto write_event = [&](const DEM::BondEvent<dim> &e, const double strain, const double stress) {
+      events << e.step << ',' << e.time << ',' << DEM::to_string(e.type);
+      for (unsigned int d = 0; d < dim; ++d)
+        events << ',' << e.position[d];
+      events << ',' << e.radius << ',' << strain << ',' << stress << '\n';
+    };
+    for (std::size_t k = 0; k < n_events_done; ++k)
+      write_event(a.events()[k], event_annotation[2 * k], event_annotation[2 * k + 1]);
+    events.flush();
 
-    const auto    t_run = std::chrono::steady_clock::now();
-    double        peak = 0., strain_at_peak = 0., last_print = 0.;
-    std::uint64_t peak_step = 0;
-    std::size_t   broken_now = 0, n_events_done = 0;
-    EtaEstimate   eta(sp.max_platen_strain * result.gauge_length);
+    const auto t_run      = std::chrono::steady_clock::now();
+    double     last_print = 0.;
+    EtaEstimate eta(sp.max_platen_strain * result.gauge_length);
+    const auto  checkpoint = [&]() {
+      std::map<std::string, std::vector<double>> x;
+      x["calibration"] = {static_cast<double>(prm_.test), peak, strain_at_peak, static_cast<double>(peak_step),
+                          static_cast<double>(broken_now), static_cast<double>(n_events_done),
+                          static_cast<double>(result.broken_at_peak), result.failed ? 1. : 0., displacement,
+                          load_top, load_bottom, wall_time_before + seconds_since(t_run), result.genesis_wall_time,
+                          static_cast<double>(result.n_particles), static_cast<double>(result.n_bonds),
+                          static_cast<double>(result.n_grip_particles), result.width, result.height, result.area,
+                          result.gauge_length, result.affine_tensile_estimate, result.packing.porosity,
+                          result.packing.mean_stress, result.packing.mean_coordination,
+                          result.packing.floater_fraction};
+      auto &c = x["calibration"];
+      for (unsigned int d = 0; d < dim; ++d)
+        c.insert(c.end(), {lo[d], hi[d], centre[d]});
+      c.push_back(static_cast<double>(a.bonds.size()));
+      const auto flat = [](const std::vector<DEM::Vector<dim>> &v) {
+        std::vector<double> out;
+        for (const auto &p : v)
+          for (unsigned int d = 0; d < dim; ++d)
+            out.push_back(p[d]);
+        return out;
+      };
+      x["gauge_particles"].assign(gauge.particles.begin(), gauge.particles.end());
+      x["gauge_x0"]       = flat(gauge.x0);
+      x["grip_force_old"] = flat(grip_force_old);
+      x["top_grip"].assign(top_grip.begin(), top_grip.end());
+      x["bottom_grip"].assign(bottom_grip.begin(), bottom_grip.end());
+      x["crack_type"].assign(crack_type.begin(), crack_type.end());
+      x["event_annotation"] = event_annotation;
+      x["frames"]           = frames;
+      x["statistics"]       = flatten(series);
+      a.save_state(checkpoint_file(dir), x);
+      events.flush();
+    };
     const auto    ramp = [&](const double t) {
       if (sp.ramp_time <= 0. || t >= sp.ramp_time)
         return 1.;
       const double x = t / sp.ramp_time;
       return x * x * (3. - 2. * x);
     };
-    grip_force_old.assign(top_grip.size() + bottom_grip.size(), DEM::Vector<dim>());
     try
       {
         while (true)
@@ -337,10 +470,9 @@ namespace Coupling
                     ++broken_now;
                     crack_type[e.bond] = static_cast<int>(e.type);
                   }
-                events << e.step << ',' << e.time << ',' << DEM::to_string(e.type);
-                for (unsigned int d = 0; d < dim; ++d)
-                  events << ',' << e.position[d];
-                events << ',' << e.radius << ',' << strain << ',' << load / result.area << '\n';
+                write_event(e, strain, load / result.area);
+                event_annotation.push_back(strain);
+                event_annotation.push_back(load / result.area);
               }
             if (load > peak)
               {
@@ -351,13 +483,13 @@ namespace Coupling
               }
             if (a.step_number() % sp.statistics_interval == 0)
               record();
-            if (vtu && sp.vtu_interval > 0 && a.step_number() % sp.vtu_interval == 0)
-              vtu->write(a, crack_type);
+            if (sp.vtu_interval > 0 && a.step_number() % sp.vtu_interval == 0)
+              frame();
             if (!sp.quiet && seconds_since(t_run) - last_print > 2.)
               {
                 last_print = seconds_since(t_run);
                 const double remaining =
-                  eta.update(last_print, displacement, load, peak, sp.stop_load_fraction * peak);
+                  eta.update(wall_time_before + last_print, displacement, load, peak, sp.stop_load_fraction * peak);
                 std::cout << "  t = " << std::setprecision(4) << a.time() << " s, strain " << strain
                           << ", stress " << load / result.area / 1e6 << " MPa (peak " << peak / result.area / 1e6
                           << " MPa), broken bonds " << broken_now << ", wall " << std::setprecision(3) << last_print
@@ -366,10 +498,19 @@ namespace Coupling
             const bool dropped = peak > 0. && load < sp.stop_load_fraction * peak && broken_now > 0 &&
                                  a.step_number() > peak_step;
             result.failed = result.failed || dropped;
+            if (sp.checkpoint_interval > 0 && a.step_number() % sp.checkpoint_interval == 0)
+              checkpoint();
             if (interrupted_ && interrupted_())
-              throw RunInterrupted("interrupted at step " + std::to_string(a.step_number()) +
-                                   " (this scene writes no checkpoint)");
-            if (dropped || strain > sp.max_platen_strain || a.step_number() >= sp.max_steps)
+              {
+                checkpoint();
+                throw RunInterrupted(interruption_message(a.step_number(), dir));
+              }
+            if (!dropped && strain <= sp.max_platen_strain && a.step_number() >= sp.max_steps)
+              {
+                checkpoint(); // stopped by the step limit: can be continued
+                break;
+              }
+            if (dropped || strain > sp.max_platen_strain)
               break;
           }
       }
@@ -381,9 +522,8 @@ namespace Coupling
         throw RunFailed(e.what()); // after the start: the run failed (exit code 2)
       }
     record();
-    if (vtu)
-      vtu->write(a, crack_type);
-    result.wall_time            = seconds_since(t_run);
+    frame();
+    result.wall_time            = wall_time_before + seconds_since(t_run);
     result.steps                = a.step_number();
     result.peak_load            = peak;
     result.peak_stress          = peak / result.area;

@@ -86,9 +86,13 @@ namespace Coupling
   public:
     explicit CalibrationTest(const CalibrationParameters &parameters);
     /** Build the specimen, load it to failure and write the output directory
-     *  (statistics.csv, results.h5, events.csv, summary.json, vtu/). */
+     *  (statistics.csv, results.h5, events.csv, summary.json, vtu/).  A
+     *  checkpoint (checkpoint_file()) is written every Output/Checkpoint
+     *  interval steps, when interrupted and at Loading/Maximum steps.
+     *  @param[in] resume_from a checkpoint of this scene: continue from it
+     *             (the specimen is not built again); empty: start afresh */
     CalibrationResult
-    run();
+    run(const std::string &resume_from = std::string());
     /** A check called every step; when it returns true the run stops with RunInterrupted. */
     void
     set_interrupt_check(std::function<bool()> check)

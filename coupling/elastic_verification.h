@@ -19,8 +19,27 @@
  * horizontal diameter with the Hondros values side by side) and summary.json
  * with the maximum error on each diameter, normalised by
  * sigma0 = 2P/(pi D t), P = 2 p alpha R t (Hondros' load), for rho <= 0.5 and
- * over the whole profile.  A third model, hybrid (bridging zone), is to be
- * added to Model; run() dispatches on it.
+ * over the whole profile.
+ *
+ * - hybrid: a DEM core (DEM region/Shape = disk of radius Zone radius, plus
+ *   its overlap) cut from the same bonded disk as the DEM model, inside an
+ *   FE far field of the whole disk with the packing's measured constants
+ *   (coupling/hybrid_setup.h) that carries the arc pressure as a traction on
+ *   its rim arcs (ramped like the DEM model's forces), coupled by the
+ *   bridging zone (Far field subsection) and relaxed to equilibrium by
+ *   kinetic damping (all velocities set to zero whenever the total kinetic
+ *   energy passes a peak; the free disk's rigid-body motion is removed at
+ *   each check).  Local damping is not used: in the coupled step it acts on
+ *   the unbalanced forces without the multipliers' share and left a
+ *   kinetic-energy floor (~1e-4 of the stored energy, no equilibrium).  The
+ *   elastic calibration of the far field relaxes the whole disk with the DEM
+ *   subsection's local damping as usual.  Equilibrium: the largest kinetic
+ *   energy between two checks below the tolerance times the stored energy.
+ *   Profile points whose measurement circle lies inside the
+ *   DEM-only core are DEM circle averages (as in the DEM model, same
+ *   circles); points in the FE-only part (alpha = 0) are FE point stresses
+ *   against Hondros at the point; points between (overlap) are left out.
+ *   profiles.csv says which model measured each point (column "model").
  */
 #pragma once
 
@@ -38,14 +57,15 @@ namespace Coupling
 {
   struct ElasticVerificationParameters
   {
-    /** The disk model; `hybrid` (FE far field + DEM core) will join these. */
+    /** The disk model. */
     enum class Model
     {
       fe,
-      dem
+      dem,
+      hybrid ///< DEM core in an FE far field (DEM region, Far field)
     };
     Model  model        = Model::fe;
-    BrazilianParameters shared; ///< Disk, Packing, Material, DEM, Output (Platens/Loading unused)
+    BrazilianParameters shared; ///< Disk, Packing, Material, DEM, DEM region, Far field, Output (Platens/Loading unused)
     double half_angle   = 0.1745329251994330; ///< alpha, rad
     double arc_pressure = 5e6;   ///< p, Pa
     unsigned int n_points = 11;  ///< profile points per half diameter
@@ -83,6 +103,8 @@ namespace Coupling
      *  measured value is their mean), a direct estimate of the measurement
      *  noise (Hondros is symmetric); FE: 0. */
     double noise_xx = 0., noise_yy = 0.;
+    /** True: a DEM measurement circle; false: an FE point value (FE model, hybrid far field). */
+    bool dem = false;
   };
 
   struct ElasticVerificationResult
@@ -103,9 +125,16 @@ namespace Coupling
     bool   equilibrium = true;
     double applied_resultant = 0.;   ///< DEM: sum of the vertical arc forces on the top arc, N
     double measurement_radius = 0.;  ///< m (FE: 0)
+
+    // hybrid
+    std::size_t n_particles_whole_disk = 0; ///< before the cut (DEM: = n_particles)
+    std::size_t n_overlap_particles    = 0;
+    double far_field_youngs_modulus = 0., far_field_poisson_ratio = 0.; ///< used, Pa and -
+    double measured_youngs_modulus = 0., measured_poisson_ratio = 0.;   ///< on the whole packing
+    std::string far_field_warning; ///< given constants far from the measured ones (else empty)
   };
 
-  /** Hondros arc pressure on an FE or DEM disk (2D: Hondros is a plane solution). */
+  /** Hondros arc pressure on an FE, DEM or hybrid disk (2D: Hondros is a plane solution). */
   class ElasticVerification
   {
   public:
@@ -119,6 +148,8 @@ namespace Coupling
     run_fe();
     ElasticVerificationResult
     run_dem();
+    ElasticVerificationResult
+    run_hybrid();
 
     ElasticVerificationParameters prm_;
   };

@@ -1,4 +1,5 @@
 #include <coupling/hybrid_disk.h>
+#include <coupling/hybrid_setup.h>
 
 #include <dem/vtu_writer.h>
 #include <fem/meshes.h>
@@ -75,67 +76,23 @@ namespace Coupling
                 dealii::ExcMessage("DEM region/Shape = band or disk (a hybrid disk with an FE far field) is "
                                    "available in 2D only so far; use Dimension = 2 or DEM region/Shape = whole disk."));
     AssertThrow(prm_.enabled(), dealii::ExcMessage("HybridDisk: DEM region/Shape = whole disk needs no far field."));
-    auto &P = a.particles;
-    n_all_  = P.size();
-    double mean_r = 0.;
-    for (std::size_t i = 0; i < P.size(); ++i)
-      mean_r += P.radius[i];
-    mean_r /= std::max<std::size_t>(1, P.size());
     prm_.region.disk_diameter = diameter;
-    prm_.region.check(2. * mean_r);
     AssertThrow(prm_.region.shape == DemRegion::Shape::band,
                 dealii::ExcMessage("DEM region/Shape = disk leaves the platen contacts in the FE far field, but the "
                                    "platens act on particles only; use Shape = band (a band along the loaded "
                                    "diameter joined to crushed zones under the platens)."));
-
-    // far-field constants: measured on the whole packing, or given (with a warning)
-    ElasticCalibrationParameters cal;
-    cal.strain = prm_.calibration_strain;
-    measured_  = measure_elastic_constants<dim>(a, cal);
-    E_         = prm_.youngs_modulus > 0. ? prm_.youngs_modulus : measured_.youngs_modulus;
-    nu_        = prm_.poisson_ratio >= 0. ? prm_.poisson_ratio : measured_.poisson_ratio;
-    if (prm_.youngs_modulus > 0. || prm_.poisson_ratio >= 0.)
-      warning_ = far_field_constants_warning(E_, nu_, measured_.youngs_modulus, measured_.poisson_ratio);
-
-    // particles only where alpha > 0
-    std::vector<std::uint8_t> keep(P.size());
-    for (std::size_t i = 0; i < P.size(); ++i)
-      {
-        dealii::Point<dim> x;
-        for (int d = 0; d < dim; ++d)
-          x[d] = P.position[i][d];
-        keep[i] = prm_.region.has_particles(x) ? 1 : 0;
-      }
-    keep_particles(a, keep);
-
-    // the far field: the whole disk, weighted by 1 - alpha
-    FEM::ElasticSolidParameters fp;
-    fp.youngs_modulus   = E_;
-    fp.poisson_ratio    = nu_;
-    fp.density          = a.materials().front().density * (1. - porosity);
-    fp.degree           = 1;
-    fp.plane_model      = FEM::Analytical::PlaneModel::plane_stress;
-    fp.thickness        = thickness;
-    fp.local_damping    = local_damping;
-    fp.time_step_safety = a.settings().time_step_safety;
-    fe_                 = std::make_unique<FEM::ElasticSolid<dim>>(fp, MPI_COMM_WORLD);
-    typename BridgingZone<dim>::Settings zs;
-    zs.constraint     = prm_.constraint;
-    zs.stop_on_damage = prm_.stop_on_damage;
-    const DemRegion region = prm_.region;
-    zone_ = std::make_unique<BridgingZone<dim>>(
-      zs, a, *fe_, [region](const dealii::Point<dim> &x) { return region.alpha(x); },
-      [region](const dealii::Point<dim> &x) { return region.advice(x); });
-    FEM::DiskMeshParameters mp;
-    mp.radius               = 0.5 * diameter;
-    mp.thickness            = thickness;
-    mp.half_angle           = M_PI / 4.; // arcs are not loaded: no local refinement, no hanging nodes
-    mp.n_global_refinements = prm_.refinements;
-    mp.min_elements_per_arc = 1;
-    FEM::make_disk<dim>(fe_->triangulation(), mp);
-    fe_->setup();
-    fe_->initialize_dynamics();
-    zone_->initialize();
+    // calibration -> cut -> far-field mesh weighted by 1 - alpha -> bridging zone (coupling/hybrid_setup.h)
+    FEM::DiskMeshParameters mesh;
+    mesh.half_angle           = M_PI / 4.; // arcs are not loaded: no local refinement, no hanging nodes
+    mesh.min_elements_per_arc = 1;
+    auto far = make_hybrid_far_field<dim>(prm_, a, diameter, thickness, porosity, local_damping, mesh);
+    measured_ = far.measured;
+    E_        = far.youngs_modulus;
+    nu_       = far.poisson_ratio;
+    warning_  = far.warning;
+    n_all_    = far.n_particles_all;
+    fe_       = std::move(far.solid);
+    zone_     = std::move(far.zone);
     reset_energy_accounting();
   }
 

@@ -241,6 +241,58 @@ namespace Coupling
     return o.str();
   }
 
+  std::string
+  checkpoint_file(const std::string &dir)
+  {
+    return dir + "/checkpoint.h5";
+  }
+
+  template <int dim>
+  std::map<std::string, std::vector<double>>
+  load_checkpoint(DEM::BondedAssembly<dim> &assembly, const std::string &file, const std::string &key)
+  {
+    AssertThrow(std::filesystem::exists(file),
+                dealii::ExcMessage("--resume: there is no checkpoint '" + file +
+                                   "'; a run writes one every Output/Checkpoint interval steps, when it is "
+                                   "interrupted and when it reaches Loading/Maximum steps."));
+    auto x = assembly.load_state(file);
+    AssertThrow(x.count(key), dealii::ExcMessage("The checkpoint '" + file + "' holds no " + key +
+                                                 " state (it was written by another scene)."));
+    return x;
+  }
+
+  std::string
+  interruption_message(const std::uint64_t step, const std::string &dir)
+  {
+    return "interrupted at step " + std::to_string(step) + "; checkpoint written to " + checkpoint_file(dir) +
+           "; continue with --resume " + dir;
+  }
+
+  std::vector<double>
+  flatten(const TimeSeries &series)
+  {
+    std::vector<double> flat;
+    for (std::size_t r = 0; r < series.n_rows(); ++r)
+      flat.insert(flat.end(), series.row(r).begin(), series.row(r).end());
+    return flat;
+  }
+
+  void
+  append_rows(TimeSeries &series, const std::vector<double> &flat)
+  {
+    const std::size_t n_columns = series.n_columns();
+    AssertThrow(n_columns > 0 && flat.size() % n_columns == 0,
+                dealii::ExcMessage("A checkpointed time series of " + std::to_string(flat.size()) +
+                                   " values does not fit " + std::to_string(n_columns) + " columns."));
+    for (std::size_t k = 0; k < flat.size(); k += n_columns)
+      series.add_row(std::vector<double>(flat.begin() + k, flat.begin() + k + n_columns));
+  }
+
+  template std::map<std::string, std::vector<double>>
+  load_checkpoint<2>(DEM::BondedAssembly<2> &, const std::string &, const std::string &);
+  template std::map<std::string, std::vector<double>>
+  load_checkpoint<3>(DEM::BondedAssembly<3> &, const std::string &, const std::string &);
+
   template class VtuFrames<2>;
   template class VtuFrames<3>;
 } // namespace Coupling

@@ -11,6 +11,8 @@
 #include <dem/vtu_writer.h>
 
 #include <chrono>
+#include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <utility>
@@ -91,6 +93,11 @@ namespace Coupling
     n_rows() const
     {
       return rows_.size();
+    }
+    std::size_t
+    n_columns() const
+    {
+      return names_.size();
     }
     const std::vector<double> &
     row(const std::size_t i) const
@@ -175,6 +182,39 @@ namespace Coupling
     double limit_;
     double last_wall_ = -1., last_load_ = 0.;
   };
+
+  /**
+   * @name Checkpoints of a scene's loading loop (DESIGN.md §7)
+   * A checkpoint is DEM::BondedAssembly::save_state() plus the scene's own
+   * loop state as named arrays; `--resume DIR` reads DIR/checkpoint.h5.
+   */
+  //@{
+  /** The checkpoint of an output directory: DIR/checkpoint.h5. */
+  std::string
+  checkpoint_file(const std::string &dir);
+
+  /**
+   * Restore @p assembly from the checkpoint @p file and return the scene's
+   * arrays.  @throws dealii::ExceptionBase if the file does not exist (saying
+   * when checkpoints are written) or holds no array @p key (the scene's own:
+   * a checkpoint of another scene).
+   */
+  template <int dim>
+  std::map<std::string, std::vector<double>>
+  load_checkpoint(DEM::BondedAssembly<dim> &assembly, const std::string &file, const std::string &key);
+
+  /** The text of a RunInterrupted after the checkpoint was written into @p dir. */
+  std::string
+  interruption_message(const std::uint64_t step, const std::string &dir);
+
+  /** A time series flattened row by row (for a checkpoint), and back. */
+  std::vector<double>
+  flatten(const TimeSeries &series);
+  /** Append the rows of @p flat (as written by flatten()) to @p series.
+   *  @throws if the values do not fill whole rows. */
+  void
+  append_rows(TimeSeries &series, const std::vector<double> &flat);
+  //@}
 
   /** Seconds since @p t0. */
   inline double

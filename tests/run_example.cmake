@@ -1,6 +1,6 @@
 # Runs one example scene with overrides (ARGS: list of Section/Entry=value) and
 # checks the outcome written to summary.json; KIND selects the files and checks
-# that fit the scene (brazilian, calibration, hondros_fe, hondros_dem, packing).
+# that fit the scene (brazilian, calibration, hondros_fe, hondros_dem, hondros_hybrid, packing).
 if(NOT KIND)
   set(KIND brazilian)
 endif()
@@ -24,7 +24,7 @@ elseif(KIND STREQUAL "calibration")
        plots/crack_map.png)
 elseif(KIND STREQUAL "hondros_fe")
   list(APPEND files profiles.csv plots/stress_profiles.png)
-elseif(KIND STREQUAL "hondros_dem")
+elseif(KIND STREQUAL "hondros_dem" OR KIND STREQUAL "hondros_hybrid")
   list(APPEND files profiles.csv statistics.csv results.h5 plots/stress_profiles.png)
 elseif(KIND STREQUAL "packing")
   list(APPEND files packing.h5)
@@ -64,6 +64,18 @@ elseif(KIND STREQUAL "hondros_dem")
   expect_in_range(max_error_horizontal_diameter 0 0.55)
   if(NOT summary MATCHES "\"equilibrium_reached\": true")
     message(FATAL_ERROR "the DEM disk did not reach equilibrium:\n${summary}")
+  endif()
+elseif(KIND STREQUAL "hondros_hybrid")
+  # the same band as the DEM disk (the core circles are DEM circles; the FE
+  # points beyond the overlap feel the core's stiffer compression: measured
+  # 0.30 loaded, 0.28 horizontal on the example); the relaxation conserves energy
+  expect_in_range(max_error_loaded_diameter 0 0.55)
+  expect_in_range(max_error_horizontal_diameter 0 0.55)
+  expect_in_range(energy_balance_error 0 1e-3)
+  expect_in_range(profile_points_dem_core 2 1000)
+  expect_in_range(profile_points_fe_far_field 2 1000)
+  if(NOT summary MATCHES "\"equilibrium_reached\": true")
+    message(FATAL_ERROR "the hybrid disk did not reach equilibrium:\n${summary}")
   endif()
 elseif(KIND STREQUAL "packing")
   expect_in_range(n_particles 100 1e9)

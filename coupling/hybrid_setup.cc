@@ -1,0 +1,92 @@
+#include <coupling/hybrid_setup.h>
+
+#include <deal.II/base/exceptions.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+namespace Coupling
+{
+  template <int dim>
+  HybridFarField<dim>
+  make_hybrid_far_field(const HybridParameters &parameters, DEM::BondedAssembly<dim> &a, const double diameter,
+                        const double thickness, const double porosity, const double local_damping,
+                        FEM::DiskMeshParameters mesh,
+                        const std::function<void(FEM::ElasticSolid<dim> &)> &boundary_conditions,
+                        const DEM::BondedAssembly<dim> *calibration_specimen)
+  {
+    HybridFarField<dim> out;
+    auto &              P = a.particles;
+    AssertThrow(P.size() > 0, dealii::ExcMessage("Hybrid disk: the specimen has no particles."));
+    out.n_particles_all = P.size();
+    double mean_d       = 0.;
+    for (std::size_t i = 0; i < P.size(); ++i)
+      mean_d += 2. * P.radius[i];
+    mean_d /= P.size();
+    out.mean_particle_diameter = mean_d;
+    DemRegion region           = parameters.region;
+    region.disk_diameter       = diameter;
+    region.check(mean_d);
+
+    // 1. far-field constants: measured on the whole packing, or given (with a warning)
+    ElasticCalibrationParameters cal;
+    cal.strain         = parameters.calibration_strain;
+    out.measured       = measure_elastic_constants<dim>(calibration_specimen ? *calibration_specimen : a, cal);
+    out.youngs_modulus = parameters.youngs_modulus > 0. ? parameters.youngs_modulus : out.measured.youngs_modulus;
+    out.poisson_ratio  = parameters.poisson_ratio >= 0. ? parameters.poisson_ratio : out.measured.poisson_ratio;
+    if (parameters.youngs_modulus > 0. || parameters.poisson_ratio >= 0.)
+      out.warning = far_field_constants_warning(out.youngs_modulus, out.poisson_ratio, out.measured.youngs_modulus,
+                                                out.measured.poisson_ratio);
+
+    // 2. particles only where alpha > 0
+    std::vector<std::uint8_t> keep(P.size());
+    for (std::size_t i = 0; i < P.size(); ++i)
+      {
+        dealii::Point<dim> x;
+        for (int d = 0; d < dim; ++d)
+          x[d] = P.position[i][d];
+        keep[i] = region.has_particles(x) ? 1 : 0;
+      }
+    keep_particles(a, keep);
+
+    // 3. the far field: the whole disk, weighted by 1 - alpha (set by the zone)
+    FEM::ElasticSolidParameters fp;
+    fp.youngs_modulus   = out.youngs_modulus;
+    fp.poisson_ratio    = out.poisson_ratio;
+    fp.density          = a.materials().front().density * (1. - porosity);
+    fp.degree           = 1;
+    fp.plane_model      = FEM::Analytical::PlaneModel::plane_stress;
+    fp.thickness        = thickness;
+    fp.local_damping    = local_damping;
+    fp.time_step_safety = a.settings().time_step_safety;
+    out.solid           = std::make_unique<FEM::ElasticSolid<dim>>(fp, MPI_COMM_WORLD);
+    typename BridgingZone<dim>::Settings zs;
+    zs.constraint     = parameters.constraint;
+    zs.stop_on_damage = parameters.stop_on_damage;
+    out.zone          = std::make_unique<BridgingZone<dim>>(
+      zs, a, *out.solid, [region](const dealii::Point<dim> &x) { return region.alpha(x); },
+      [region](const dealii::Point<dim> &x) { return region.advice(x); });
+    mesh.radius               = 0.5 * diameter;
+    mesh.thickness            = thickness;
+    mesh.n_global_refinements = parameters.refinements;
+    FEM::make_disk<dim>(out.solid->triangulation(), mesh);
+
+    // 4. the caller's boundary conditions, then dynamics and the multiplier system
+    if (boundary_conditions)
+      boundary_conditions(*out.solid);
+    out.solid->setup();
+    out.solid->initialize_dynamics();
+    out.zone->initialize();
+    return out;
+  }
+
+  template HybridFarField<2>
+  make_hybrid_far_field<2>(const HybridParameters &, DEM::BondedAssembly<2> &, const double, const double,
+                           const double, const double, FEM::DiskMeshParameters,
+                           const std::function<void(FEM::ElasticSolid<2> &)> &, const DEM::BondedAssembly<2> *);
+  template HybridFarField<3>
+  make_hybrid_far_field<3>(const HybridParameters &, DEM::BondedAssembly<3> &, const double, const double,
+                           const double, const double, FEM::DiskMeshParameters,
+                           const std::function<void(FEM::ElasticSolid<3> &)> &, const DEM::BondedAssembly<3> *);
+} // namespace Coupling

@@ -1,0 +1,74 @@
+/**
+ * @file hybrid_setup.h
+ * The recipe that turns a whole bonded disk into a hybrid one (DESIGN.md §4),
+ * shared by the hybrid Brazilian disk (coupling/hybrid_disk.h) and the hybrid
+ * elastic verification (coupling/elastic_verification.h):
+ *
+ *  1. measure E and nu on the whole packing (coupling/elastic_calibration.h),
+ *     or take the given ones with a warning when they differ by > 5 %;
+ *  2. keep the particles with alpha > 0 (DemRegion) and the bonds between them;
+ *  3. mesh the whole disk (FEM::make_disk, plane stress with the disk
+ *     thickness) and weight it by 1 − alpha;
+ *  4. let the caller add its FE boundary conditions, set the FE up, start its
+ *     dynamics and factorise the bridging zone's multiplier system.
+ */
+#pragma once
+
+#include <coupling/bridging_zone.h>
+#include <coupling/dem_region.h>
+#include <coupling/elastic_calibration.h>
+#include <coupling/hybrid_disk.h>
+
+#include <dem/assembly.h>
+#include <fem/elastic_solid.h>
+#include <fem/meshes.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace Coupling
+{
+  /** What make_hybrid_far_field() built. */
+  template <int dim>
+  struct HybridFarField
+  {
+    ElasticConstants measured;               ///< measured on the whole packing
+    double           youngs_modulus = 0.;    ///< E used by the far field, Pa
+    double           poisson_ratio  = 0.;    ///< nu used by the far field
+    std::string      warning;                ///< empty, or: given constants differ from the measured ones
+    std::size_t      n_particles_all = 0;    ///< particles of the whole disk before the cut
+    double           mean_particle_diameter = 0.; ///< of the whole disk, m
+    std::unique_ptr<FEM::ElasticSolid<dim>> solid; ///< the far field (dynamics initialised)
+    std::unique_ptr<BridgingZone<dim>>      zone;  ///< initialised: ready to step()
+  };
+
+  /**
+   * Cut @p assembly (a whole disk, walls placed, initialised) down to the DEM
+   * region of @p parameters plus its overlap, and build the weighted FE far
+   * field and the bridging zone (steps 1–4 above).
+   * @param[in] parameters DEM region (its disk_diameter is set to @p diameter
+   *            here), constraint, constants, calibration strain, damage watch
+   * @param[in] mesh the disk mesh (radius and thickness are set here from
+   *            @p diameter and @p thickness; refinements from @p parameters)
+   * @param[in] porosity of the packing: the far field's density is rho (1 − n)
+   * @param[in] local_damping PFC local damping of the far field
+   * @param[in] boundary_conditions called with the FE solid after the mesh is
+   *            built and before setup() (tractions, prescribed displacements);
+   *            may be empty
+   * @param[in] calibration_specimen the whole disk whose constants are
+   *            measured (nullptr: @p assembly itself, before the cut); e.g. a
+   *            copy of it with other engine settings (local damping) than
+   *            the stepping @p assembly
+   * @throws dealii::ExceptionBase for DEM region entries out of range (named,
+   *         DemRegion::check()), a failed calibration, or a singular
+   *         multiplier system.
+   */
+  template <int dim>
+  HybridFarField<dim>
+  make_hybrid_far_field(const HybridParameters &parameters, DEM::BondedAssembly<dim> &assembly,
+                        const double diameter, const double thickness, const double porosity,
+                        const double local_damping, FEM::DiskMeshParameters mesh,
+                        const std::function<void(FEM::ElasticSolid<dim> &)> &boundary_conditions = {},
+                        const DEM::BondedAssembly<dim> *calibration_specimen = nullptr);
+} // namespace Coupling
