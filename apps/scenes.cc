@@ -84,10 +84,11 @@ namespace Apps
         directory = p.shared.output_directory;
       }
       int
-      run(const std::function<bool()> &, const std::string &) override
+      run(const std::function<bool()> &interrupted, const std::string &) override
       {
         // the FE solid lives on an MPI communicator (one rank), started by main()
         Coupling::ElasticVerification scene(p);
+        scene.set_interrupt_check(interrupted);
         const auto                    r = scene.run();
         std::cout << "Elastic verification (Hondros, alpha = " << p.half_angle << " rad, p = " << p.arc_pressure / 1e6
                   << " MPa), "

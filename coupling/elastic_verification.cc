@@ -369,11 +369,15 @@ namespace Coupling
     template <typename Step, typename Energies>
     void
     relax(const ElasticVerificationParameters &prm, const DEM::BondedAssembly<2> &a, const Step &step,
-          const Energies &energies, TimeSeries &series, ElasticVerificationResult &r)
+          const Energies &energies, const std::function<bool()> &interrupted, TimeSeries &series,
+          ElasticVerificationResult &r)
     {
       while (true)
         {
           const double fraction = step();
+          if (interrupted && interrupted())
+            throw RunInterrupted("interrupted at step " + std::to_string(a.step_number()) +
+                                 " (the elastic verification writes no checkpoint; run it again)");
           const bool   check    = a.step_number() % prm.shared.statistics_interval == 0;
           if (!check && a.step_number() < prm.max_steps)
             continue;
@@ -634,7 +638,7 @@ namespace Coupling
       return RelaxationEnergies{e.kinetic, e.stored_contacts + e.stored_bonds, e.boundary_work,
                                 e.total_dissipated(), e.balance_error()};
     };
-    relax(prm_, a, step, energies, series, r);
+    relax(prm_, a, step, energies, interrupted_, series, r);
     r.energy_balance_error = a.energy().balance_error();
     series.write(sp.output_directory, 2, {{"diameter_m", sp.diameter}, {"thickness_m", t}});
 
@@ -762,7 +766,7 @@ namespace Coupling
       peak_kinetic = 0.;
       return out;
     };
-    relax(prm_, a, step, energies, series, r);
+    relax(prm_, a, step, energies, interrupted_, series, r);
     r.energy_balance_error = balance();
     series.write(sp.output_directory, 2, {{"diameter_m", sp.diameter}, {"thickness_m", t}});
 

@@ -45,6 +45,7 @@
 
 #include <coupling/brazilian_test.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -142,6 +143,14 @@ namespace Coupling
     /** Solve (FE) or relax (DEM), write profiles.csv, statistics (DEM) and summary.json. */
     ElasticVerificationResult
     run();
+    /** A check polled every step of the DEM and hybrid relaxations; when it
+     *  returns true the run stops with RunInterrupted (no checkpoint: the
+     *  relaxation is short, run it again). */
+    void
+    set_interrupt_check(std::function<bool()> check)
+    {
+      interrupted_ = std::move(check);
+    }
 
   private:
     ElasticVerificationResult
@@ -152,5 +161,6 @@ namespace Coupling
     run_hybrid();
 
     ElasticVerificationParameters prm_;
+    std::function<bool()>         interrupted_;
   };
 } // namespace Coupling
