@@ -792,7 +792,9 @@ namespace Coupling
       {
         VtuFrames<2> vtu(sp.output_directory);
         vtu.write(a, std::vector<int>(a.bonds.size(), -1));
-        fe.write_vtu(sp.output_directory + "/vtu", "far_field", 0);
+        const std::string   record = fe.write_vtu(sp.output_directory + "/vtu", "far_field", 0);
+        DEM::PvdCollection pvd(sp.output_directory + "/far_field.pvd");
+        pvd.add(a.time(), record.substr(sp.output_directory.size() + 1));
       }
     return r;
   }

@@ -34,7 +34,9 @@
  *   kinetic-energy floor (~1e-4 of the stored energy, no equilibrium).  The
  *   elastic calibration of the far field relaxes the whole disk with the DEM
  *   subsection's local damping as usual.  Equilibrium: the largest kinetic
- *   energy between two checks below the tolerance times the stored energy.
+ *   energy between two checks (statistics.csv kinetic_J for this model)
+ *   below the tolerance times the stored energy; the energy taken out by the
+ *   relaxation is booked as dissipated_J.
  *   Profile points whose measurement circle lies inside the
  *   DEM-only core are DEM circle averages (as in the DEM model, same
  *   circles); points in the FE-only part (alpha = 0) are FE point stresses
