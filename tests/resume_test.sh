@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # A run interrupted by SIGINT and resumed with --resume gives the same
-# summary.json numbers, statistics.csv and events.csv as an uninterrupted run.
+# summary.json numbers, statistics.csv and events.csv as an uninterrupted run,
+# and the checkpoint is refused by another scene.
 # usage: resume_test.sh CARNEIRO PRM WORKDIR
 set -euo pipefail
 carneiro=$1 prm=$2 work=$3
@@ -26,3 +27,11 @@ diff <(strip "$work/full/summary.json") <(strip "$work/cut/summary.json") || { e
 diff "$work/full/statistics.csv" "$work/cut/statistics.csv" > /dev/null || { echo "statistics.csv differs"; exit 1; }
 diff "$work/full/events.csv" "$work/cut/events.csv" > /dev/null || { echo "events.csv differs"; exit 1; }
 echo "interrupted at $(grep -o 'step [0-9]*' "$work/cut.log" | head -1), resumed: identical results"
+# a checkpoint is refused by another scene (exit 1, a message naming the checkpoint)
+other="direct tension"
+if grep -qE '^[[:space:]]*set Scene[[:space:]]*=[[:space:]]*(uniaxial compression|direct tension)' "$prm"; then other=brazilian; fi
+cp -r "$work/cut" "$work/other"
+rc=0; "$carneiro" --resume "$work/other" --threads 1 --set "Scene=$other" > "$work/other.log" 2>&1 || rc=$?
+if [ $rc -ne 1 ]; then echo "a $other resume of this checkpoint exited with $rc, expected 1"; cat "$work/other.log"; exit 1; fi
+grep -q "written by another scene" "$work/other.log" || { echo "no message naming the other scene"; cat "$work/other.log"; exit 1; }
+echo "Scene = $other refuses the checkpoint: $(tail -1 "$work/other.log")"
