@@ -533,6 +533,15 @@ namespace Coupling
     result.energy_balance_error = platens_ ? platens_->energy(a).balance_error :
                                   hybrid_  ? hybrid_->balance_error() :
                                              a.energy().balance_error();
+    if (hybrid_)
+      {
+        const auto parts = hybrid_->timings();
+        result.timings.insert(result.timings.begin() + 1, {"hybrid setup (calibration, mesh, multipliers)",
+                                                           hybrid_->setup_wall_time()});
+        result.timings.insert(result.timings.begin() + 3, {{"  of which DEM", parts[0]},
+                                                           {"  of which FE far field", parts[1]},
+                                                           {"  of which bridging constraints", parts[2]}});
+      }
     if (platens_)
       {
         const auto parts = platens_->timings();

@@ -6,6 +6,7 @@
 #include <Eigen/SparseCholesky>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -19,6 +20,9 @@ namespace Coupling
 
     /** Shape-function values below this are treated as zero (point on a face). */
     constexpr double negligible_shape_value = 1e-12;
+    /** A pivot of G M^-1 G^T below this fraction of the largest one before it
+     *  marks a multiplier row implied by the others (dropped). */
+    constexpr double redundancy_tolerance = 1e-10;
   } // namespace
 
   template <int dim> class BridgingZone<dim>::Implementation
@@ -80,6 +84,8 @@ namespace Coupling
     std::size_t                   events_seen        = 0;
     double                        overlap_width_hint = 0.;
     bool                          initialized        = false;
+    std::array<double, 3>         seconds{};     ///< DEM, FE, constraints
+    std::size_t                   redundant_rows = 0; ///< dependent multiplier rows dropped
   };
 
   template <int dim>
@@ -145,6 +151,7 @@ namespace Coupling
     const std::vector<double> fe_mass = fe.lumped_mass();
     const std::size_t         np      = particles.size();
     components.clear();
+    redundant_rows = 0;
     components.resize(dim);
     for (unsigned int comp = 0; comp < dim; ++comp)
       {
@@ -209,16 +216,56 @@ namespace Coupling
                             triplets.end()); // duplicates are summed
         c.G.makeCompressed();
 
-        const Eigen::SparseMatrix<double> H = c.G * c.inverse_mass.asDiagonal() * c.G.transpose();
-        c.solver = std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>(H);
-        AssertThrow(c.solver->info() == Eigen::Success && c.solver->vectorD().minCoeff() > 0.,
-                    dealii::ExcMessage("Bridging zone: the multiplier system G M^-1 G^T (" +
-                                       std::to_string(n_rows) +
-                                       " multipliers) is singular; with weak constraints "
-                                       "every FE node in the overlap needs "
-                                       "particles in its support: coarsen the FE mesh in "
-                                       "the overlap, widen the overlap or "
-                                       "use strong constraints."));
+        // H = G M^-1 G^T is positive semi-definite; weak rows are dependent
+        // when an FE node's support holds few particles (G = B [-I | N] has
+        // rank <= rank B).  A dependent row gives a vanishing pivot: it is
+        // implied by the others, so it is dropped and H refactorised.
+        std::size_t n_dropped = 0;
+        while (true)
+          {
+            const Eigen::SparseMatrix<double> H = c.G * c.inverse_mass.asDiagonal() * c.G.transpose();
+            c.solver = std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>(H);
+            const Eigen::VectorXd &D   = c.solver->vectorD();
+            std::ptrdiff_t         bad = -1;
+            double                 top = 0.;
+            for (std::ptrdiff_t k = 0; k < D.size(); ++k)
+              {
+                if (!(D[k] > redundancy_tolerance * top)) // also NaN
+                  {
+                    bad = k;
+                    break;
+                  }
+                top = std::max(top, D[k]);
+              }
+            if (bad < 0 && c.solver->info() == Eigen::Success)
+              break;
+            AssertThrow(bad >= 0 && top > 0. && n_dropped < c.G.rows() / 2,
+                        dealii::ExcMessage("Bridging zone: the multiplier system G M^-1 G^T (" +
+                                           std::to_string(c.G.rows()) + " multipliers, " +
+                                           std::to_string(n_dropped) +
+                                           " redundant ones dropped) is singular; with weak constraints "
+                                           "every FE node in the overlap needs particles in its support: "
+                                           "coarsen the FE mesh in the overlap, widen the overlap or use "
+                                           "strong constraints."));
+            // the row of H at permuted position bad: P H P^T = L D L^T
+            const auto   &perm = c.solver->permutationP().indices();
+            std::ptrdiff_t row = -1;
+            for (std::ptrdiff_t r = 0; r < perm.size(); ++r)
+              if (perm[r] == bad)
+                row = r;
+            std::vector<Triplet> kept;
+            for (int r = 0; r < c.G.outerSize(); ++r)
+              if (r != row)
+                for (SparseMatrix::InnerIterator it(c.G, r); it; ++it)
+                  kept.emplace_back(r < row ? r : r - 1, it.col(), it.value());
+            SparseMatrix G(c.G.rows() - 1, c.G.cols());
+            G.setFromTriplets(kept.begin(), kept.end());
+            G.makeCompressed();
+            c.G = std::move(G);
+            ++n_dropped;
+          }
+        n_rows = c.G.rows();
+        redundant_rows += n_dropped;
         c.reference.resize(c.fe_dofs.size());
         c.fe_values.assign(c.fe_dofs.size(), 0.);
         c.fe_delta.assign(c.fe_dofs.size(), 0.);
@@ -406,14 +453,29 @@ namespace Coupling
     auto        &dem = impl->dem;
     auto        &fe  = impl->fe;
     const double dt  = dem.time_step(); // end_step() may update it for the next step
+    using clock      = std::chrono::steady_clock;
+    auto  &sec       = impl->seconds;
+    auto   lap       = [](clock::time_point &t0) {
+      const auto t1 = clock::now();
+      const double s = std::chrono::duration<double>(t1 - t0).count();
+      t0             = t1;
+      return s;
+    };
+    auto t = clock::now();
     dem.begin_motion();
+    sec[0] += lap(t);
     fe.begin_step(dt);
+    sec[1] += lap(t);
     impl->project(Implementation::Field::displacement, dt);
+    sec[2] += lap(t);
     dem.begin_forces();
     dem.end_step();
+    sec[0] += lap(t);
     fe.end_step();
+    sec[1] += lap(t);
     impl->project(Implementation::Field::velocity);
     impl->watch_damage();
+    sec[2] += lap(t);
     return dt;
   }
 
@@ -469,6 +531,13 @@ namespace Coupling
 
   template <int dim>
   std::size_t
+  BridgingZone<dim>::n_redundant_multipliers() const
+  {
+    return impl->redundant_rows;
+  }
+
+  template <int dim>
+  std::size_t
   BridgingZone<dim>::n_multipliers() const
   {
     std::size_t n = 0;
@@ -482,6 +551,13 @@ namespace Coupling
   BridgingZone<dim>::damage_events() const
   {
     return impl->damage;
+  }
+
+  template <int dim>
+  std::array<double, 3>
+  BridgingZone<dim>::timings() const
+  {
+    return impl->seconds;
   }
 
   template class BridgingZone<2>;

@@ -12,6 +12,7 @@
 
 #include <deal.II/base/point.h>
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -128,8 +129,10 @@ namespace Coupling
 
     /** Weights, constraint matrix and factorisation, time-step cap (after
      *  fe.initialize_dynamics() and with the particles in their reference
-     *  positions). @throws if no particle is in the overlap or the
-     *  multiplier system is singular (too few particles per FE node). */
+     *  positions).  Multiplier rows implied by the others (a vanishing pivot
+     *  of the LDL^T: weak constraints with few particles per FE node) are
+     *  dropped, up to half of them.  @throws if no particle is in the overlap
+     *  or more rows are dependent. */
     void
     initialize();
 
@@ -165,11 +168,19 @@ namespace Coupling
 
     std::size_t
     n_overlap_particles() const;
+    /** Multiplier rows found implied by the others (weak constraints with few
+     *  particles per FE node) and dropped at initialize(). */
+    std::size_t
+    n_redundant_multipliers() const;
     /** Number of multipliers (all components). */
     std::size_t
     n_multipliers() const;
     const std::vector<DamageEvent> &
     damage_events() const;
+    /** Wall time spent in step() so far: DEM, FE, constraint projections and
+     *  damage watch, s. */
+    std::array<double, 3>
+    timings() const;
 
   private:
     class Implementation;

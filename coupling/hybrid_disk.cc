@@ -7,6 +7,7 @@
 #include <deal.II/base/exceptions.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -85,7 +86,9 @@ namespace Coupling
     FEM::DiskMeshParameters mesh;
     mesh.half_angle           = M_PI / 4.; // arcs are not loaded: no local refinement, no hanging nodes
     mesh.min_elements_per_arc = 1;
-    auto far = make_hybrid_far_field<dim>(prm_, a, diameter, thickness, porosity, local_damping, mesh);
+    const auto t0  = std::chrono::steady_clock::now();
+    auto       far = make_hybrid_far_field<dim>(prm_, a, diameter, thickness, porosity, local_damping, mesh);
+    setup_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     measured_ = far.measured;
     E_        = far.youngs_modulus;
     nu_       = far.poisson_ratio;
@@ -158,13 +161,22 @@ namespace Coupling
       << "  \"hybrid_particles_of_the_whole_disk\": " << n_all_ << ",\n"
       << "  \"hybrid_overlap_particles\": " << zone_->n_overlap_particles() << ",\n"
       << "  \"hybrid_multipliers\": " << zone_->n_multipliers() << ",\n"
+      << "  \"hybrid_redundant_multipliers_dropped\": " << zone_->n_redundant_multipliers() << ",\n"
       << "  \"far_field_youngs_modulus_Pa\": " << E_ << ",\n"
       << "  \"far_field_poisson_ratio\": " << nu_ << ",\n"
       << "  \"measured_youngs_modulus_Pa\": " << measured_.youngs_modulus << ",\n"
       << "  \"measured_poisson_ratio\": " << measured_.poisson_ratio << ",\n"
       << "  \"measured_tension_compression_ratio\": " << measured_.tension_compression_ratio << ",\n"
-      << "  \"far_field_warning\": \"" << warning_ << "\",\n";
+      << "  \"far_field_warning\": \"" << warning_ << "\",\n"
+      << "  \"hybrid_setup_wall_time_s\": " << setup_seconds_ << ",\n";
     return s.str();
+  }
+
+  template <int dim>
+  std::array<double, 3>
+  HybridDisk<dim>::timings() const
+  {
+    return zone_->timings();
   }
 
   template class HybridDisk<2>;

@@ -120,6 +120,15 @@ namespace Coupling
     /** summary.json lines (each "  \"key\": value,\n"). */
     std::string
     summary() const;
+    /** Wall time of the coupled steps: DEM, FE far field, constraints, s. */
+    std::array<double, 3>
+    timings() const;
+    /** Wall time of the construction (calibration, cut, mesh, multipliers), s. */
+    double
+    setup_wall_time() const
+    {
+      return setup_seconds_;
+    }
 
   private:
     DEM::BondedAssembly<dim> &               dem_;
@@ -133,6 +142,7 @@ namespace Coupling
     std::unique_ptr<DEM::PvdCollection>       pvd_;
     unsigned int                              n_frames_ = 0;
     double                                    initial_energy_ = 0., initial_wall_work_ = 0.;
+    double                                    setup_seconds_ = 0.;
   };
 
   /** Keep the particles with keep[i] != 0 and the bonds between them (indices remapped). */
