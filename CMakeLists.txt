@@ -135,6 +135,24 @@ if(TARGET carneiro)
   set_tests_properties(hybrid_damage_watch PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
 endif()
 
+# Under mpirun (fem/elastic_solid.h "MPI", coupling/mpi_ranks.h): the distributed
+# ElasticSolid against a serial one in the same process, and two example scenes
+# on 1 and 2 ranks with the same numbers.
+if(DEAL_II_MPIEXEC)
+  set(_mpi_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+               OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1)
+  add_test(NAME fem_tests_np2
+    COMMAND ${DEAL_II_MPIEXEC} ${DEAL_II_MPIEXEC_NUMPROC_FLAG} 2 $<TARGET_FILE:fem_tests>
+            --gtest_filter=ElasticSolidRanks.* --gtest_brief=1)
+  set_tests_properties(fem_tests_np2 PROPERTIES PROCESSORS 2 TIMEOUT 300 ENVIRONMENT "${_mpi_env}")
+  if(TARGET carneiro)
+    add_test(NAME examples_np2
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi_ranks_test.sh $<TARGET_FILE:carneiro>
+              ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_ranks_test ${DEAL_II_MPIEXEC})
+    set_tests_properties(examples_np2 PROPERTIES PROCESSORS 2 TIMEOUT 900)
+  endif()
+endif()
+
 # Bad input at the program level: exit code 1, a message naming the entry or
 # file and what is allowed, no summary written, for every example scene.
 if(TARGET carneiro)
@@ -159,6 +177,11 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/benchmarks/fe_platen_benchmark.cc)
   add_executable(fe_platen_benchmark tests/benchmarks/fe_platen_benchmark.cc)
   target_link_libraries(fe_platen_benchmark PRIVATE carneiro_coupling)
+endif()
+# FE explicit step and static solve on 1 and N MPI ranks (run it under mpirun)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/benchmarks/fe_ranks_benchmark.cc)
+  add_executable(fe_ranks_benchmark tests/benchmarks/fe_ranks_benchmark.cc)
+  target_link_libraries(fe_ranks_benchmark PRIVATE carneiro_coupling)
 endif()
 
 # --- example scenes run by ctest ------------------------------------------------

@@ -12,6 +12,7 @@
 #include "sweep.h"
 
 #include <coupling/brazilian_test.h>
+#include <coupling/mpi_ranks.h>
 
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/mpi.h>
@@ -80,7 +81,7 @@ namespace
       std::cout << "    " << std::left << std::setw(38) << t.first << std::right << std::setw(10)
                 << std::setprecision(3) << std::fixed << t.second << " s\n"
                 << std::defaultfloat;
-    if (p.plots)
+    if (p.plots && Coupling::is_output_rank())
       Apps::make_plots(p.output_directory);
     return 0;
   }
@@ -93,8 +94,11 @@ main(int argc, char **argv)
   dealii::deal_II_exceptions::suppress_stacktrace_in_exceptions();
   if (argc > 1 && std::string(argv[1]) == "sweep")
     return Sweep::main(argc, argv);
-  // MPI for every FE part (FEM::ElasticSolid's distributed mesh; one rank)
+  // MPI for every FE part (FEM::ElasticSolid's distributed mesh); under mpirun
+  // only rank 0 prints (the DEM is replicated, coupling/mpi_ranks.h)
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  if (!Coupling::is_output_rank())
+    std::cout.rdbuf(nullptr);
   std::string              file, output, resume;
   std::vector<std::string> sets;
   int                      threads = 0;
@@ -220,18 +224,23 @@ main(int argc, char **argv)
 
   try
     {
-      std::error_code ec;
-      std::filesystem::create_directories(p.output_directory, ec);
-      std::ofstream used(p.output_directory + "/parameters.prm");
-      if (!used.good())
+      if (Coupling::is_output_rank())
         {
-          std::cerr << "carneiro: bad input: Output/Directory = '" << p.output_directory
-                    << "' is not writable; choose a writable directory." << std::endl;
-          return 1;
+          std::error_code ec;
+          std::filesystem::create_directories(p.output_directory, ec);
+          std::ofstream used(p.output_directory + "/parameters.prm");
+          if (!used.good())
+            {
+              std::cerr << "carneiro: bad input: Output/Directory = '" << p.output_directory
+                        << "' is not writable; choose a writable directory." << std::endl;
+              if (Coupling::n_mpi_ranks() > 1) // the other ranks would wait for rank 0
+                MPI_Abort(MPI_COMM_WORLD, 1);
+              return 1;
+            }
+          // the values used, defaults included
+          prm.print_parameters(used, dealii::ParameterHandler::PRM);
+          used.close();
         }
-      // the values used, defaults included
-      prm.print_parameters(used, dealii::ParameterHandler::PRM);
-      used.close();
       std::signal(SIGINT, on_stop_signal);
       std::signal(SIGTERM, on_stop_signal);
       if (other_scene)

@@ -2,6 +2,7 @@
 
 #include <coupling/calibration_tests.h>
 #include <coupling/elastic_verification.h>
+#include <coupling/mpi_ranks.h>
 #include <coupling/packing_scene.h>
 
 #include <deal.II/base/mpi.h>
@@ -32,10 +33,12 @@ namespace Apps
       {
         p.parse(prm, name);
         directory = p.shared.output_directory;
+        name_     = name;
       }
       int
       run(const std::function<bool()> &interrupted) override
       {
+        Coupling::require_one_rank("Scene = " + name_);
         return p.shared.dimension == 2 ? run_dim<2>(interrupted) : run_dim<3>(interrupted);
       }
 
@@ -68,6 +71,7 @@ namespace Apps
         return 0;
       }
       Coupling::CalibrationParameters p;
+      std::string                     name_; ///< the Scene entry
     };
 
     class VerificationScene : public Scene
@@ -81,7 +85,7 @@ namespace Apps
       int
       run(const std::function<bool()> &) override
       {
-        // the FE solid lives on an MPI communicator (one rank), started by main()
+        // the FE solid lives on MPI_COMM_WORLD, initialised by main(); Model = FE runs on any number of ranks
         Coupling::ElasticVerification scene(p);
         const auto                    r = scene.run();
         std::cout << "Elastic verification (Hondros, alpha = " << p.half_angle << " rad, p = " << p.arc_pressure / 1e6
@@ -92,7 +96,7 @@ namespace Apps
                   << "  max |error|/sigma0, all points: loaded diameter " << r.max_error_loaded_all
                   << ", horizontal diameter " << r.max_error_horizontal_all << "\n"
                   << "  output               " << p.shared.output_directory << "/\n";
-        if (p.shared.plots)
+        if (p.shared.plots && Coupling::is_output_rank())
           make_plots(p.shared.output_directory);
         return 0;
       }
@@ -112,6 +116,7 @@ namespace Apps
       int
       run(const std::function<bool()> &) override
       {
+        Coupling::require_one_rank("Scene = packing");
         const auto r = p.shared.dimension == 2 ? Coupling::run_packing_scene<2>(p) : Coupling::run_packing_scene<3>(p);
         std::cout << "Packing (" << p.shared.dimension << "D, " << p.specimen.shape_name() << "): " << r.n_particles
                   << " particles, " << r.n_bonds << " bonds, porosity " << r.porosity << ", mean coordination "

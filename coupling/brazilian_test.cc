@@ -1,6 +1,7 @@
 #include <coupling/brazilian_test.h>
 #include <coupling/failure_classifier.h>
 #include <coupling/packing_scene.h>
+#include <coupling/mpi_ranks.h>
 #include <coupling/scene_output.h>
 #include <dem/hdf5_file.h>
 #include <dem/particle_io.h>
@@ -187,7 +188,14 @@ namespace Coupling
   {
     BrazilianResult result;
     const std::string &dir = prm_.output_directory;
-    ensure_output_directory(dir);
+    // under mpirun: FE platens only; the DEM is replicated, rank 0 writes (mpi_ranks.h)
+    if (prm_.hybrid.enabled())
+      require_one_rank("A hybrid disk (DEM region/Shape = band, the bridging zone)");
+    if (!fe_platens())
+      require_one_rank("A Brazilian test with rigid platens (no FE part)");
+    if (is_output_rank())
+      ensure_output_directory(dir);
+    synchronize_ranks();
     auto &a = assembly_;
     // the loop's own state, kept in checkpoints
     std::size_t   n_events_done = 0, broken_now = 0;
@@ -279,26 +287,32 @@ namespace Coupling
     result.time_step = a.time_step();
 
     std::unique_ptr<VtuFrames<dim>> vtu;
-    if (prm_.write_vtu)
+    if (prm_.write_vtu && is_output_rank())
       {
         vtu = std::make_unique<VtuFrames<dim>>(dir);
         for (std::size_t k = 0; k + 1 < frames.size(); k += 2)
           vtu->add_existing(frames[k], static_cast<std::uint64_t>(frames[k + 1]));
       }
+    synchronize_ranks(); // dir/vtu exists for the FE pieces of every rank
     auto frame = [&]() {
       if (!prm_.write_vtu)
         return;
       frames.push_back(a.time());
       frames.push_back(static_cast<double>(a.step_number()));
-      vtu->write(a, crack_type);
+      if (vtu)
+        vtu->write(a, crack_type);
       if (platens_)
         platens_->write_vtu(dir, a.time());
       if (hybrid_)
         hybrid_->write_vtu(dir, a.time());
     };
 
-    std::ofstream events(dir + "/events.csv");
-    AssertThrow(events.good(), dealii::ExcMessage("Cannot write " + dir + "/events.csv"));
+    std::ofstream events; // rank 0 only: writes to a closed stream do nothing
+    if (is_output_rank())
+      {
+        events.open(dir + "/events.csv");
+        AssertThrow(events.good(), dealii::ExcMessage("Cannot write " + dir + "/events.csv"));
+      }
     events << "step,time_s,type,x_m,y_m" << (dim == 3 ? ",z_m" : "") << ",nx,ny" << (dim == 3 ? ",nz" : "")
            << ",bond_radius_m,id_a,id_b,platen_displacement_m,load_N\n";
     events << std::setprecision(10);
@@ -535,6 +549,8 @@ namespace Coupling
       return out + "\"";
     };
 
+    if (!is_output_rank())
+      return result;
     // statistics.csv
     {
       std::ofstream s(dir + "/statistics.csv");

@@ -1,4 +1,5 @@
 #include <coupling/elastic_verification.h>
+#include <coupling/mpi_ranks.h>
 #include <coupling/packing_scene.h>
 #include <coupling/scene_output.h>
 #include <fem/analytical/hondros.h>
@@ -142,7 +143,11 @@ namespace Coupling
   ElasticVerificationResult
   ElasticVerification::run()
   {
-    ensure_output_directory(prm_.shared.output_directory);
+    if (prm_.model == ElasticVerificationParameters::Model::dem)
+      require_one_rank("Elastic verification/Model = DEM");
+    if (is_output_rank()) // under mpirun rank 0 writes (mpi_ranks.h)
+      ensure_output_directory(prm_.shared.output_directory);
+    synchronize_ranks();
     const auto                t0 = std::chrono::steady_clock::now();
     ElasticVerificationResult r;
     switch (prm_.model)
@@ -156,6 +161,8 @@ namespace Coupling
       }
     r.wall_time = seconds_since(t0);
     errors(r);
+    if (!is_output_rank())
+      return r;
 
     const std::string &dir = prm_.shared.output_directory;
     {

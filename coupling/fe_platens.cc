@@ -1,4 +1,5 @@
 #include <coupling/fe_platens.h>
+#include <coupling/mpi_ranks.h>
 #include <fem/platen_meshes.h>
 
 #include <deal.II/base/exceptions.h>
@@ -221,6 +222,8 @@ namespace Coupling
     time_fe_ += seconds(t0);
     t0 = std::chrono::steady_clock::now();
     a.end_step();
+    if (a.step_number() % 100 == 0)
+      check_replicated_particles(a); // under mpirun (nothing on one rank)
     time_dem_ += seconds(t0);
   }
 
@@ -290,10 +293,11 @@ namespace Coupling
     for (unsigned int s = 0; s < 2; ++s)
       {
         const std::string name = s == 0 ? "platen_top" : "platen_bottom";
-        if (!pvd_[s])
+        if (!pvd_[s] && is_output_rank()) // the .pvd on rank 0, the pieces on every rank
           pvd_[s] = std::make_unique<DEM::PvdCollection>(directory + "/" + name + ".pvd");
         const std::string record = solids_[s]->write_vtu(directory + "/vtu", name, n_frames_);
-        pvd_[s]->add(time, record.substr(directory.size() + 1));
+        if (pvd_[s])
+          pvd_[s]->add(time, record.substr(directory.size() + 1));
       }
     ++n_frames_;
   }

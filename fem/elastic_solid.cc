@@ -17,14 +17,19 @@
 
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/petsc_sparse_matrix.h>
+#include <deal.II/lac/petsc_vector.h>
 #include <deal.II/lac/sparse_direct.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/sparsity_pattern.h>
+#include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/lac/vector.h>
 
 #include <deal.II/numerics/data_out.h>
 
 #include <fem/elastic_solid.h>
+
+#include <petscksp.h>
 
 #include <cmath>
 #include <limits>
@@ -49,6 +54,55 @@ namespace FEM
 
     /** Largest ratio of the true residual to the right-hand side accepted from the direct solver. */
     constexpr double max_relative_residual = 1e-8;
+    /** Relative tolerance of the parallel CG on the unpreconditioned residual ||b - K u|| / ||b||. */
+    constexpr double parallel_cg_tolerance = 1e-10;
+
+    /** In-place sum of @p n values over the ranks of @p communicator (nothing to do on one rank). */
+    void
+    sum_over_ranks(double *values, const std::size_t n, const MPI_Comm communicator)
+    {
+      if (n == 0 || Utilities::MPI::n_mpi_processes(communicator) == 1)
+        return;
+      const int ierr = MPI_Allreduce(MPI_IN_PLACE, values, static_cast<int>(n), MPI_DOUBLE, MPI_SUM, communicator);
+      AssertThrowMPI(ierr);
+    }
+
+    /**
+     * Make @p constraints (not closed yet) hold the union of the lines known on
+     * every rank. On a distributed mesh each rank computes the hanging-node
+     * constraints of its owned and ghost cells only; the replicated vectors of
+     * ElasticSolid (see the header) need all of them. Identical lines from
+     * several ranks are taken once; close() then sorts lines and entries, so
+     * every rank ends with the same object.
+     */
+    void
+    merge_constraints_over_ranks(AffineConstraints<double> &constraints, const MPI_Comm communicator)
+    {
+      if (Utilities::MPI::n_mpi_processes(communicator) == 1)
+        return;
+      using Entries = std::vector<std::pair<types::global_dof_index, double>>;
+      std::vector<std::pair<types::global_dof_index, std::pair<Entries, double>>> mine;
+      for (const auto &line : constraints.get_lines())
+        mine.push_back({line.index, {Entries(line.entries.begin(), line.entries.end()), line.inhomogeneity}});
+      const auto all = Utilities::MPI::all_gather(communicator, mine);
+      for (const auto &lines : all)
+        for (const auto &[index, line] : lines)
+          if (!constraints.is_constrained(index))
+            {
+              constraints.add_line(index);
+              constraints.add_entries(index, line.first);
+              constraints.set_inhomogeneity(index, line.second);
+            }
+    }
+
+    /** The message of the features that need the whole mesh on one rank. */
+    std::string
+    one_rank_only(const std::string &what, const unsigned int n_ranks)
+    {
+      return "ElasticSolid::" + what + " is not available on more than one MPI rank (this run has " +
+             std::to_string(n_ranks) + "): the bridging zone of the hybrid disk (DEM region/Shape = band) runs "
+             "on one rank; start such scenes without mpirun.";
+    }
   } // namespace
 
   void
@@ -112,7 +166,7 @@ namespace FEM
     }
     /** Tractions, body force and point forces at @p t (unconstrained), N. */
     void
-    assemble_external_force(const double t, Vector<double> &f) const;
+    assemble_external_force(const double t, Vector<double> &f, const bool sum = true) const;
     /** Prescribed displacements at @p t on prescribed DoFs, hanging DoFs
      *  interpolated from them, zero elsewhere, m. */
     void
@@ -120,6 +174,10 @@ namespace FEM
     /** f_ext(t), K u and the condensed net force at the current state. */
     void
     evaluate_forces(const double t);
+    /** The first locally owned or ghost cell around @p point (false if there is none). */
+    bool
+    first_cell_around(const Point<dim> &                                                        point,
+                      std::pair<typename Triangulation<dim>::active_cell_iterator, Point<dim>> &first) const;
     std::vector<std::pair<typename DoFHandler<dim>::active_cell_iterator, Point<dim>>>
     cells_around(const Point<dim> &point) const;
     SymmetricTensor<2, dim>
@@ -128,6 +186,52 @@ namespace FEM
     evaluate_field(const Vector<double> &field, const Point<dim> &point) const;
     void
     kick(const double h);
+
+    /** @name More than one MPI rank (see the class documentation in the header) */
+    //@{
+    /** Sum a replicated vector's per-rank contributions over the ranks (nothing on one rank). */
+    void
+    sum_over_ranks(Vector<double> &v) const
+    {
+      if (n_ranks > 1)
+        FEM::sum_over_ranks(v.begin(), v.size(), communicator);
+    }
+    /**
+     * Locally owned cells around @p point with the reference coordinates
+     * (every active cell containing it within 1e-10); @p n_total receives their
+     * number summed over the ranks. Collective.
+     * @throws dealii::ExceptionBase (on every rank) if no rank finds the point.
+     */
+    std::vector<std::pair<typename DoFHandler<dim>::active_cell_iterator, Point<dim>>>
+    owned_cells_around(const Point<dim> &point, double &n_total) const;
+    /** Build the distributed condensed stiffness, CG + GAMG with rigid-body modes (once). */
+    void
+    setup_parallel_solver();
+    /** Solve C^T K C w = @p rhs (condensed, replicated) on all ranks; returns ||b - K w|| / ||b||. */
+    double
+    parallel_solve(const Vector<double> &rhs, Vector<double> &w);
+
+    /** The distributed static solver (more than one rank). */
+    struct ParallelSolver
+    {
+      IndexSet                         owned, relevant;
+      PETScWrappers::MPI::SparseMatrix matrix; ///< C^T K C, rows by owner
+      KSP                              ksp        = nullptr;
+      unsigned int                     iterations = 0; ///< of the last solve
+      ~ParallelSolver()
+      {
+        if (ksp != nullptr)
+          KSPDestroy(&ksp);
+      }
+    };
+    unsigned int                    n_ranks   = 1;
+    unsigned int                    this_rank = 0;
+    std::unique_ptr<ParallelSolver> parallel;
+    /** add_point_force() on more than one rank: this rank's part, summed with the tractions. */
+    Vector<double> owned_point_forces;
+    /** f_ext and K u of this rank, summed in one reduction (evaluate_forces()). */
+    std::vector<double> reduction_buffer;
+    //@}
 
     ElasticSolidParameters                    prm;
     MPI_Comm                                  communicator;
@@ -182,7 +286,9 @@ namespace FEM
   template <int dim>
   ElasticSolid<dim>::Implementation::Implementation(const ElasticSolidParameters &parameters,
                                                     const MPI_Comm                communicator)
-    : prm(parameters)
+    : n_ranks(Utilities::MPI::n_mpi_processes(communicator))
+    , this_rank(Utilities::MPI::this_mpi_process(communicator))
+    , prm(parameters)
     , communicator(communicator)
     , tria(communicator)
     , fe(FE_Q<dim>(std::max(parameters.degree, 1u)), dim)
@@ -220,8 +326,11 @@ namespace FEM
     std::vector<double>                  div(n);
     const FEValuesExtractors::Vector     u(0);
 
-    stiffness             = 0.;
-    constrained_stiffness = 0.;
+    stiffness = 0.;
+    if (parallel)
+      parallel->matrix = 0.;
+    else
+      constrained_stiffness = 0.;
     for (const auto &cell : dof_handler.active_cell_iterators())
       {
         if (!cell->is_locally_owned())
@@ -245,8 +354,13 @@ namespace FEM
             cell_matrix(i, j) = cell_matrix(j, i);
         cell->get_dof_indices(dofs);
         stiffness.add(dofs, cell_matrix);
-        constraints.distribute_local_to_global(cell_matrix, dofs, constrained_stiffness);
+        if (parallel)
+          constraints.distribute_local_to_global(cell_matrix, dofs, parallel->matrix);
+        else
+          constraints.distribute_local_to_global(cell_matrix, dofs, constrained_stiffness);
       }
+    if (parallel)
+      parallel->matrix.compress(VectorOperation::add);
   }
 
 
@@ -295,12 +409,13 @@ namespace FEM
             full[dofs[i]] += prm.density * thickness_factor * m;
           }
       }
+    sum_over_ranks(full);
   }
 
 
   template <int dim>
   void
-  ElasticSolid<dim>::Implementation::assemble_external_force(const double t, Vector<double> &f) const
+  ElasticSolid<dim>::Implementation::assemble_external_force(const double t, Vector<double> &f, const bool sum) const
   {
     f.reinit(dof_handler.n_dofs());
     const unsigned int n = fe.n_dofs_per_cell();
@@ -370,6 +485,15 @@ namespace FEM
               }
           }
       }
+    if (n_ranks > 1)
+      {
+        // this rank's cells and point forces, then the replicated facet forces
+        if (owned_point_forces.size() == f.size())
+          f += owned_point_forces;
+        if (!sum)
+          return; // the caller sums and adds point_forces (evaluate_forces())
+        sum_over_ranks(f);
+      }
     if (point_forces.size() == f.size())
       f += point_forces;
   }
@@ -390,11 +514,47 @@ namespace FEM
   void
   ElasticSolid<dim>::Implementation::evaluate_forces(const double t)
   {
-    assemble_external_force(t, external_force);
-    stiffness.vmult(internal_force, solution);
+    if (n_ranks == 1)
+      {
+        assemble_external_force(t, external_force);
+        stiffness.vmult(internal_force, solution);
+      }
+    else
+      {
+        // this rank's f_ext and K u summed in one MPI_Allreduce, then the
+        // replicated facet forces: the arithmetic of assemble_external_force()
+        assemble_external_force(t, external_force, false);
+        stiffness.vmult(internal_force, solution);
+        const std::size_t n = solution.size();
+        reduction_buffer.resize(2 * n);
+        std::copy(external_force.begin(), external_force.end(), reduction_buffer.begin());
+        std::copy(internal_force.begin(), internal_force.end(), reduction_buffer.begin() + n);
+        FEM::sum_over_ranks(reduction_buffer.data(), 2 * n, communicator);
+        std::copy(reduction_buffer.begin(), reduction_buffer.begin() + n, external_force.begin());
+        std::copy(reduction_buffer.begin() + n, reduction_buffer.end(), internal_force.begin());
+        external_force += point_forces;
+      }
     net_force = external_force;
     net_force -= internal_force;
     constraints.condense(net_force);
+  }
+
+
+  template <int dim>
+  bool
+  ElasticSolid<dim>::Implementation::first_cell_around(
+    const Point<dim> &                                                        point,
+    std::pair<typename Triangulation<dim>::active_cell_iterator, Point<dim>> &first) const
+  {
+    try
+      {
+        first = GridTools::find_active_cell_around_point(*cache, point);
+        return first.first.state() == IteratorState::valid;
+      }
+    catch (...)
+      {
+        return false;
+      }
   }
 
 
@@ -404,16 +564,7 @@ namespace FEM
   {
     AssertThrow(is_set_up, ExcMessage("ElasticSolid: call setup() before evaluating fields."));
     std::pair<typename Triangulation<dim>::active_cell_iterator, Point<dim>> first;
-    bool                                                                     found = false;
-    try
-      {
-        first = GridTools::find_active_cell_around_point(*cache, point);
-        found = (first.first.state() == IteratorState::valid);
-      }
-    catch (...)
-      {
-        found = false;
-      }
+    const bool found = first_cell_around(point, first);
     std::ostringstream where;
     where << point;
     AssertThrow(found, ExcMessage("ElasticSolid: the point (" + where.str() +
@@ -436,6 +587,25 @@ namespace FEM
   Tensor<1, dim>
   ElasticSolid<dim>::Implementation::evaluate_field(const Vector<double> &field, const Point<dim> &point) const
   {
+    if (n_ranks > 1)
+      {
+        // the mean over the cells around the point, wherever they are owned
+        double                               n_total = 0.;
+        const auto                           cells   = owned_cells_around(point, n_total);
+        std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
+        double                               sum[dim] = {};
+        for (const auto &[cell, reference] : cells)
+          {
+            cell->get_dof_indices(dofs);
+            for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
+              sum[fe.system_to_component_index(i).first] += field[dofs[i]] * fe.shape_value(i, reference);
+          }
+        FEM::sum_over_ranks(sum, dim, communicator);
+        Tensor<1, dim> value;
+        for (unsigned int d = 0; d < dim; ++d)
+          value[d] = sum[d] / n_total;
+        return value;
+      }
     const auto cells = cells_around(point);
     // a continuous field: the first cell suffices
     const auto &[cell, reference] = cells.front();
@@ -448,6 +618,156 @@ namespace FEM
         value[c] += field[dofs[i]] * fe.shape_value(i, reference);
       }
     return value;
+  }
+
+
+  template <int dim>
+  std::vector<std::pair<typename DoFHandler<dim>::active_cell_iterator, Point<dim>>>
+  ElasticSolid<dim>::Implementation::owned_cells_around(const Point<dim> &point, double &n_total) const
+  {
+    AssertThrow(is_set_up, ExcMessage("ElasticSolid: call setup() before evaluating fields."));
+    std::vector<std::pair<typename DoFHandler<dim>::active_cell_iterator, Point<dim>>> result;
+    // a point in an artificial cell of this rank is not found here: its owner has it
+    std::pair<typename Triangulation<dim>::active_cell_iterator, Point<dim>> first;
+    const bool found = first_cell_around(point, first);
+    if (found)
+      {
+        auto all = GridTools::find_all_active_cells_around_point(mapping, tria, point, 1e-10, first);
+        if (all.empty())
+          all.push_back(first);
+        for (const auto &c : all)
+          if (c.first->is_locally_owned())
+            result.emplace_back(typename DoFHandler<dim>::active_cell_iterator(&tria, c.first->level(),
+                                                                               c.first->index(), &dof_handler),
+                                c.second);
+      }
+    n_total = Utilities::MPI::sum(static_cast<double>(result.size()), communicator);
+    std::ostringstream where;
+    where << point;
+    AssertThrow(n_total > 0., ExcMessage("ElasticSolid: the point (" + where.str() +
+                                         ") m is outside the finite-element mesh."));
+    return result;
+  }
+
+
+  template <int dim>
+  void
+  ElasticSolid<dim>::Implementation::setup_parallel_solver()
+  {
+    parallel        = std::make_unique<ParallelSolver>();
+    ParallelSolver &ps = *parallel;
+    ps.owned           = dof_handler.locally_owned_dofs();
+    DoFTools::extract_locally_relevant_dofs(dof_handler, ps.relevant);
+    AssertThrow(ps.owned.is_contiguous(),
+                ExcMessage("ElasticSolid: internal error, the locally owned DoFs are not contiguous."));
+    DynamicSparsityPattern dsp(ps.relevant);
+    DoFTools::make_sparsity_pattern(dof_handler, dsp, constraints, false);
+    SparsityTools::distribute_sparsity_pattern(dsp, ps.owned, communicator, ps.relevant);
+    ps.matrix.reinit(ps.owned, ps.owned, dsp, communicator);
+  }
+
+
+  template <int dim>
+  double
+  ElasticSolid<dim>::Implementation::parallel_solve(const Vector<double> &rhs, Vector<double> &w)
+  {
+    ParallelSolver &ps    = *parallel;
+    const auto      check = [](const PetscErrorCode ierr, const char *call) {
+      AssertThrow(ierr == 0, ExcMessage(std::string("ElasticSolid::solve_static(): PETSc ") + call +
+                                        " failed with error code " + std::to_string(ierr) + "."));
+    };
+    if (ps.ksp == nullptr)
+      {
+        // CG on the unpreconditioned residual (PETSc's default norm is the
+        // preconditioned one, which can stop far from equilibrium) with GAMG,
+        // given the rigid-body modes as near-null space; set up once, reused.
+        check(KSPCreate(communicator, &ps.ksp), "KSPCreate");
+        check(KSPSetOperators(ps.ksp, ps.matrix, ps.matrix), "KSPSetOperators");
+        check(KSPSetType(ps.ksp, KSPCG), "KSPSetType");
+        check(KSPSetNormType(ps.ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
+        check(KSPSetTolerances(ps.ksp, parallel_cg_tolerance, 0., PETSC_DEFAULT, 10000), "KSPSetTolerances");
+        PC pc;
+        check(KSPGetPC(ps.ksp, &pc), "KSPGetPC");
+        check(PCSetType(pc, PCGAMG), "PCSetType");
+
+        std::map<types::global_dof_index, Point<dim>> support;
+        DoFTools::map_dofs_to_support_points(mapping, dof_handler, support);
+        const unsigned int                      n_modes = (dim == 2 ? 3 : 6);
+        std::vector<PETScWrappers::MPI::Vector> modes(n_modes);
+        for (auto &v : modes)
+          v.reinit(ps.owned, communicator);
+        std::vector<PetscScalar *> a(n_modes);
+        for (unsigned int k = 0; k < n_modes; ++k)
+          check(VecGetArray(modes[k], &a[k]), "VecGetArray");
+        std::size_t j = 0;
+        for (const auto i : ps.owned)
+          {
+            if (!constraints.is_constrained(i))
+              {
+                const Point<dim> &x = support.at(i);
+                const unsigned    c = dof_component[i];
+                a[c][j]             = 1.; // translations
+                if constexpr (dim == 2)
+                  a[2][j] = (c == 0 ? -x[1] : x[0]);
+                else
+                  {
+                    a[3][j] = (c == 0 ? -x[1] : c == 1 ? x[0] : 0.); // about z
+                    a[4][j] = (c == 1 ? -x[2] : c == 2 ? x[1] : 0.); // about x
+                    a[5][j] = (c == 2 ? -x[0] : c == 0 ? x[2] : 0.); // about y
+                  }
+              }
+            ++j;
+          }
+        for (unsigned int k = 0; k < n_modes; ++k)
+          check(VecRestoreArray(modes[k], &a[k]), "VecRestoreArray");
+        // PETSc wants an orthonormal basis: modified Gram-Schmidt
+        std::vector<Vec> vecs;
+        for (unsigned int k = 0; k < n_modes; ++k)
+          {
+            for (unsigned int l = 0; l < k; ++l)
+              modes[k].add(-(modes[k] * modes[l]), modes[l]);
+            const double norm = modes[k].l2_norm();
+            if (norm > 0.)
+              {
+                modes[k] /= norm;
+                vecs.push_back(modes[k]);
+              }
+          }
+        MatNullSpace near_null;
+        check(MatNullSpaceCreate(communicator, PETSC_FALSE, vecs.size(), vecs.data(), &near_null),
+              "MatNullSpaceCreate");
+        check(MatSetNearNullSpace(ps.matrix, near_null), "MatSetNearNullSpace");
+        check(MatNullSpaceDestroy(&near_null), "MatNullSpaceDestroy");
+        check(KSPSetUp(ps.ksp), "KSPSetUp");
+      }
+
+    PETScWrappers::MPI::Vector b(ps.owned, communicator), x(ps.owned, communicator), r(ps.owned, communicator);
+    {
+      PetscScalar *v;
+      check(VecGetArray(b, &v), "VecGetArray");
+      std::size_t k = 0;
+      for (const auto i : ps.owned)
+        v[k++] = rhs[i];
+      check(VecRestoreArray(b, &v), "VecRestoreArray");
+    }
+    check(KSPSolve(ps.ksp, b, x), "KSPSolve");
+    PetscInt its = 0;
+    check(KSPGetIterationNumber(ps.ksp, &its), "KSPGetIterationNumber");
+    ps.iterations = static_cast<unsigned int>(its);
+    const double norm_r = ps.matrix.residual(r, x, b);
+    const double norm_b = b.l2_norm();
+
+    w.reinit(dof_handler.n_dofs());
+    {
+      const PetscScalar *v;
+      check(VecGetArrayRead(x, &v), "VecGetArrayRead");
+      std::size_t k = 0;
+      for (const auto i : ps.owned)
+        w[i] = v[k++];
+      check(VecRestoreArrayRead(x, &v), "VecRestoreArrayRead");
+    }
+    sum_over_ranks(w);
+    return norm_b > 0. ? norm_r / norm_b : norm_r;
   }
 
 
@@ -479,11 +799,6 @@ namespace FEM
   ElasticSolid<dim>::ElasticSolid(const ElasticSolidParameters &parameters, const MPI_Comm communicator)
   {
     parameters.validate();
-    const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(communicator);
-    AssertThrow(n_ranks == 1,
-                ExcMessage("FEM::ElasticSolid uses serial linear algebra and runs on one MPI rank; "
-                           "it was started on " +
-                           std::to_string(n_ranks) + " ranks. Run the FE part without mpirun."));
     impl = std::make_unique<Implementation>(parameters, communicator);
   }
 
@@ -555,6 +870,7 @@ namespace FEM
 
     m.hanging_constraints.clear();
     DoFTools::make_hanging_node_constraints(m.dof_handler, m.hanging_constraints);
+    merge_constraints_over_ranks(m.hanging_constraints, m.communicator);
     m.hanging_constraints.close();
 
     // Prescribed DoFs with their support points (on the mapped geometry) and
@@ -601,12 +917,45 @@ namespace FEM
               }
           }
       }
+    if (m.n_ranks > 1)
+      {
+        // every rank found the prescribed DoFs of its own cells: take the union
+        // (a DoF on two prescribed boundaries keeps the condition declared last),
+        // the DoF components and the smallest cell over all ranks
+        std::vector<double> mine;
+        for (const auto &entry : prescribed)
+          {
+            const auto &d = entry.second;
+            mine.insert(mine.end(), {static_cast<double>(d.index), static_cast<double>(d.component),
+                                     static_cast<double>(d.condition)});
+            for (unsigned int e = 0; e < dim; ++e)
+              mine.push_back(d.point[e]);
+          }
+        for (const auto &theirs : Utilities::MPI::all_gather(m.communicator, mine))
+          for (std::size_t k = 0; k < theirs.size(); k += 3 + dim)
+            {
+              typename Implementation::PrescribedDof d;
+              d.index     = static_cast<types::global_dof_index>(theirs[k]);
+              d.component = static_cast<unsigned int>(theirs[k + 1]);
+              d.condition = static_cast<unsigned int>(theirs[k + 2]);
+              for (unsigned int e = 0; e < dim; ++e)
+                d.point[e] = theirs[k + 3 + e];
+              const auto it = prescribed.find(d.index);
+              if (it == prescribed.end() || it->second.condition < d.condition)
+                prescribed[d.index] = d;
+            }
+        const int ierr = MPI_Allreduce(MPI_IN_PLACE, m.dof_component.data(), static_cast<int>(n_dofs), MPI_UNSIGNED,
+                                       MPI_MAX, m.communicator);
+        AssertThrowMPI(ierr);
+        m.h_min = Utilities::MPI::min(m.h_min, m.communicator);
+      }
     m.prescribed.clear();
     for (const auto &entry : prescribed)
       m.prescribed.push_back(entry.second);
 
     m.constraints.clear();
     DoFTools::make_hanging_node_constraints(m.dof_handler, m.constraints);
+    merge_constraints_over_ranks(m.constraints, m.communicator);
     for (const auto &d : m.prescribed)
       if (!m.constraints.is_constrained(d.index))
         m.constraints.add_line(d.index);
@@ -622,18 +971,27 @@ namespace FEM
       }
     m.constraints.close();
 
+    // K of this rank's cells (all cells on one rank; DoFTools only visits
+    // locally owned cells of a distributed mesh)
     DynamicSparsityPattern dsp(n_dofs);
     DoFTools::make_sparsity_pattern(m.dof_handler, dsp);
-    m.constraints.condense(dsp); // room for the fill-in of the condensed matrix
+    m.parallel.reset();
+    m.constrained_stiffness.clear();
+    if (m.n_ranks == 1)
+      m.constraints.condense(dsp); // room for the fill-in of the condensed matrix
     m.sparsity.copy_from(dsp);
     m.stiffness.reinit(m.sparsity);
-    m.constrained_stiffness.reinit(m.sparsity);
+    if (m.n_ranks == 1)
+      m.constrained_stiffness.reinit(m.sparsity);
+    else
+      m.setup_parallel_solver();
     m.assemble_stiffness();
     m.factorised = false;
 
     m.solution.reinit(n_dofs);
     m.velocity.reinit(n_dofs);
     m.point_forces.reinit(n_dofs);
+    m.owned_point_forces.reinit(m.n_ranks > 1 ? n_dofs : 0);
     m.external_force.reinit(n_dofs);
     m.internal_force.reinit(n_dofs);
     m.net_force.reinit(n_dofs);
@@ -668,30 +1026,39 @@ namespace FEM
   {
     Implementation &m = *impl;
     AssertThrow(m.is_set_up, ExcMessage("ElasticSolid::solve_static(): call setup() first."));
-    if (!m.factorised)
-      {
-        m.direct_solver.initialize(m.constrained_stiffness);
-        m.factorised = true;
-      }
+    if (!m.factorised && m.n_ranks == 1)
+      m.direct_solver.initialize(m.constrained_stiffness);
+    m.factorised = true;
     // u = w + g: g carries the prescribed values, w solves the condensed system
     // C^T K C w = C^T (f - K g) with homogeneous constraints.
     Vector<double> g, rhs(m.solution.size()), w;
     m.prescribed_displacement(time, g);
     m.assemble_external_force(time, m.external_force);
     m.point_forces = 0.; // used by this solve only
+    if (m.owned_point_forces.size() > 0)
+      m.owned_point_forces = 0.;
     m.stiffness.vmult(rhs, g);
+    m.sum_over_ranks(rhs);
     rhs.sadd(-1., 1., m.external_force);
     m.constraints.condense(rhs);
-    w = rhs;
-    m.direct_solver.solve(w);
-
-    Vector<double> r(rhs.size());
-    m.constrained_stiffness.vmult(r, w);
-    r.sadd(-1., 1., rhs);
-    const double norm_rhs = rhs.l2_norm();
-    m.residual            = (norm_rhs > 0. ? r.l2_norm() / norm_rhs : r.l2_norm());
+    if (m.n_ranks == 1)
+      {
+        w = rhs;
+        m.direct_solver.solve(w);
+        Vector<double> r(rhs.size());
+        m.constrained_stiffness.vmult(r, w);
+        r.sadd(-1., 1., rhs);
+        const double norm_rhs = rhs.l2_norm();
+        m.residual            = (norm_rhs > 0. ? r.l2_norm() / norm_rhs : r.l2_norm());
+      }
+    else
+      m.residual = m.parallel_solve(rhs, w);
     AssertThrow(m.residual <= max_relative_residual,
-                ExcMessage("ElasticSolid::solve_static(): the direct solver left a relative residual "
+                ExcMessage("ElasticSolid::solve_static(): the " +
+                           std::string(m.n_ranks == 1 ? "direct solver" :
+                                                        "parallel CG + GAMG (" +
+                                                          std::to_string(m.parallel->iterations) + " iterations)") +
+                           " left a relative residual "
                            "||b - K u||/||b|| = " + str(m.residual) + " > " + str(max_relative_residual) +
                            "; the system is singular or ill-conditioned (missing supports against "
                            "rigid-body motion?)."));
@@ -700,6 +1067,7 @@ namespace FEM
     m.solution += g;
     m.prescribed_now = g;
     m.stiffness.vmult(m.internal_force, m.solution);
+    m.sum_over_ranks(m.internal_force);
     m.current_time = time;
   }
 
@@ -726,6 +1094,13 @@ namespace FEM
               cell->face(face)->get_dof_indices(face_dofs);
               on_boundary.insert(face_dofs.begin(), face_dofs.end());
             }
+    if (m.n_ranks > 1)
+      {
+        // the boundary's DoFs seen by any rank; the force vectors are replicated
+        const std::vector<types::global_dof_index> mine(on_boundary.begin(), on_boundary.end());
+        for (const auto &theirs : Utilities::MPI::all_gather(m.communicator, mine))
+          on_boundary.insert(theirs.begin(), theirs.end());
+      }
     Tensor<1, dim> reaction;
     for (const auto i : on_boundary)
       reaction[m.dof_component[i]] += m.internal_force[i] - m.external_force[i];
@@ -750,8 +1125,10 @@ namespace FEM
   SymmetricTensor<2, dim>
   ElasticSolid<dim>::stress(const Point<dim> &point) const
   {
-    const Implementation &m     = *impl;
-    const auto            cells = m.cells_around(point);
+    const Implementation &m       = *impl;
+    double                n_total = 0.;
+    // one rank: every cell around the point; more: this rank's, summed below
+    const auto cells = m.n_ranks == 1 ? m.cells_around(point) : m.owned_cells_around(point, n_total);
     std::vector<types::global_dof_index> dofs(m.fe.n_dofs_per_cell());
     SymmetricTensor<2, dim>              sum;
     for (const auto &[cell, reference] : cells)
@@ -767,6 +1144,17 @@ namespace FEM
             grad[c] += m.solution[dofs[i]] * fe_values.shape_grad_component(i, 0, c);
           }
         sum += m.stress_from_gradient(grad);
+      }
+    if (m.n_ranks > 1)
+      {
+        constexpr unsigned int n = SymmetricTensor<2, dim>::n_independent_components;
+        double                 raw[n];
+        for (unsigned int k = 0; k < n; ++k)
+          raw[k] = sum.access_raw_entry(k);
+        sum_over_ranks(raw, n, m.communicator);
+        for (unsigned int k = 0; k < n; ++k)
+          sum.access_raw_entry(k) = raw[k];
+        return sum / n_total;
       }
     return sum / static_cast<double>(cells.size());
   }
@@ -800,6 +1188,8 @@ namespace FEM
     m.current_time = time;
     m.velocity     = 0.;
     m.point_forces = 0.;
+    if (m.owned_point_forces.size() > 0)
+      m.owned_point_forces = 0.;
     m.prescribed_displacement(time, m.prescribed_now);
     for (const auto &d : m.prescribed)
       m.solution[d.index] = m.prescribed_now[d.index];
@@ -863,6 +1253,8 @@ namespace FEM
     m.kick(0.5 * dt);
     m.hanging_constraints.distribute(m.velocity);
     m.point_forces = 0.;
+    if (m.owned_point_forces.size() > 0)
+      m.owned_point_forces = 0.;
     m.in_step      = false;
 
     // work over the step by the trapezoidal rule: external forces on all DoFs,
@@ -894,8 +1286,24 @@ namespace FEM
   void
   ElasticSolid<dim>::add_point_force(const Point<dim> &point, const Tensor<1, dim> &force)
   {
-    Implementation &m     = *impl;
-    const auto      cells = m.cells_around(point);
+    Implementation &m = *impl;
+    if (m.n_ranks > 1)
+      {
+        // collective: the lowest rank owning a cell around the point adds the
+        // force to its part, summed over the ranks with the tractions
+        double     n_total = 0.;
+        const auto cells   = m.owned_cells_around(point, n_total);
+        const auto adder   = Utilities::MPI::min(cells.empty() ? m.n_ranks : m.this_rank, m.communicator);
+        if (adder != m.this_rank)
+          return;
+        const auto &[cell, reference] = cells.front();
+        std::vector<types::global_dof_index> dofs(m.fe.n_dofs_per_cell());
+        cell->get_dof_indices(dofs);
+        for (unsigned int i = 0; i < m.fe.n_dofs_per_cell(); ++i)
+          m.owned_point_forces[dofs[i]] += force[m.fe.system_to_component_index(i).first] * m.fe.shape_value(i, reference);
+        return;
+      }
+    const auto cells = m.cells_around(point);
     const auto &[cell, reference] = cells.front();
     std::vector<types::global_dof_index> dofs(m.fe.n_dofs_per_cell());
     cell->get_dof_indices(dofs);
@@ -910,6 +1318,7 @@ namespace FEM
   void
   ElasticSolid<dim>::set_weight_function(const std::function<double(const Point<dim> &)> &weight)
   {
+    AssertThrow(impl->n_ranks == 1 || !weight, ExcMessage(one_rank_only("set_weight_function()", impl->n_ranks)));
     impl->weight    = weight;
     impl->is_set_up = false;
   }
@@ -933,7 +1342,8 @@ namespace FEM
   std::vector<std::vector<typename ElasticSolid<dim>::ShapeValue>>
   ElasticSolid<dim>::shape_function_rows(const std::vector<Point<dim>> &points) const
   {
-    const Implementation &               m = *impl;
+    const Implementation &m = *impl;
+    AssertThrow(m.n_ranks == 1, ExcMessage(one_rank_only("shape_function_rows()", m.n_ranks)));
     std::vector<std::vector<ShapeValue>> rows(points.size());
     std::vector<types::global_dof_index> dofs(m.fe.n_dofs_per_cell());
     for (std::size_t p = 0; p < points.size(); ++p)
@@ -964,6 +1374,7 @@ namespace FEM
   {
     const Implementation &m = *impl;
     AssertThrow(m.is_set_up, ExcMessage("ElasticSolid::dofs_in_region(): call setup() first."));
+    AssertThrow(m.n_ranks == 1, ExcMessage(one_rank_only("dofs_in_region()", m.n_ranks)));
     std::map<types::global_dof_index, Point<dim>> support;
     DoFTools::map_dofs_to_support_points(m.mapping, m.dof_handler, support);
     std::vector<SupportDof> result;
@@ -1048,6 +1459,7 @@ namespace FEM
     const Implementation &m = *impl;
     Vector<double>        ku(m.solution.size());
     m.stiffness.vmult(ku, m.solution);
+    m.sum_over_ranks(ku);
     return 0.5 * (m.solution * ku);
   }
 
@@ -1085,6 +1497,7 @@ namespace FEM
         for (unsigned int q = 0; q < quadrature.size(); ++q)
           sum += (values[q] - exact(fe_values.quadrature_point(q))).norm_square() * fe_values.JxW(q);
       }
+    sum_over_ranks(&sum, 1, m.communicator);
     return std::sqrt(sum);
   }
 
@@ -1266,6 +1679,46 @@ namespace FEM
               }
             surface.facet_nodes.insert(surface.facet_nodes.end(), local.begin(), local.end());
           }
+      }
+    if (m.n_ranks > 1)
+      {
+        // every rank gets the facets of all ranks (the state vectors are
+        // replicated, so every rank can evaluate every facet): per facet and
+        // node its dim DoFs and its position, merged in rank order
+        std::vector<double> mine;
+        for (const unsigned int node : surface.facet_nodes)
+          {
+            for (unsigned int d = 0; d < dim; ++d)
+              mine.push_back(static_cast<double>(surface.node_dofs[node][d]));
+            for (unsigned int d = 0; d < dim; ++d)
+              mine.push_back(surface.reference_position[node][d]);
+          }
+        surface.facet_nodes.clear();
+        surface.reference_position.clear();
+        surface.node_dofs.clear();
+        node_of_dof.clear();
+        for (const auto &theirs : Utilities::MPI::all_gather(m.communicator, mine))
+          for (std::size_t k = 0; k < theirs.size(); k += 2 * dim)
+            {
+              std::array<types::global_dof_index, dim> node_dofs;
+              Point<dim>                               x;
+              for (unsigned int d = 0; d < dim; ++d)
+                {
+                  node_dofs[d] = static_cast<types::global_dof_index>(theirs[k + d]);
+                  x[d]         = theirs[k + dim + d];
+                }
+              const auto it = node_of_dof.find(node_dofs[0]);
+              if (it != node_of_dof.end())
+                {
+                  surface.facet_nodes.push_back(it->second);
+                  continue;
+                }
+              const unsigned int node = surface.reference_position.size();
+              node_of_dof.emplace(node_dofs[0], node);
+              surface.reference_position.push_back(x);
+              surface.node_dofs.push_back(node_dofs);
+              surface.facet_nodes.push_back(node);
+            }
       }
     AssertThrow(surface.n_facets() > 0,
                 ExcMessage("ElasticSolid::contact_surface(): no boundary face has the boundary id " +

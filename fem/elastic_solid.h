@@ -91,10 +91,29 @@ namespace FEM
    * once in the first solve_static() and reused; each solve checks the true
    * residual ||b - K u|| / ||b|| (relative_residual()). For the mesh sizes of
    * the FE far field of a Brazilian test (<= 1e5 DoFs) this is faster than an
-   * iterative solver over a load history; larger 3D meshes would need CG + AMG.
-   * The linear algebra is serial: the class runs on one MPI rank (it refuses
-   * more) and works in a program started without mpirun (MPI must be
-   * initialised, e.g. by dealii::Utilities::MPI::MPI_InitFinalize).
+   * iterative solver over a load history.
+   *
+   * MPI. MPI must be initialised (e.g. by dealii::Utilities::MPI::MPI_InitFinalize);
+   * a program started without mpirun is one rank. On N > 1 ranks the mesh is
+   * partitioned by p4est and every rank assembles, multiplies (K u) and
+   * integrates over its locally owned cells only; the DoF vectors (u, v, the
+   * forces, the lumped mass) are replicated, i.e. every rank holds all n_dofs
+   * entries, and the per-rank parts of K u, f_ext and the mass are summed by one
+   * MPI_Allreduce of n_dofs values per force evaluation. The kicks and drifts
+   * then run identically on every rank, so the state stays the same on all
+   * ranks, global DoF indices keep their meaning and a replicated DEM can read
+   * any platen node (see coupling/fe_platens.h). The static solve uses a
+   * distributed PETSc matrix (rows by owner) with CG on the unpreconditioned
+   * residual and GAMG given the rigid-body modes, set up once and reused. On
+   * one rank every operation is the serial one (identical results). Memory
+   * and the vector updates are O(n_dofs) per rank: the design suits the FE
+   * parts of this program (<= 1e6 DoFs on a few ranks), not large clusters.
+   * On more than one rank, setup(), solve_static(), the point queries
+   * (displacement(), velocity(), stress(), add_point_force()),
+   * reaction_force(), strain_energy(), displacement_l2_error(),
+   * contact_surface() and write_vtu() are collective: every rank calls them in
+   * the same order. The bridging-zone access (set_weight_function(),
+   * shape_function_rows(), dofs_in_region()) refuses more than one rank.
    *
    * Constraints: hanging nodes of locally refined meshes and prescribed
    * displacements, both by dealii::AffineConstraints. A degree of freedom on
@@ -118,8 +137,8 @@ namespace FEM
 
     /**
      * @param[in] parameters material and discretisation (validated here)
-     * @param[in] communicator MPI communicator of the triangulation (one rank)
-     * @throws dealii::ExceptionBase for bad parameters or more than one rank.
+     * @param[in] communicator MPI communicator of the triangulation (any number of ranks)
+     * @throws dealii::ExceptionBase for bad parameters.
      */
     explicit ElasticSolid(const ElasticSolidParameters &parameters,
                           const MPI_Comm                communicator = MPI_COMM_WORLD);
@@ -186,7 +205,8 @@ namespace FEM
     void
     solve_static(const double time = 0.);
 
-    /** ||b - K u|| / ||b|| of the last static solve (constrained system). */
+    /** ||b - K u|| / ||b|| of the last static solve (constrained system; on more
+     *  than one rank the true residual of the parallel CG, computed after it). */
     double
     relative_residual() const;
 
@@ -210,7 +230,8 @@ namespace FEM
      * Stress at @p point, Pa, tension positive: sigma(grad u) evaluated at the
      * point in every active cell that contains it (within 1e-10 in reference
      * coordinates) and averaged over those cells, so that points on cell faces
-     * and vertices get the mean of the one-sided values.
+     * and vertices get the mean of the one-sided values (on more than one rank
+     * over the cells of all ranks: collective).
      * In 2D the in-plane components; @throws if the point is outside the mesh.
      */
     dealii::SymmetricTensor<2, dim>
@@ -266,7 +287,9 @@ namespace FEM
     /**
      * Add a force (N, per model: not multiplied by the thickness) at @p point
      * (m), spread to the nodes by the shape functions. It acts in the next
-     * end_step() or solve_static() only.
+     * end_step() or solve_static() only. On more than one rank collective: every
+     * rank passes the same force, the lowest rank owning a cell at the point
+     * adds it.
      */
     void
     add_point_force(const dealii::Point<dim> &point, const dealii::Tensor<1, dim> &force);
@@ -406,7 +429,8 @@ namespace FEM
 
     /**
      * The contact facets on boundary @p boundary (call after setup(); the DoF
-     * numbering is fixed until the next setup()).
+     * numbering is fixed until the next setup()). On more than one rank every
+     * rank gets all facets (collective), in rank order of their owners.
      * @throws dealii::ExceptionBase if no face has this boundary id.
      */
     ContactSurface
@@ -441,7 +465,9 @@ namespace FEM
      * facet @p facet of @p surface to that facet's DoFs through the face shape
      * functions (sum over the nodes = @p force exactly, since sum_k N_k = 1).
      * No point search: O(nodes per facet). It acts in the next end_step() or
-     * solve_static() only, like add_point_force().
+     * solve_static() only, like add_point_force(). On more than one rank every
+     * rank adds the same facet forces (the replicated contact computation of
+     * coupling/platen_contact.h), which are not summed over the ranks.
      */
     void
     add_facet_force(const ContactSurface &        surface,

@@ -1,4 +1,5 @@
 #include <deal.II/base/exceptions.h>
+#include <deal.II/base/mpi.h>
 
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/manifold_lib.h>
@@ -144,7 +145,8 @@ namespace FEM
                   }
               }
           }
-        if (!any)
+        // a distributed mesh: each rank flags its own cells, all refine together
+        if (Utilities::MPI::max(any ? 1 : 0, tria.get_communicator()) == 0)
           break;
         AssertThrow(iteration + 1 < max_iterations,
                     ExcMessage("make_disk: the arc refinement did not terminate."));
@@ -177,6 +179,9 @@ namespace FEM
                       best_theta = theta;
                     }
                 }
+            // a distributed mesh: the nearest vertex over all ranks, moved by the ranks that see it
+            if (Utilities::MPI::min(best, tria.get_communicator()) < best)
+              continue;
             for (const auto &cell : tria.active_cell_iterators())
               for (const unsigned int v : cell->vertex_indices())
                 {

@@ -1,4 +1,5 @@
 #include <deal.II/base/exceptions.h>
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
 
 #include <deal.II/grid/grid_generator.h>
@@ -310,6 +311,7 @@ namespace FEM
             lift = std::max(lift, centres[i][1] - q[1] + std::sqrt(r * r - perp2));
           }
       }
+    lift = Utilities::MPI::max(lift, tria.get_communicator()); // the same on every rank of a distributed mesh
     AssertThrow(std::isfinite(lift), ExcMessage("platen_offset(): no particle lies under the platen's contact face; "
                                                 "the platen is narrower than the specimen's particles."));
     // sampling leaves overlaps up to (spacing/2)^2/(2 r): close them with the exact
@@ -337,7 +339,7 @@ namespace FEM
                 extra = std::max(extra, radii[i] - centres[i].distance(q));
               }
           }
-        lift += extra;
+        lift += Utilities::MPI::max(extra, tria.get_communicator());
       }
     return lift;
   }

@@ -8,16 +8,13 @@
 #include <fem/elastic_solid.h>
 #include <fem/platen_meshes.h>
 
-#include <chrono>
 #include <cstdio>
+
+#include "wall_clock.h"
 
 namespace
 {
-  double
-  now()
-  {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-  }
+  using Benchmarks::now;
 
   template <int dim>
   void
