@@ -145,6 +145,10 @@ if(DEAL_II_MPIEXEC)
     COMMAND ${DEAL_II_MPIEXEC} ${DEAL_II_MPIEXEC_NUMPROC_FLAG} 2 $<TARGET_FILE:fem_tests>
             --gtest_filter=ElasticSolidRanks.* --gtest_brief=1)
   set_tests_properties(fem_tests_np2 PROPERTIES PROCESSORS 2 TIMEOUT 300 ENVIRONMENT "${_mpi_env}")
+  add_test(NAME coupling_tests_np2
+    COMMAND ${DEAL_II_MPIEXEC} ${DEAL_II_MPIEXEC_NUMPROC_FLAG} 2 $<TARGET_FILE:coupling_tests>
+            --gtest_filter=PlatenContactRanks.* --gtest_brief=1)
+  set_tests_properties(coupling_tests_np2 PROPERTIES PROCESSORS 2 TIMEOUT 300 ENVIRONMENT "${_mpi_env}")
   if(TARGET carneiro)
     add_test(NAME examples_np2
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi_ranks_test.sh $<TARGET_FILE:carneiro>

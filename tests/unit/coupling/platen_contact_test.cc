@@ -13,8 +13,11 @@
 
 #include "../mpi_environment.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <limits>
+#include <memory>
 #include <random>
 
 using namespace Coupling;
@@ -366,4 +369,151 @@ TEST(PlatenContact, BadMeshFileNamesEntryAndFile)
       EXPECT_NE(what.find("contact id 7"), std::string::npos) << what;
       EXPECT_NE(what.find("Contact boundary id"), std::string::npos) << what;
     }
+}
+
+
+// ---------------------------------------------------------------------------
+// Particles on an FE platen under mpirun (fem/elastic_solid.h "MPI"): the DEM
+// is replicated and every rank evaluates every contact facet, so a coupled run
+// on MPI_COMM_WORLD must follow the same run on MPI_COMM_SELF (serial) up to
+// the order of the sums over the ranks. On one rank both paths are serial
+// (equal numbers); ctest also runs these tests under `mpirun -np 2`
+// (coupling_tests_np2).
+namespace
+{
+  /** A platen, particles overlapping its face, and their contact, on @p communicator. */
+  template <int dim>
+  struct Coupled
+  {
+    explicit Coupled(const MPI_Comm communicator)
+    {
+      FEM::ElasticSolidParameters p;
+      p.youngs_modulus = 30e9;
+      p.poisson_ratio  = 0.25;
+      p.density        = 2650.;
+      p.plane_model    = FEM::Analytical::PlaneModel::plane_stress;
+      p.thickness      = thickness;
+      solid            = std::make_unique<FEM::ElasticSolid<dim>>(p, communicator);
+      FEM::PlatenMeshParameters m;
+      m.width           = 0.01;
+      m.height          = 0.004;
+      m.thickness       = 0.004;
+      m.contact_size    = 0.5e-3;
+      m.max_size        = 2e-3;
+      m.fine_half_width = 0.003;
+      FEM::make_platen<dim>(solid->triangulation(), m);
+      dealii::Tensor<1, dim> up;
+      up[1] = -0.02; // m/s: the back face pushes the platen onto the particles (below it)
+      solid->drive_boundary(FEM::PlatenBoundary::back, up, 1e-6);
+      solid->setup();
+      solid->initialize_dynamics();
+
+      typename DEM::BondedAssembly<dim>::Settings s;
+      s.thickness     = thickness;
+      s.local_damping = 0.;
+      dem             = std::make_unique<DEM::BondedAssembly<dim>>(s, std::vector<DEM::Material>{rock()});
+      // a row (2D) or a grid (3D) of particles 0.7 mm apart, r <= 0.33 mm, each
+      // overlapping the face by up to 0.1 r and moving at random
+      std::mt19937                           rng(11);
+      std::uniform_real_distribution<double> u(-1., 1.);
+      const double                           r = 0.3e-3;
+      for (unsigned int i = 0; i < 12; ++i)
+        for (unsigned int j = 0; j < (dim == 2 ? 1 : 4); ++j)
+          {
+            DEM::Vector<dim> x;
+            x[0] = -3.85e-3 + 0.7e-3 * i;
+            x[1] = -r + 0.05 * r * (u(rng) + 1.);
+            if constexpr (dim == 3)
+              x[2] = -1.05e-3 + 0.7e-3 * j;
+            dem->particles.add(x, r * (1. + 0.1 * u(rng)), rock().density, thickness);
+          }
+      dem->initialize();
+      for (std::size_t i = 0; i < dem->particles.size(); ++i)
+        for (unsigned int d = 0; d < dim; ++d)
+          dem->particles.velocity[i][d] = 0.05 * u(rng);
+      dealii::Tensor<1, dim> down;
+      down[1] = -1.;
+      contact = std::make_unique<Coupling::PlatenContact<dim>>(*solid, FEM::PlatenBoundary::contact, 0.5, thickness,
+                                                                down, 0.1 * r);
+    }
+
+    /** One coupled step as in coupling/fe_platens.cc. */
+    void
+    step()
+    {
+      dem->begin_step();
+      const double dt = dem->time_step();
+      solid->begin_step(dt);
+      contact->add_forces(*dem, dt);
+      solid->end_step();
+      dem->end_step();
+    }
+
+    std::unique_ptr<FEM::ElasticSolid<dim>>         solid;
+    std::unique_ptr<DEM::BondedAssembly<dim>>       dem;
+    std::unique_ptr<Coupling::PlatenContact<dim>>   contact;
+  };
+
+  template <int dim>
+  void
+  coupled_run_matches_the_serial_one()
+  {
+    Coupled<dim> distributed(MPI_COMM_WORLD), serial(MPI_COMM_SELF);
+    // the coupled step of coupling/fe_platens.cc: the DEM's, capped by the FE and contact bounds
+    double limit = std::numeric_limits<double>::infinity();
+    for (auto *c : {&distributed, &serial})
+      {
+        const double f_s = 0.8; // DEM::BondedAssembly's default safety factor
+        limit = std::min({limit, f_s * c->solid->critical_time_step(),
+                          c->contact->critical_time_step(*c->dem, c->dem->stable_time_step(), f_s)});
+      }
+    for (auto *c : {&distributed, &serial})
+      c->dem->set_time_step_limit(limit);
+    ASSERT_EQ(distributed.contact->surface().n_facets(), serial.contact->surface().n_facets());
+    std::size_t max_contacts = 0;
+    double      df = 0., f = 0.; // contact force on the particles, per step
+    for (unsigned int k = 0; k < 400; ++k)
+      {
+        distributed.step();
+        serial.step();
+        ASSERT_EQ(distributed.contact->contacts().size(), serial.contact->contacts().size()) << "step " << k;
+        max_contacts = std::max(max_contacts, serial.contact->contacts().size());
+        df = std::max(df, (distributed.contact->force_on_particles() - serial.contact->force_on_particles()).norm());
+        f  = std::max(f, serial.contact->force_on_particles().norm());
+      }
+    EXPECT_GT(max_contacts, 5u);
+    // particles: positions relative to their motion, velocities
+    const auto &P = distributed.dem->particles, &Q = serial.dem->particles;
+    double      dx = 0., dv = 0., v = 0.;
+    for (std::size_t i = 0; i < Q.size(); ++i)
+      {
+        dx = std::max(dx, (P.position[i] - Q.position[i]).norm());
+        dv = std::max(dv, (P.velocity[i] - Q.velocity[i]).norm());
+        v  = std::max(v, Q.velocity[i].norm());
+      }
+    ASSERT_GT(v, 0.);
+    ASSERT_GT(f, 0.);
+    const double travel = v * distributed.dem->time();
+    EXPECT_LT(dx, 1e-9 * travel);
+    EXPECT_LT(dv, 1e-9 * v);
+    EXPECT_LT(df, 1e-9 * f);
+    // the platen: support reaction and energies
+    const auto ra = distributed.solid->driven_reaction(FEM::PlatenBoundary::back),
+               rb = serial.solid->driven_reaction(FEM::PlatenBoundary::back);
+    EXPECT_LT((ra - rb).norm(), 1e-9 * rb.norm());
+    EXPECT_NEAR(distributed.contact->work_on_platen(), serial.contact->work_on_platen(),
+                1e-9 * std::abs(serial.contact->work_on_platen()));
+    EXPECT_NEAR(distributed.solid->energy_balance().strain, serial.solid->energy_balance().strain,
+                1e-9 * serial.solid->energy_balance().strain);
+  }
+} // namespace
+
+TEST(PlatenContactRanks, CoupledRunMatchesTheSerialOne2D)
+{
+  coupled_run_matches_the_serial_one<2>();
+}
+
+TEST(PlatenContactRanks, CoupledRunMatchesTheSerialOne3D)
+{
+  coupled_run_matches_the_serial_one<3>();
 }
