@@ -239,7 +239,7 @@ namespace Coupling
               }
             if (bad < 0 && c.solver->info() == Eigen::Success)
               break;
-            AssertThrow(bad >= 0 && top > 0. && n_dropped < c.G.rows() / 2,
+            AssertThrow(bad >= 0 && top > 0. && static_cast<Eigen::Index>(n_dropped) < c.G.rows() / 2,
                         dealii::ExcMessage("Bridging zone: the multiplier system G M^-1 G^T (" +
                                            std::to_string(c.G.rows()) + " multipliers, " +
                                            std::to_string(n_dropped) +

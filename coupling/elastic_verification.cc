@@ -1,5 +1,6 @@
 #include <coupling/elastic_verification.h>
 #include <coupling/hybrid_setup.h>
+#include <coupling/mpi_ranks.h>
 #include <coupling/packing_scene.h>
 #include <coupling/scene_output.h>
 #include <fem/analytical/hondros.h>
@@ -169,7 +170,13 @@ namespace Coupling
   ElasticVerificationResult
   ElasticVerification::run()
   {
-    ensure_output_directory(prm_.shared.output_directory);
+    if (prm_.model == ElasticVerificationParameters::Model::dem)
+      require_one_rank("Elastic verification/Model = DEM");
+    if (prm_.model == ElasticVerificationParameters::Model::hybrid)
+      require_one_rank("Elastic verification/Model = hybrid");
+    if (is_output_rank()) // under mpirun rank 0 writes (mpi_ranks.h)
+      ensure_output_directory(prm_.shared.output_directory);
+    synchronize_ranks();
     const auto                t0 = std::chrono::steady_clock::now();
     ElasticVerificationResult r;
     switch (prm_.model)
@@ -186,6 +193,8 @@ namespace Coupling
       }
     r.wall_time = seconds_since(t0);
     errors(r);
+    if (!is_output_rank())
+      return r;
 
     const std::string &dir = prm_.shared.output_directory;
     {
