@@ -235,6 +235,10 @@ namespace Coupling
     std::size_t   n_events_done = 0, broken_now = 0;
     double        peak = 0., disp_at_peak = 0., peak_time = 0., wall_time_before = 0.;
     std::uint64_t peak_step = 0;
+    // a rim speed of the rigid spin above this many platen speeds is reported:
+    // frictionless flat platens let the default disk spin up to ~20x, while
+    // bond breaks in a held disk give samples up to ~2x (D = 100 mm hybrid)
+    constexpr double    spin_warning_factor = 5.;
     std::vector<double> rim_speed; // per record: rigid-rotation rim speed, m/s
     bool                spin_warned = false;
     std::vector<int>    crack_type;
@@ -409,7 +413,7 @@ namespace Coupling
         // before the peak (still loading): afterwards fragments may spin
         const double rim = 0.5 * D * std::abs(rigid_rotation_rate(a));
         rim_speed.push_back(rim);
-        if (0.5 * (pt + pb) >= 0.95 * peak && !spin_warned && rim > prm_.platen_speed)
+        if (0.5 * (pt + pb) >= 0.95 * peak && !spin_warned && rim > spin_warning_factor * prm_.platen_speed)
           {
             spin_warned = true;
             std::cerr << "Warning: the disk rotates as a rigid body (rim speed " << rim << " m/s, "

@@ -161,7 +161,7 @@ namespace Coupling
      *  (omega = sum m (r x v) / sum m |r|^2 about the mass centre, sampled at
      *  the statistics rows before the peak), m/s.  Frictionless flat platens
      *  cannot hold the rotation, and asymmetric contact couples spin the disk
-     *  up; above the platen speed the run prints a warning. */
+     *  up; above 5x the platen speed the run prints a warning. */
     double        max_rigid_rim_speed = 0.;
   };
 

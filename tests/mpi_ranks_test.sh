@@ -35,7 +35,8 @@ run hondros_np2 2 "$src/apps/hondros_fe_2d.prm" "${hondros[@]}"
 s0=$(json "$work/hondros_np1/summary.json" sigma0_Pa)
 [ "$(json "$work/hondros_np1/summary.json" n_fe_dofs)" = "$(json "$work/hondros_np2/summary.json" n_fe_dofs)" ] ||
   fail "Hondros: different numbers of DoFs"
-paste -d, "$work/hondros_np1/profiles.csv" "$work/hondros_np2/profiles.csv" | awk -F, -v s0="$s0" -v n=12 '
+paste -d, "$work/hondros_np1/profiles.csv" "$work/hondros_np2/profiles.csv" | awk -F, -v s0="$s0" '
+  NR == 1 { n = NF / 2 }  # columns per file
   NR > 1 { for (c = 5; c <= 6; ++c) { d = $c - $(c + n); if (d < 0) d = -d; if (d > m) m = d } ; rows++ }
   END { printf "Hondros: %d points, max |sigma(2 ranks) - sigma(1 rank)| / sigma0 = %.3g\n", rows, m / s0;
         exit !(rows == 42 && m / s0 < 1e-7) }' || fail "Hondros stresses differ between 1 and 2 ranks"
@@ -46,8 +47,10 @@ for key in max_error_loaded_diameter max_error_horizontal_diameter; do
 done
 
 # (b) Brazilian test with FE platens, a small disk; VTU frames for (c)
+# (frictionless platens: stick-slip decisions at the contacts would amplify the
+# round-off of the rank sums faster than the seating does)
 platens=(--set "Disk/Diameter=0.0125" --set "Platens/Speed=0.05" --set "Output/Plots=false"
-         --set "Output/Quiet=true")
+         --set "Output/Quiet=true" --set "Platens/Friction coefficient=0")
 # The runs differ only by the order of the sums over the ranks (K u, tractions:
 # last bits) and of the facet loop. The dynamics of the particles seating on the
 # platens amplifies such differences by about 10x per 200 steps (measured: equal
@@ -57,7 +60,8 @@ short=("${platens[@]}" --set "Loading/Maximum steps=1500" --set "Output/Statisti
        --set "Output/VTU interval=0")
 run short_np1 1 "$src/apps/brazilian_fe_platens_2d.prm" "${short[@]}"
 run short_np2 2 "$src/apps/brazilian_fe_platens_2d.prm" "${short[@]}"
-paste -d, "$work/short_np1/statistics.csv" "$work/short_np2/statistics.csv" | awk -F, -v n=21 '
+paste -d, "$work/short_np1/statistics.csv" "$work/short_np2/statistics.csv" | awk -F, '
+  NR == 1 { n = NF / 2 }  # columns per file
   NR > 1 { d = $8 - $(8 + n); if (d < 0) d = -d; if (d > m) m = d; if ($8 > top) top = $8; rows++ }
   END { printf "FE platens: %d rows of the first 1500 steps, max |load difference| / max load = %.3g\n", rows,
                m / top; exit !(rows >= 70 && top > 0 && m / top < 1e-8) }' ||
