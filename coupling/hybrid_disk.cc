@@ -162,6 +162,7 @@ namespace Coupling
       << "  \"hybrid_overlap_particles\": " << zone_->n_overlap_particles() << ",\n"
       << "  \"hybrid_multipliers\": " << zone_->n_multipliers() << ",\n"
       << "  \"hybrid_redundant_multipliers_dropped\": " << zone_->n_redundant_multipliers() << ",\n"
+      << "  \"hybrid_overlap_damage_events\": " << zone_->damage_events().size() << ",\n"
       << "  \"far_field_youngs_modulus_Pa\": " << E_ << ",\n"
       << "  \"far_field_poisson_ratio\": " << nu_ << ",\n"
       << "  \"measured_youngs_modulus_Pa\": " << measured_.youngs_modulus << ",\n"
