@@ -174,7 +174,8 @@ if(TARGET carneiro)
             ${CMAKE_CURRENT_SOURCE_DIR}/apps/hondros_fe_2d.prm ${CMAKE_CURRENT_SOURCE_DIR}/apps/hondros_dem_2d.prm
             ${CMAKE_CURRENT_SOURCE_DIR}/apps/packing_2d.prm
             ${CMAKE_CURRENT_SOURCE_DIR}/apps/hondros_hybrid_2d.prm
-            ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_hybrid_2d.prm)
+            ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_hybrid_2d.prm
+            ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_hybrid_3d.prm)
   set_tests_properties(bad_input_refused PROPERTIES TIMEOUT 1200)
 endif()
 

@@ -33,6 +33,10 @@ carneiro_example_of_kind(packing_2d packing_2d.prm packing "Disk/Diameter=0.025"
 # scaled to keep the process zone out of the overlap, platens twice as fast: about 45 s.
 carneiro_example(brazilian_hybrid_2d brazilian_hybrid_2d.prm
   "Disk/Diameter=0.04;DEM region/Band width=0.028;DEM region/Zone radius=0.012;Platens/Speed=0.025;Output/VTU interval=0")
+# 3D hybrid cylinder (DEM slab + crushed-zone cylinders, 3D FE far field, far-field constants
+# measured on a calibration cylinder): D = 12 mm, t = 4 mm, platens four times as fast: about 12 s.
+carneiro_example(brazilian_hybrid_3d brazilian_hybrid_3d.prm
+  "Disk/Diameter=0.012;Disk/Thickness=0.004;Packing/Porosity=0.42;DEM region/Band width=0.003;DEM region/Zone radius=0.0025;Platens/Speed=0.05;Output/VTU interval=0")
 # Elastic FE flat platens (steel), back faces driven: about 50 s.
 carneiro_example(brazilian_fe_platens_2d brazilian_fe_platens_2d.prm "Output/VTU interval=0")
 

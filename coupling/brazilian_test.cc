@@ -217,6 +217,38 @@ namespace Coupling
   }
 
   template <int dim>
+  std::unique_ptr<DEM::BondedAssembly<dim>>
+  BrazilianTest<dim>::hybrid_calibration_cylinder(const DEM::BondedAssembly<dim> &whole) const
+  {
+    if (dim != 3)
+      return nullptr;
+    // the calibration (coupling/elastic_calibration.h, boundary layer of one
+    // mean diameter in 3D) needs a free sphere of 3 diameters inside the
+    // layer: a half-thickness of at least 4 diameters; a thinner cylinder is
+    // measured on a cylinder of the same packing statistics (Packing
+    // subsection: radii, porosity, stress, seed) with D = t = 9.5 diameters
+    const auto  &P      = whole.particles;
+    double       mean_d = 0.;
+    for (std::size_t i = 0; i < P.size(); ++i)
+      mean_d += 2. * P.radius[i] / P.size();
+    constexpr double minimum_half_thickness = 4.5, calibration_size = 9.5; // mean diameters
+    if (0.5 * prm_.thickness >= minimum_half_thickness * mean_d)
+      return nullptr;
+    SpecimenParameters cylinder;
+    cylinder.shape  = SpecimenParameters::Shape::cylinder;
+    cylinder.width  = calibration_size * mean_d;
+    cylinder.height = calibration_size * mean_d;
+    auto c = std::make_unique<DEM::BondedAssembly<dim>>(whole.settings(), whole.materials());
+    const auto report = DEM::generate_packing<dim>(packing_geometry(prm_, cylinder), *c);
+    if (!prm_.quiet)
+      std::cout << "  hybrid disk: t = " << prm_.thickness << " m is less than " << 2. * minimum_half_thickness
+                << " mean particle diameters; the far-field constants are measured on a cylinder D = t = "
+                << cylinder.width << " m of the same packing statistics (" << report.n_particles
+                << " particles, porosity " << report.porosity << ")" << std::endl;
+    return c;
+  }
+
+  template <int dim>
   BrazilianResult
   BrazilianTest<dim>::run(const std::string &resume_from)
   {
@@ -256,8 +288,10 @@ namespace Coupling
           {
             AssertThrow(!platens_, dealii::ExcMessage("A hybrid disk (DEM region/Shape = band) with FE platens is not "
                                                       "available yet; use Platens/Type = rigid flat or rigid jaw."));
+            const auto calibration = hybrid_calibration_cylinder(a);
             hybrid_ = std::make_unique<HybridDisk<dim>>(prm_.hybrid, a, prm_.diameter, prm_.thickness,
-                                                        result.packing.porosity, prm_.local_damping);
+                                                        result.packing.porosity, prm_.local_damping,
+                                                        calibration.get());
             if (!hybrid_->warning().empty())
               std::cerr << hybrid_->warning() << std::endl;
             if (!prm_.quiet)

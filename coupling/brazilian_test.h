@@ -214,5 +214,10 @@ namespace Coupling
     /** Elastic platens (Type = FE flat, FE jaw, mesh); null for rigid platens. */
     std::unique_ptr<FePlatens<dim>> platens_;
     std::unique_ptr<HybridDisk<dim>> hybrid_;
+    /** 3D hybrid disk a few particle layers thick: a cylinder of the same
+     *  packing statistics, thick enough for the elastic calibration of the
+     *  far field (nullptr: measure on the disk itself; always in 2D). */
+    std::unique_ptr<DEM::BondedAssembly<dim>>
+    hybrid_calibration_cylinder(const DEM::BondedAssembly<dim> &whole) const;
   };
 } // namespace Coupling

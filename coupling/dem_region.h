@@ -5,6 +5,14 @@
  * the FE-only rest (DESIGN.md §4, §6).  Geometry in the disk's plane (x, y),
  * centre at the origin, loaded diameter along y; in 3D the same in every
  * cross-section z = const.
+ *
+ * 3D (a cylinder of axis z between platens moving along y): the region is the
+ * extrusion of the 2D one through the whole thickness, i.e. the band is the
+ * slab |x| <= w/2 and the crushed zones are cylinders of radius r (axis z)
+ * around the platen contact lines (0, +-D/2, z), not spheres: a flat platen
+ * touches the cylinder along a generator, and the crushing and the splitting
+ * crack run through the thickness, so no cross-section differs from another.
+ * distance(), alpha(), has_particles() and advice() therefore use (x, y) only.
  */
 #pragma once
 

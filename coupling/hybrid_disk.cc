@@ -69,13 +69,10 @@ namespace Coupling
   template <int dim>
   HybridDisk<dim>::HybridDisk(const HybridParameters &parameters, DEM::BondedAssembly<dim> &a,
                               const double diameter, const double thickness, const double porosity,
-                              const double local_damping)
+                              const double local_damping, const DEM::BondedAssembly<dim> *calibration_specimen)
     : dem_(a)
     , prm_(parameters)
   {
-    AssertThrow(dim == 2,
-                dealii::ExcMessage("DEM region/Shape = band or disk (a hybrid disk with an FE far field) is "
-                                   "available in 2D only so far; use Dimension = 2 or DEM region/Shape = whole disk."));
     AssertThrow(prm_.enabled(), dealii::ExcMessage("HybridDisk: DEM region/Shape = whole disk needs no far field."));
     prm_.region.disk_diameter = diameter;
     AssertThrow(prm_.region.shape == DemRegion::Shape::band,
@@ -86,8 +83,10 @@ namespace Coupling
     FEM::DiskMeshParameters mesh;
     mesh.half_angle           = M_PI / 4.; // arcs are not loaded: no local refinement, no hanging nodes
     mesh.min_elements_per_arc = 1;
+    n_calibration_ = calibration_specimen ? calibration_specimen->particles.size() : a.particles.size();
     const auto t0  = std::chrono::steady_clock::now();
-    auto       far = make_hybrid_far_field<dim>(prm_, a, diameter, thickness, porosity, local_damping, mesh);
+    auto       far = make_hybrid_far_field<dim>(prm_, a, diameter, thickness, porosity, local_damping, mesh, {},
+                                                calibration_specimen);
     setup_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     measured_ = far.measured;
     E_        = far.youngs_modulus;
@@ -168,6 +167,7 @@ namespace Coupling
       << "  \"measured_youngs_modulus_Pa\": " << measured_.youngs_modulus << ",\n"
       << "  \"measured_poisson_ratio\": " << measured_.poisson_ratio << ",\n"
       << "  \"measured_tension_compression_ratio\": " << measured_.tension_compression_ratio << ",\n"
+      << "  \"measured_on_particles\": " << n_calibration_ << ",\n"
       << "  \"far_field_warning\": \"" << warning_ << "\",\n"
       << "  \"hybrid_setup_wall_time_s\": " << setup_seconds_ << ",\n";
     return s.str();

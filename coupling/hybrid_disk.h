@@ -10,7 +10,9 @@
  * measured on it (coupling/elastic_calibration.h), then the particles with
  * alpha = 0 are removed with their bonds, the far field is meshed (a disk of
  * quadrilaterals without hanging nodes, plane stress with the disk thickness
- * in 2D) and weighted by 1 − alpha, and the multiplier system is factorised.
+ * in 2D; in 3D its extrusion through the cylinder's thickness, 3D
+ * elasticity) and weighted by 1 − alpha, and the multiplier system is
+ * factorised.
  * The platens act on the particles (the DEM region must reach the platen
  * contacts: DemRegion::band or whole_disk).
  */
@@ -63,11 +65,15 @@ namespace Coupling
      * the DEM region and overlap, and build the far field and the coupling.
      * Call after the platens are placed (assembly initialised, walls set).
      * @param porosity of the packing, for the far field's density rho (1 − n)
+     * @param calibration_specimen where E and nu are measured (nullptr: the
+     *        whole disk @p assembly); in 3D a thicker cylinder of the same
+     *        packing statistics when the disk is a few layers thick
      * @throws dealii::ExceptionBase for bad entries (named), a DEM region that
      *         does not reach the platens, or a singular multiplier system.
      */
     HybridDisk(const HybridParameters &parameters, DEM::BondedAssembly<dim> &assembly, const double diameter,
-               const double thickness, const double porosity, const double local_damping);
+               const double thickness, const double porosity, const double local_damping,
+               const DEM::BondedAssembly<dim> *calibration_specimen = nullptr);
     ~HybridDisk();
 
     /** One coupled step (DEM, FE, constraint projections, damage watch). */
@@ -137,6 +143,7 @@ namespace Coupling
     double                                    E_ = 0., nu_ = 0.;
     std::string                               warning_;
     std::size_t                               n_all_ = 0;
+    std::size_t                               n_calibration_ = 0; ///< particles of the specimen measured
     std::unique_ptr<FEM::ElasticSolid<dim>>   fe_;
     std::unique_ptr<BridgingZone<dim>>        zone_;
     std::unique_ptr<DEM::PvdCollection>       pvd_;

@@ -3,6 +3,7 @@
 #include <deal.II/base/exceptions.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -14,7 +15,8 @@ namespace Coupling
                         const double thickness, const double porosity, const double local_damping,
                         FEM::DiskMeshParameters mesh,
                         const std::function<void(FEM::ElasticSolid<dim> &)> &boundary_conditions,
-                        const DEM::BondedAssembly<dim> *calibration_specimen)
+                        const DEM::BondedAssembly<dim> *calibration_specimen,
+                        const ElasticConstants *        measured_constants)
   {
     HybridFarField<dim> out;
     auto &              P = a.particles;
@@ -32,7 +34,10 @@ namespace Coupling
     // 1. far-field constants: measured on the whole packing, or given (with a warning)
     ElasticCalibrationParameters cal;
     cal.strain         = parameters.calibration_strain;
-    out.measured       = measure_elastic_constants<dim>(calibration_specimen ? *calibration_specimen : a, cal);
+    if (dim == 3)
+      cal.boundary_layer = 1.; // a small calibration cylinder (ElasticCalibration.RandomCylinder3D)
+    out.measured = measured_constants ? *measured_constants :
+                                        measure_elastic_constants<dim>(calibration_specimen ? *calibration_specimen : a, cal);
     out.youngs_modulus = parameters.youngs_modulus > 0. ? parameters.youngs_modulus : out.measured.youngs_modulus;
     out.poisson_ratio  = parameters.poisson_ratio >= 0. ? parameters.poisson_ratio : out.measured.poisson_ratio;
     if (parameters.youngs_modulus > 0. || parameters.poisson_ratio >= 0.)
@@ -56,8 +61,8 @@ namespace Coupling
     fp.poisson_ratio    = out.poisson_ratio;
     fp.density          = a.materials().front().density * (1. - porosity);
     fp.degree           = 1;
-    fp.plane_model      = FEM::Analytical::PlaneModel::plane_stress;
-    fp.thickness        = thickness;
+    fp.plane_model      = FEM::Analytical::PlaneModel::plane_stress; // 2D only: the 3D solid is 3D elastic
+    fp.thickness        = thickness;                                 // 2D only (3D: the mesh has it)
     fp.local_damping    = local_damping;
     fp.time_step_safety = a.settings().time_step_safety;
     out.solid           = std::make_unique<FEM::ElasticSolid<dim>>(fp, MPI_COMM_WORLD);
@@ -70,6 +75,18 @@ namespace Coupling
     mesh.radius               = 0.5 * diameter;
     mesh.thickness            = thickness;
     mesh.n_global_refinements = parameters.refinements;
+    if (dim == 3)
+      {
+        // the packing spans |z| <= t/2; refining the extruded cylinder would
+        // halve the layers with each refinement (cells of t/16 after three,
+        // too thin for particles in each node's support): refine the disk in
+        // its plane and extrude layers about as thick as the rim cells are
+        // wide (pi R / 2^(r+1))
+        mesh.z_min               = -0.5 * thickness;
+        mesh.in_plane_refinement = true;
+        const double h = M_PI * mesh.radius / std::pow(2., parameters.refinements + 1.);
+        mesh.n_slices  = static_cast<unsigned int>(std::max(1., std::round(thickness / h)));
+      }
     FEM::make_disk<dim>(out.solid->triangulation(), mesh);
 
     // 4. the caller's boundary conditions, then dynamics and the multiplier system
@@ -84,9 +101,11 @@ namespace Coupling
   template HybridFarField<2>
   make_hybrid_far_field<2>(const HybridParameters &, DEM::BondedAssembly<2> &, const double, const double,
                            const double, const double, FEM::DiskMeshParameters,
-                           const std::function<void(FEM::ElasticSolid<2> &)> &, const DEM::BondedAssembly<2> *);
+                           const std::function<void(FEM::ElasticSolid<2> &)> &, const DEM::BondedAssembly<2> *,
+                           const ElasticConstants *);
   template HybridFarField<3>
   make_hybrid_far_field<3>(const HybridParameters &, DEM::BondedAssembly<3> &, const double, const double,
                            const double, const double, FEM::DiskMeshParameters,
-                           const std::function<void(FEM::ElasticSolid<3> &)> &, const DEM::BondedAssembly<3> *);
+                           const std::function<void(FEM::ElasticSolid<3> &)> &, const DEM::BondedAssembly<3> *,
+                           const ElasticConstants *);
 } // namespace Coupling

@@ -7,8 +7,10 @@
  *  1. measure E and nu on the whole packing (coupling/elastic_calibration.h),
  *     or take the given ones with a warning when they differ by > 5 %;
  *  2. keep the particles with alpha > 0 (DemRegion) and the bonds between them;
- *  3. mesh the whole disk (FEM::make_disk, plane stress with the disk
- *     thickness) and weight it by 1 − alpha;
+ *  3. mesh the whole disk (FEM::make_disk; 2D: plane stress with the disk
+ *     thickness; 3D: 3D elasticity on the cylinder |z| <= t/2 of the packing,
+ *     refined in its plane and extruded, layers about as thick as the rim
+ *     cells are wide) and weight it by 1 − alpha;
  *  4. let the caller add its FE boundary conditions, set the FE up, start its
  *     dynamics and factorise the bridging zone's multiplier system.
  */
@@ -59,7 +61,15 @@ namespace Coupling
    * @param[in] calibration_specimen the whole disk whose constants are
    *            measured (nullptr: @p assembly itself, before the cut); e.g. a
    *            copy of it with other engine settings (local damping) than
-   *            the stepping @p assembly
+   *            the stepping @p assembly, or (3D) a thicker specimen of the
+   *            same packing statistics when the disk is only a few particle
+   *            layers thick (the calibration needs a free sphere of several
+   *            diameters inside its boundary layer)
+   * @param[in] measured_constants constants measured beforehand on the same
+   *            packing statistics (nullptr: measure them here); the
+   *            calibration is skipped
+   * In 3D the calibration's boundary layer is one mean particle diameter
+   * (the 2D default is two), so that a calibration cylinder stays small.
    * @throws dealii::ExceptionBase for DEM region entries out of range (named,
    *         DemRegion::check()), a failed calibration, or a singular
    *         multiplier system.
@@ -70,5 +80,6 @@ namespace Coupling
                         const double diameter, const double thickness, const double porosity,
                         const double local_damping, FEM::DiskMeshParameters mesh,
                         const std::function<void(FEM::ElasticSolid<dim> &)> &boundary_conditions = {},
-                        const DEM::BondedAssembly<dim> *calibration_specimen = nullptr);
+                        const DEM::BondedAssembly<dim> *calibration_specimen = nullptr,
+                        const ElasticConstants *        measured_constants   = nullptr);
 } // namespace Coupling

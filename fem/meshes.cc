@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace FEM
 {
@@ -100,12 +101,32 @@ namespace FEM
     else
       {
         Triangulation<2> flat;
-        GridGenerator::hyper_ball(flat, Point<2>(), R);
+        if (prm.in_plane_refinement)
+          {
+            // refine the disk in its plane, then extrude its active cells
+            // (extrude_triangulation takes a coarse mesh: flatten first)
+            Triangulation<2> planar;
+            GridGenerator::hyper_ball(planar, Point<2>(), R);
+            attach_disk_manifolds<2>(planar, R);
+            planar.refine_global(prm.n_global_refinements);
+            GridGenerator::flatten_triangulation(planar, flat);
+          }
+        else
+          GridGenerator::hyper_ball(flat, Point<2>(), R);
         // n_slices + 1 layers of vertices give n_slices layers of cells
-        GridGenerator::extrude_triangulation(flat, prm.n_slices + 1, prm.thickness, tria);
+        if (prm.z_min == 0.)
+          GridGenerator::extrude_triangulation(flat, prm.n_slices + 1, prm.thickness, tria);
+        else
+          {
+            std::vector<double> slices(prm.n_slices + 1);
+            for (unsigned int k = 0; k <= prm.n_slices; ++k)
+              slices[k] = prm.z_min + prm.thickness * k / prm.n_slices;
+            GridGenerator::extrude_triangulation(flat, slices, tria);
+          }
       }
     attach_disk_manifolds<dim>(tria, R);
-    tria.refine_global(prm.n_global_refinements);
+    if (dim == 2 || !prm.in_plane_refinement)
+      tria.refine_global(prm.n_global_refinements);
 
     // Refine the cells whose rim faces intersect an arc until each such face
     // spans at most 2 alpha / min_elements_per_arc.
@@ -221,8 +242,8 @@ namespace FEM
               at_x0               = at_x0 && std::abs(p[0]) < geometry_tolerance * R;
               at_y0               = at_y0 && std::abs(p[1]) < geometry_tolerance * R;
               if (dim == 3)
-                at_flat = at_flat && (std::abs(p[dim - 1]) < geometry_tolerance * R ||
-                                      std::abs(p[dim - 1] - prm.thickness) < geometry_tolerance * R);
+                at_flat = at_flat && (std::abs(p[dim - 1] - prm.z_min) < geometry_tolerance * R ||
+                                      std::abs(p[dim - 1] - prm.z_min - prm.thickness) < geometry_tolerance * R);
             }
           if (dim == 3 && at_flat)
             face->set_boundary_id(DiskBoundary::flat_faces);

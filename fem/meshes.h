@@ -40,6 +40,14 @@ namespace FEM
     unsigned int min_elements_per_arc = 10;    ///< boundary faces across each arc 2 alpha, >= 1
     unsigned int n_slices             = 2;     ///< 3D: coarse cells through the thickness, >= 1
     bool         quarter              = false; ///< 2D: only x >= 0, y >= 0 (symmetry planes ids 3, 4)
+    /** 3D: the cylinder spans z_min <= z <= z_min + thickness (e.g. -t/2 for
+     *  a specimen centred at z = 0, as the DEM packings are), m. */
+    double z_min = 0.;
+    /** 3D: refine the 2D disk n_global_refinements times and extrude that
+     *  (n_slices cell layers of t/n_slices through the thickness), instead of
+     *  refining the extruded cylinder, which halves the layers' thickness too.
+     *  For thin cylinders (a far field a few particle layers thick). */
+    bool in_plane_refinement = false;
   };
 
   /**
