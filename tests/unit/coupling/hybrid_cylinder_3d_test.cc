@@ -330,10 +330,11 @@ TEST(HybridCylinder3D, AffineVelocitiesAreNotConstrainedAndMomentumIsConserved)
 // measure for the whole bonded cylinder alone (no far field, same relaxation,
 // field and step).  The 3D DEM alone does not reach the 2D bound 1e-4
 // (BridgingZone2D.EnergyIsConservedWithoutDamping): measured 2-3e-4 of E0,
-// the same at dt/20, dt/10 and dt/5 of the stable step and without friction,
-// so not an integration error but a stored-energy formula of the 3D bond or
-// contact laws that is not exactly the potential of their forces, with E0
-// dominated by the genesis prestress (E0 ~ 10 x the initial kinetic energy).
+// also without friction; the coupled deviation is the same at 0.05, 0.1 and
+// 0.2 of the stable step, so it is not an integration error but, most
+// likely, a stored-energy formula of the 3D bond or contact laws that is not
+// exactly the potential of their forces, with E0 dominated by the genesis
+// prestress (E0 ~ 10 x the initial kinetic energy).
 // The coupling must add nothing to it: the coupled deviation stays within
 // 1.5 x that of the DEM alone (measured: weak 2.8e-4, strong 2.2e-4, DEM
 // alone 3.3e-4), and the fields stay compatible.
