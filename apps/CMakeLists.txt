@@ -33,8 +33,8 @@ carneiro_example_of_kind(packing_2d packing_2d.prm packing "Disk/Diameter=0.025"
 # scaled to keep the process zone out of the overlap, platens twice as fast: about 45 s.
 carneiro_example(brazilian_hybrid_2d brazilian_hybrid_2d.prm
   "Disk/Diameter=0.04;DEM region/Band width=0.028;DEM region/Zone radius=0.012;Platens/Speed=0.025;Output/VTU interval=0")
-# Elastic FE flat platens (steel), back faces driven: about 50 s.
-carneiro_example(brazilian_fe_platens_2d brazilian_fe_platens_2d.prm "Output/VTU interval=0")
+# Elastic FE flat platens (steel), back faces driven, platens twice as fast: about 25 s.
+carneiro_example(brazilian_fe_platens_2d brazilian_fe_platens_2d.prm "Platens/Speed=0.0125;Output/VTU interval=0")
 
 # Example sweeps (beyond tests/sweep_test.sh, which exercises sweep_beta.prm in depth)
 function(carneiro_sweep_example name prm)

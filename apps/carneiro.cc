@@ -27,6 +27,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -95,11 +96,10 @@ main(int argc, char **argv)
   dealii::deal_II_exceptions::suppress_stacktrace_in_exceptions();
   if (argc > 1 && std::string(argv[1]) == "sweep")
     return Sweep::main(argc, argv);
-  // MPI for every FE part (FEM::ElasticSolid's distributed mesh); under mpirun
-  // only rank 0 prints (the DEM is replicated, coupling/mpi_ranks.h)
-  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  if (!Coupling::is_output_rank())
-    std::cout.rdbuf(nullptr);
+  // MPI starts after the command line and the parameters are read: a refusal
+  // of bad input then costs no MPI start-up (about 1 s of a singleton
+  // launch), and it needs no communication (every rank parses the same file)
+  std::optional<dealii::Utilities::MPI::MPI_InitFinalize> mpi;
   std::string              file, output, resume;
   std::vector<std::string> sets;
   int                      threads = 0;
@@ -196,8 +196,23 @@ main(int argc, char **argv)
       std::ifstream in(file);
       AssertThrow(in.good(), dealii::ExcMessage("Cannot open the parameter file '" + file + "'."));
       prm.parse_input(in, file);
+      // every malformed --set is reported, not just the first
+      std::vector<std::string> refused;
       for (const auto &s : sets)
-        Coupling::set_parameter(prm, s);
+        try
+          {
+            Coupling::set_parameter(prm, s);
+          }
+        catch (const std::exception &e)
+          {
+            refused.push_back(Coupling::readable_message(e.what()));
+          }
+      if (!refused.empty())
+        {
+          for (const auto &r : refused)
+            std::cerr << "carneiro: bad input: " << r << std::endl;
+          return 1;
+        }
       if (!output.empty())
         {
           prm.enter_subsection("Output");
@@ -222,6 +237,11 @@ main(int argc, char **argv)
       std::cerr << "carneiro: bad input: " << Coupling::readable_message(e.what()) << std::endl;
       return 1;
     }
+  // MPI for every FE part (FEM::ElasticSolid's distributed mesh); under mpirun
+  // only rank 0 prints (the DEM is replicated, coupling/mpi_ranks.h)
+  mpi.emplace(argc, argv, 1);
+  if (!Coupling::is_output_rank())
+    std::cout.rdbuf(nullptr);
   if (threads > 0)
     omp_set_num_threads(threads);
 

@@ -162,6 +162,11 @@ namespace Coupling
                       "nu of the far field; -1: measured on the packing (recommended).");
     prm.declare_entry("Calibration strain", "1e-4", Double(1e-7, 1e-3),
                       "Strain amplitude of the elastic calibration of the packing.");
+    prm.declare_entry("Calibration diameter", "40", Double(0.),
+                      "Diameter of the central sub-disk of the packing on which the far field's E and nu are "
+                      "measured, in mean particle diameters (>= 20); 0 or more than the disk: the whole packing. "
+                      "The calibration cost grows as N^1.5: 40 diameters measure the same constants as a "
+                      "100-diameter disk to about 1 % at 1/15 of the cost.");
     prm.declare_entry("Stop on damage", "true", Bool(),
                       "Stop when a bond softens or breaks in the overlap (the far field is elastic).");
     prm.leave_subsection();
@@ -265,6 +270,15 @@ namespace Coupling
     hybrid.youngs_modulus     = prm.get_double("Young's modulus");
     hybrid.poisson_ratio      = prm.get_double("Poisson's ratio");
     hybrid.calibration_strain = prm.get_double("Calibration strain");
+    hybrid.calibration_diameter = prm.get_double("Calibration diameter");
+    if (hybrid.calibration_diameter > 0. && hybrid.calibration_diameter < 20.)
+      {
+        std::ostringstream s;
+        s << "Far field/Calibration diameter = " << hybrid.calibration_diameter
+          << ": a sub-disk under 20 mean particle diameters is too small to measure the packing's constants; use "
+             "at least 20, or 0 for the whole packing.";
+        AssertThrow(false, dealii::ExcMessage(s.str()));
+      }
     hybrid.stop_on_damage     = prm.get_bool("Stop on damage");
     prm.leave_subsection();
     prm.enter_subsection("Loading");

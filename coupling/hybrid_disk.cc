@@ -94,6 +94,7 @@ namespace Coupling
     nu_       = far.poisson_ratio;
     warning_  = far.warning;
     n_all_    = far.n_particles_all;
+    n_calibration_ = far.calibration_particles;
     fe_       = std::move(far.solid);
     zone_     = std::move(far.zone);
     reset_energy_accounting();
@@ -168,6 +169,7 @@ namespace Coupling
       << "  \"measured_youngs_modulus_Pa\": " << measured_.youngs_modulus << ",\n"
       << "  \"measured_poisson_ratio\": " << measured_.poisson_ratio << ",\n"
       << "  \"measured_tension_compression_ratio\": " << measured_.tension_compression_ratio << ",\n"
+      << "  \"calibration_particles\": " << n_calibration_ << ",\n"
       << "  \"far_field_warning\": \"" << warning_ << "\",\n"
       << "  \"hybrid_setup_wall_time_s\": " << setup_seconds_ << ",\n";
     return s.str();

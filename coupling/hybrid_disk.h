@@ -45,6 +45,12 @@ namespace Coupling
     double             youngs_modulus = 0.; ///< 0: measured on the packing
     double             poisson_ratio  = -1.; ///< < 0: measured on the packing
     double             calibration_strain = 1e-4;
+    /** Diameter of the central sub-disk of the packing on which E and nu are
+     *  measured, in mean particle diameters; 0 or larger than the disk: the
+     *  whole packing. The calibration costs about N^1.5, so a 40-diameter
+     *  sub-disk of a 100-diameter disk is 15x cheaper, and its constants are
+     *  those of the same packing statistics (BENCHMARKS.md). */
+    double             calibration_diameter = 40.;
     bool               stop_on_damage = true;
 
     bool
@@ -137,6 +143,7 @@ namespace Coupling
     double                                    E_ = 0., nu_ = 0.;
     std::string                               warning_;
     std::size_t                               n_all_ = 0;
+    std::size_t                               n_calibration_ = 0; ///< particles of the calibration specimen
     std::unique_ptr<FEM::ElasticSolid<dim>>   fe_;
     std::unique_ptr<BridgingZone<dim>>        zone_;
     std::unique_ptr<DEM::PvdCollection>       pvd_;

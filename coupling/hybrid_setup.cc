@@ -32,7 +32,37 @@ namespace Coupling
     // 1. far-field constants: measured on the whole packing, or given (with a warning)
     ElasticCalibrationParameters cal;
     cal.strain         = parameters.calibration_strain;
-    out.measured       = measure_elastic_constants<dim>(calibration_specimen ? *calibration_specimen : a, cal);
+    if (calibration_specimen)
+      {
+        out.measured              = measure_elastic_constants<dim>(*calibration_specimen, cal);
+        out.calibration_particles = calibration_specimen->particles.size();
+      }
+    else
+      {
+        // a central sub-disk of the packing (same statistics, a fraction of the cost)
+        const double cut_radius = 0.5 * parameters.calibration_diameter * mean_d;
+        if (parameters.calibration_diameter > 0. && cut_radius < 0.5 * diameter - mean_d)
+          {
+            DEM::BondedAssembly<dim> sub = a;
+            std::vector<std::uint8_t> inner(P.size());
+            for (std::size_t i = 0; i < P.size(); ++i)
+              {
+                double r2 = 0.;
+                for (int d = 0; d < 2; ++d) // the disk axis is z: a cylinder in 3D
+                  r2 += P.position[i][d] * P.position[i][d];
+                inner[i] = r2 < cut_radius * cut_radius ? 1 : 0;
+              }
+            keep_particles(sub, inner);
+            sub.walls.clear();
+            out.measured = measure_elastic_constants<dim>(sub, cal);
+            out.calibration_particles = sub.particles.size();
+          }
+        else
+          {
+            out.measured              = measure_elastic_constants<dim>(a, cal);
+            out.calibration_particles = P.size();
+          }
+      }
     out.youngs_modulus = parameters.youngs_modulus > 0. ? parameters.youngs_modulus : out.measured.youngs_modulus;
     out.poisson_ratio  = parameters.poisson_ratio >= 0. ? parameters.poisson_ratio : out.measured.poisson_ratio;
     if (parameters.youngs_modulus > 0. || parameters.poisson_ratio >= 0.)

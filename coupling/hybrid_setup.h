@@ -33,7 +33,8 @@ namespace Coupling
   template <int dim>
   struct HybridFarField
   {
-    ElasticConstants measured;               ///< measured on the whole packing
+    ElasticConstants measured;               ///< measured on the packing (or its central sub-disk)
+    std::size_t      calibration_particles = 0; ///< particles of the calibration specimen
     double           youngs_modulus = 0.;    ///< E used by the far field, Pa
     double           poisson_ratio  = 0.;    ///< nu used by the far field
     std::string      warning;                ///< empty, or: given constants differ from the measured ones

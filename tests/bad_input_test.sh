@@ -18,14 +18,46 @@ expect_refusal() { # name, expected text, args...
   if [ -f "$out/summary.json" ]; then echo "FAIL $name: a summary.json was written"; fail=1; return; fi
   echo "ok   $name: $(tail -1 "$work/$name.log" | cut -c1-160)"
 }
+# Overrides refused by the parameter patterns are batched, one run per scene
+# (the program reports every malformed --set at once): each must be named on
+# its own line with its value; one missing from the batch is run alone.
+batch_refusals() { # scene, then "path=value|text" items
+  local scene=$1; shift
+  local name; name="$(basename "$scene" .prm)-batch"
+  local args=() item
+  for item in "$@"; do args+=(--set "${item%%|*}"); done
+  "$carneiro" "$scene" "${args[@]}" --output "$work/$name" > "$work/$name.log" 2>&1
+  local rc=$?
+  if [ -f "$work/$name/summary.json" ]; then echo "FAIL $name: a summary.json was written"; fail=1; fi
+  for item in "$@"; do
+    local assignment=${item%%|*} text=${item#*|}
+    if [ $rc -eq 1 ] && grep -F -- "--set $assignment:" "$work/$name.log" | grep -q -F -- "$text"; then
+      echo "ok   $name: $(grep -F -- "--set $assignment:" "$work/$name.log" | head -1 | cut -c1-160)"
+    else
+      expect_refusal "$(basename "$scene" .prm)-${assignment//[ \/=@]/_}" "$text" "$scene" --set "$assignment"
+    fi
+  done
+}
 for scene in "$@"; do
   s=$(basename "$scene" .prm)
-  expect_refusal "$s-range" "Tensile strength" "$scene" --set "Material/Bond/Tensile strength=-5"
-  expect_refusal "$s-malformed" "Diameter" "$scene" --set "Disk/Diameter=fifty"
-  expect_refusal "$s-selection" "Type" "$scene" --set "Platens/Type=rubber"
-  expect_refusal "$s-integer" "Dimension" "$scene" --set "Dimension=4"
+  items=("Material/Bond/Tensile strength=-5|Tensile strength" "Disk/Diameter=fifty|Diameter"
+         "Platens/Type=rubber|Type" "Dimension=4|Dimension" "Material/Bond/Tensile strenght=1e6|Tensile strenght")
+  # every entry the scene sets (file names aside) refuses a malformed value and
+  # names itself; an entry shared by several scenes is tried once
+  while IFS= read -r path; do
+    [ -n "${tried[$path]:-}" ] && continue
+    tried[$path]=1
+    items+=("$path=@bad@|${path##*/}")
+  done < <(awk '
+    /^[ \t]*subsection / { sub(/^[ \t]*subsection[ \t]+/, ""); sub(/[ \t]*(#.*)?$/, ""); stack[++depth] = $0; next }
+    /^[ \t]*end[ \t]*(#.*)?$/ { depth--; next }
+    /^[ \t]*set / {
+      line = $0; sub(/^[ \t]*set[ \t]+/, "", line); name = line; sub(/[ \t]*=.*$/, "", name)
+      if (name ~ /^(Directory|File|Save to|Save text to)$/) next
+      path = ""; for (i = 1; i <= depth; i++) path = path stack[i] "/"
+      print path name }' "$scene")
+  batch_refusals "$scene" "${items[@]}"
   expect_refusal "$s-relation" "Softening coefficient" "$scene" --set "Material/Bond/Softening coefficient=1e-6"
-  expect_refusal "$s-unknown" "Tensile strenght" "$scene" --set "Material/Bond/Tensile strenght=1e6"
   # a missing packing file (the FE-only elastic verification reads no packing)
   if ! grep -qE '^[[:space:]]*set Model[[:space:]]*=[[:space:]]*FE' "$scene"; then
     expect_refusal "$s-packing" "/no/such/packing.h5" "$scene" --set "Packing/Source=hdf5" --set "Packing/File=/no/such/packing.h5"
@@ -37,21 +69,6 @@ for scene in "$@"; do
     expect_refusal "$s-mesh" "/no/such/platen.msh" "$scene" --set "Platens/Type=mesh" --set "Platens/FE/Mesh file=/no/such/platen.msh"
     expect_refusal "$s-step" "Maximum time step reduction" "$scene" --set "Platens/FE/Young's modulus=1e15" --set "Platens/FE/Density=100" --set "Platens/FE/Mesh size at contact=0.3" ;;
   esac
-  # every entry the scene sets (file names aside) refuses a malformed value and
-  # names itself; an entry shared by several scenes is tried once
-  while IFS= read -r path; do
-    [ -n "${tried[$path]:-}" ] && continue
-    tried[$path]=1
-    entry=${path##*/}
-    expect_refusal "$s-entry-${path//[ \/]/_}" "$entry" "$scene" --set "$path=@bad@"
-  done < <(awk '
-    /^[ \t]*subsection / { sub(/^[ \t]*subsection[ \t]+/, ""); sub(/[ \t]*(#.*)?$/, ""); stack[++depth] = $0; next }
-    /^[ \t]*end[ \t]*(#.*)?$/ { depth--; next }
-    /^[ \t]*set / {
-      line = $0; sub(/^[ \t]*set[ \t]+/, "", line); name = line; sub(/[ \t]*=.*$/, "", name)
-      if (name ~ /^(Directory|File|Save to|Save text to)$/) next
-      path = ""; for (i = 1; i <= depth; i++) path = path stack[i] "/"
-      print path name }' "$scene")
 done
 # a malformed parameter file names the line
 printf 'set Dimension = 2\nsubsection Disk\n  set Diameter = 0.05\n  set Colour = red\nend\n' > "$work/bad.prm"
