@@ -46,6 +46,16 @@ namespace Coupling
       Eigen::VectorXd                              inverse_mass; ///< per column, 1/kg (0: infinite mass)
       Eigen::VectorXd                              reference;    ///< FE displacements at initialize(), m
       std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> solver; // not copyable
+      // strong constraints, G = [I | -N]: H = M_p^-1 + N M_I^-1 N^T is solved by
+      // the Woodbury identity, H^-1 = M_p - M_p N S^-1 N^T M_p with the FE-sized
+      // S = M_I + N^T M_p N (the FE mass-matrix pattern): its factor is far
+      // sparser than that of H, whose particles sharing an FE node form dense
+      // cliques. Infinite-mass FE columns add nothing to H and are left out of N.
+      bool                                                                woodbury = false;
+      Eigen::SparseMatrix<double>                                         N; ///< np x (finite-mass FE columns)
+      Eigen::VectorXd                                                     particle_mass; ///< m_p, kg
+      std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> schur;
+      Eigen::VectorXd                                                     t, s, y;
       // work space (no allocation per step)
       Eigen::VectorXd     q, g, lambda, correction;
       std::vector<double> fe_values, fe_delta, fe_offset;
@@ -216,12 +226,45 @@ namespace Coupling
                             triplets.end()); // duplicates are summed
         c.G.makeCompressed();
 
+        if (settings.constraint == BridgingConstraint::strong)
+          {
+            // H = M_p^-1 + N M_I^-1 N^T is positive definite (no dependent rows)
+            std::vector<std::ptrdiff_t> compact(c.fe_dofs.size(), -1);
+            std::ptrdiff_t              n_finite = 0;
+            for (std::size_t j = 0; j < c.fe_dofs.size(); ++j)
+              if (c.inverse_mass[np + j] > 0.)
+                compact[j] = n_finite++;
+            std::vector<Eigen::Triplet<double>> nt;
+            for (std::size_t k = 0; k < np; ++k)
+              for (SparseMatrix::InnerIterator it(c.G, k); it; ++it)
+                if (it.col() >= static_cast<Eigen::Index>(np) && compact[it.col() - np] >= 0)
+                  nt.emplace_back(k, compact[it.col() - np], -it.value());
+            c.N.resize(np, n_finite);
+            c.N.setFromTriplets(nt.begin(), nt.end());
+            c.N.makeCompressed();
+            c.particle_mass.resize(np);
+            for (std::size_t k = 0; k < np; ++k)
+              c.particle_mass[k] = 1. / c.inverse_mass[k];
+            Eigen::VectorXd mass_fe(n_finite);
+            for (std::size_t j = 0; j < c.fe_dofs.size(); ++j)
+              if (compact[j] >= 0)
+                mass_fe[compact[j]] = 1. / c.inverse_mass[np + j];
+            Eigen::SparseMatrix<double> S = c.N.transpose() * c.particle_mass.asDiagonal() * c.N;
+            S += Eigen::SparseMatrix<double>(mass_fe.asDiagonal());
+            c.schur = std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>(S);
+            AssertThrow(c.schur->info() == Eigen::Success,
+                        dealii::ExcMessage("Bridging zone: the factorisation of M_I + N^T M_p N failed."));
+            c.woodbury = true;
+            c.t.resize(np);
+            c.s.resize(n_finite);
+            c.y.resize(n_finite);
+          }
         // H = G M^-1 G^T is positive semi-definite; weak rows are dependent
         // when an FE node's support holds few particles (G = B [-I | N] has
         // rank <= rank B).  A dependent row gives a vanishing pivot: it is
         // implied by the others, so it is dropped and H refactorised.
         std::size_t n_dropped = 0;
-        while (true)
+        while (!c.woodbury)
           {
             const Eigen::SparseMatrix<double> H = c.G * c.inverse_mass.asDiagonal() * c.G.transpose();
             c.solver = std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>(H);
@@ -323,7 +366,17 @@ namespace Coupling
         Component &c = components[comp];
         gather(c, comp, field);
         c.g.noalias()          = c.G * c.q;
-        c.lambda               = c.solver->solve(c.g);
+        if (c.woodbury)
+          {
+            // lambda = H^-1 g = M_p g - M_p N S^-1 N^T M_p g
+            c.t                = c.g.cwiseProduct(c.particle_mass);
+            c.s.noalias()      = c.N.transpose() * c.t;
+            c.y                = c.schur->solve(c.s);
+            c.lambda.noalias() = c.N * c.y;
+            c.lambda           = c.t - c.particle_mass.cwiseProduct(c.lambda);
+          }
+        else
+          c.lambda = c.solver->solve(c.g);
         c.correction.noalias() = c.G.transpose() * c.lambda;
         c.correction           = c.correction.cwiseProduct(c.inverse_mass);
         // the bond and contact laws are incremental (they integrate the
