@@ -11,6 +11,7 @@
 // free sides): E = sigma_xx / eps_xx, nu = -eps_yy / eps_xx, plane stress
 // with the packing's bulk density.
 #include <coupling/bridging_zone.h>
+#include <dem/bond_law.h>
 #include <dem/packing.h>
 #include <fem/meshes.h>
 
@@ -353,6 +354,106 @@ TEST(BridgingZone2D, PatchTestUniformStrainPassesTheOverlap)
                       xc / mm, a, sd, sf, sd + (1. - a) * sf, sigma);
           // measured: within 7.5 % (weak, x = 39 mm), mostly within 5 %
           EXPECT_NEAR(sd + (1. - a) * sf, sigma, 0.08 * sigma) << "circle at x = " << xc;
+        }
+    }
+}
+
+// Patch test on a triangular lattice of equal disks (r = 0.5 mm, every
+// neighbour pair bonded, no contact closed), whose constants are known in
+// closed form (PHYSICS.md; ElasticCalibration.TriangularLatticeMatchesClosedForm):
+// C11 = sqrt(3)/4 (3 k_n + k_s)/t, C12 = sqrt(3)/4 (k_n - k_s)/t, plane-stress
+// nu = C12/C11, E = C11 (1 - nu^2), density rho pi r^2 / (sqrt(3)/2 a^2).  A
+// uniform strain is affine in the lattice, with free edges along the rows
+// too, so whatever the core strain misses is the coupling's.  The FE strip
+// covers the lattice's own cross-section: its 11 rows of height sqrt(3)/2 a.
+// Target (the brief): the core strain within 2 % of the imposed one, the
+// average stress in circles in the core and in both overlaps within 5 %.
+// Measured (weak and strong alike): core strain +0.85 %, nu 0.1740 against
+// 0.1765; circle stresses +0.7 % (core), +1.3 % and +4.2 % (overlaps).  The
+// random-packing patch test above misses by 4-5 % because its E and nu are
+// estimates of a 9-particle-high packing, not because of the coupling.
+TEST(BridgingZone2D, LatticePatchTestWithinTwoPercent)
+{
+  start_mpi();
+  const double r = 0.5 * mm, a = 2. * r * (1. + 1e-3), row = std::sqrt(3.) / 2. * a, eps = 1e-5;
+  const int    n_rows = 11;
+  const double y0 = r - 0.5 * row, y1 = y0 + n_rows * row;
+  DEM::BondedAssembly<2>::Settings settings;
+  settings.thickness     = thickness;
+  settings.local_damping = 0.7;
+  DEM::BondedAssembly<2> lattice(settings, {material()});
+  for (int j = 0; j < n_rows; ++j)
+    for (int i = 0;; ++i)
+      {
+        DEM::Vector<2> x;
+        x[0] = dem_lo + r + a * (i + 0.5 * (j & 1));
+        x[1] = r + row * j;
+        if (x[0] > dem_hi - r)
+          break;
+        lattice.particles.add(x, r, material().density, thickness);
+      }
+  lattice.initialize();
+  lattice.install_bonds(0.01);
+  const auto   g   = DEM::bond_geometry<2>(material().bond, r, r, thickness);
+  const double c11 = std::sqrt(3.) / 4. * (3. * g.k_normal + g.k_shear) / thickness;
+  const double c12 = std::sqrt(3.) / 4. * (g.k_normal - g.k_shear) / thickness;
+  const double nu = c12 / c11, E = c11 * (1. - nu * nu);
+  const double rho = material().density * M_PI * r * r / (row * a);
+  std::printf("lattice: %zu particles, %zu bonds, E = %.4g GPa, nu = %.4f, rho = %.1f kg/m^3\n",
+              lattice.particles.size(), lattice.bonds.size(), E / 1e9, nu, rho);
+  for (const auto type : {BridgingConstraint::weak, BridgingConstraint::strong})
+    {
+      DEM::BondedAssembly<2>      dem = lattice;
+      FEM::ElasticSolidParameters fp  = fe_parameters(0.7);
+      fp.youngs_modulus               = E;
+      fp.poisson_ratio                = nu;
+      fp.density                      = rho;
+      FEM::ElasticSolid<2> fe(fp, MPI_COMM_WORLD);
+      BridgingZone<2>      zone({type, true}, dem, fe, alpha);
+      FEM::make_box<2>(fe.triangulation(), dealii::Point<2>(0., y0), dealii::Point<2>(length, y1), {30, 5});
+      auto u = [eps](const dealii::Point<2> &x, const double) {
+        dealii::Tensor<1, 2> v;
+        v[0] = eps * (x[0] - 0.5 * length);
+        return v;
+      };
+      fe.prescribe_displacement(0, {true, false}, u);
+      fe.prescribe_displacement(1, {true, false}, u);
+      fe.setup();
+      fe.initialize_dynamics();
+      const std::vector<DEM::Vector<2>> X = dem.particles.position;
+      zone.initialize();
+      for (int k = 0; k < 12000; ++k)
+        zone.step();
+      const auto H = fit_gradient(dem, X, [&](const DEM::Vector<2> &x) {
+        return x[0] > core_lo && x[0] < core_hi;
+      });
+      std::printf("%s: lattice core strain eps_xx = %.5g (imposed %.5g, %+.2f %%), eps_yy/eps_xx = %.4f (nu %.4f)\n",
+                  type == BridgingConstraint::weak ? "weak" : "strong", H[0][0], eps, 100. * (H[0][0] / eps - 1.),
+                  H[1][1] / H[0][0], nu);
+      EXPECT_NEAR(H[0][0], eps, 0.02 * eps);
+      EXPECT_NEAR(-H[1][1] / H[0][0], nu, 0.05 * nu);
+      // 12000 steps are converged: 12000 more change the strain by < 0.1 %
+      for (const double xc : {21. * mm, 27. * mm, 30. * mm, 33. * mm, 39. * mm})
+        {
+          DEM::Vector<2> c;
+          c[0]                 = xc;
+          c[1]                 = 0.5 * (y0 + y1);
+          const double rc      = 3. * mm;
+          const double alpha_c = alpha(dealii::Point<2>(c));
+          // the circle's stress over the area of the bonds it counts (a bond
+          // per row a / 3 of area): the count of a 3 mm circle fluctuates
+          // by ~10 % with its placement on the lattice
+          std::size_t n_in = 0;
+          for (const auto &b : dem.bonds)
+            if ((0.5 * (X[b.a] + X[b.b]) - c).norm_square() <= rc * rc)
+              ++n_in;
+          const double area_ratio = M_PI * rc * rc / (static_cast<double>(n_in) * row * a / 3.);
+          const double sd         = dem.average_stress(c, rc)[0][0] * area_ratio;
+          const double sf         = fe.stress(dealii::Point<2>(c))[0][0];
+          std::printf("  circle x = %.0f mm: alpha = %.2f, %zu bonds (area ratio %.3f), DEM %.4g Pa, FE %.4g Pa "
+                      "(weighted sum %.4g, uniform %.4g)\n",
+                      xc / mm, alpha_c, n_in, area_ratio, sd, sf, sd + (1. - alpha_c) * sf, E * eps);
+          EXPECT_NEAR(sd + (1. - alpha_c) * sf, E * eps, 0.05 * E * eps) << "circle at x = " << xc;
         }
     }
 }
