@@ -3,6 +3,7 @@
 #include <coupling/packing_scene.h>
 #include <coupling/mpi_ranks.h>
 #include <coupling/scene_output.h>
+#include <coupling/state_arrays.h>
 #include <dem/hdf5_file.h>
 #include <dem/particle_io.h>
 #include <dem/particle_output.h>
@@ -93,16 +94,7 @@ namespace Coupling
       {
         a.walls.clear();
         a.initialize();
-        FePlatenScene scene;
-        scene.diameter             = prm_.diameter;
-        scene.thickness            = prm_.thickness;
-        scene.speed                = prm_.platen_speed;
-        scene.ramp_time            = prm_.ramp_time;
-        scene.friction             = prm_.platen_friction;
-        scene.jaw_radius_ratio     = prm_.jaw_radius_ratio;
-        scene.jaw_half_angle       = prm_.jaw_half_angle;
-        scene.dem_time_step_safety = prm_.time_step_safety;
-        platens_                   = std::make_unique<FePlatens<dim>>(prm_.fe_platens, scene, a);
+        platens_ = std::make_unique<FePlatens<dim>>(prm_.fe_platens, fe_platen_scene(), a);
         return;
       }
     DEM::Wall<dim> top, bottom;
@@ -154,6 +146,22 @@ namespace Coupling
     top_    = 0;
     bottom_ = 1;
     a.initialize();
+  }
+
+  template <int dim>
+  FePlatenScene
+  BrazilianTest<dim>::fe_platen_scene() const
+  {
+    FePlatenScene scene;
+    scene.diameter             = prm_.diameter;
+    scene.thickness            = prm_.thickness;
+    scene.speed                = prm_.platen_speed;
+    scene.ramp_time            = prm_.ramp_time;
+    scene.friction             = prm_.platen_friction;
+    scene.jaw_radius_ratio     = prm_.jaw_radius_ratio;
+    scene.jaw_half_angle       = prm_.jaw_half_angle;
+    scene.dem_time_step_safety = prm_.time_step_safety;
+    return scene;
   }
 
   template <int dim>
@@ -277,12 +285,6 @@ namespace Coupling
       }
     else
       {
-        AssertThrow(!fe_platens(),
-                    dealii::ExcMessage("--resume: checkpoints do not hold the state of FE platens (Platens/Type = FE "
-                                       "flat, FE jaw or mesh); rerun the scene from the start."));
-        AssertThrow(!prm_.hybrid.enabled(),
-                    dealii::ExcMessage("--resume: checkpoints do not hold the state of a hybrid disk's far field "
-                                       "(DEM region/Shape = band); rerun the scene from the start."));
         auto x = load_checkpoint(a, resume_from, "scene"); // coupling/scene_output.h
         AssertThrow(x.at("scene").size() == 15,
                     dealii::ExcMessage("The checkpoint '" + resume_from + "' holds no Brazilian-test state."));
@@ -321,6 +323,36 @@ namespace Coupling
                     dealii::ExcMessage("The checkpoint '" + resume_from + "' is inconsistent."));
         top_    = 0;
         bottom_ = 1;
+        // the FE parts: rebuilt from the parameters, their state from the checkpoint
+        const bool has_platens = x.count("fe_platen_placement") > 0, has_far_field = x.count("hybrid_setup") > 0;
+        AssertThrow(has_platens == fe_platens() && has_far_field == prm_.hybrid.enabled(),
+                    dealii::ExcMessage("--resume: the checkpoint '" + resume_from + "' was written by a run " +
+                                       (has_platens ? "with" : "without") + " FE platens and " +
+                                       (has_far_field ? "with" : "without") +
+                                       " a hybrid far field, but Platens/Type and DEM region/Shape now ask " +
+                                       (fe_platens() ? "for" : "for no") + " FE platens and " +
+                                       (prm_.hybrid.enabled() ? "for" : "for no") +
+                                       " far field; resume with the parameters of that run."));
+        if (fe_platens())
+          {
+            platens_ = std::make_unique<FePlatens<dim>>(prm_.fe_platens, fe_platen_scene(), a, x);
+            result.peak_contact_load = state_array(x, "fe_platen_peak_contact_load", 1)[0];
+            const auto &loads = state_array(x, "record_contact_loads", 2 * result.records.size());
+            for (std::size_t k = 0; k < result.records.size(); ++k)
+              {
+                result.records[k].contact_load_top    = loads[2 * k];
+                result.records[k].contact_load_bottom = loads[2 * k + 1];
+              }
+          }
+        if (prm_.hybrid.enabled())
+          {
+            // far field and multipliers built on the reference configuration (HybridDisk), then the
+            // state of the checkpoint read again over what that setup did to the particles
+            hybrid_ = std::make_unique<HybridDisk<dim>>(prm_.hybrid, a, prm_.diameter, prm_.thickness,
+                                                        result.packing.porosity, prm_.local_damping, x);
+            load_checkpoint(a, resume_from, "scene");
+            hybrid_->load_state(x);
+          }
       }
     result.time_step = a.time_step();
 
@@ -330,6 +362,13 @@ namespace Coupling
         vtu = std::make_unique<VtuFrames<dim>>(dir);
         for (std::size_t k = 0; k + 1 < frames.size(); k += 2)
           vtu->add_existing(frames[k], static_cast<std::uint64_t>(frames[k + 1]));
+        std::vector<double> times; // of the frames before a resume: the FE parts wrote one each
+        for (std::size_t k = 0; k + 1 < frames.size(); k += 2)
+          times.push_back(frames[k]);
+        if (platens_)
+          platens_->add_existing_frames(dir, times);
+        if (hybrid_)
+          hybrid_->add_existing_frames(dir, times);
       }
     synchronize_ranks(); // dir/vtu exists for the FE pieces of every rank
     auto frame = [&]() {
@@ -371,9 +410,7 @@ namespace Coupling
     if (resume_from.empty())
       frame();
     auto checkpoint = [&]() {
-      if (platens_ || hybrid_)
-        return; // FE state is not checkpointed (--resume refuses such runs)
-      std::map<std::string, std::vector<double>> x;
+      StateArrays x;
       x["scene"] = {peak, disp_at_peak, static_cast<double>(peak_step), peak_time,
                     static_cast<double>(result.broken_at_peak), static_cast<double>(broken_now),
                     static_cast<double>(n_events_done), result.genesis_wall_time,
@@ -391,7 +428,18 @@ namespace Coupling
       x["rim_speed"] = rim_speed;
       x["event_annotation"] = event_annotation;
       x["frames"]           = frames;
-      a.save_state(checkpoint_file(dir), x);
+      if (platens_)
+        {
+          platens_->save_state(x);
+          x["fe_platen_peak_contact_load"] = {result.peak_contact_load};
+          auto &loads                      = x["record_contact_loads"];
+          for (const auto &r : result.records)
+            loads.insert(loads.end(), {r.contact_load_top, r.contact_load_bottom});
+        }
+      if (hybrid_)
+        hybrid_->save_state(x);
+      if (is_output_rank()) // the state is the same on every rank (FE vectors and DEM replicated)
+        a.save_state(checkpoint_file(dir), x);
       events.flush();
     };
     auto record = [&](const double disp_top, const double disp_bot, const double pt, const double pb) {
@@ -503,12 +551,10 @@ namespace Coupling
             checkpoint();
             time_checkpoint += seconds_since(t_cp);
           }
-        if (interrupted_ && interrupted_())
+        // under mpirun the signal reaches the ranks in different steps: stop all in the same one
+        if (on_any_rank(interrupted_ && interrupted_()))
           {
             checkpoint();
-            if (platens_ || hybrid_)
-              throw RunInterrupted("interrupted at step " + std::to_string(a.step_number()) +
-                                   "; runs with FE platens or a far field write no checkpoint and cannot be resumed");
             throw RunInterrupted(interruption_message(a.step_number(), dir));
           }
         if (!dropped && disp <= prm_.max_platen_strain * D && a.step_number() >= prm_.max_steps)
@@ -686,6 +732,8 @@ namespace Coupling
       out.write_rows(e, "normal", normal);
       out.write_rows(e, "bond_radius_m", radius);
       out.write_rows(e, "platen_displacement_and_load", event_annotation);
+      H5Gclose(e); // an open group keeps the file open: a second run in this process could not rewrite it
+      H5Gclose(s);
       out.close();
     }
 

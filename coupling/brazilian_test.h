@@ -195,6 +195,9 @@ namespace Coupling
     build_specimen(BrazilianResult &result);
     void
     place_platens();
+    /** What the FE platens take from the scene's parameters. */
+    FePlatenScene
+    fe_platen_scene() const;
     /** Platens/Type is FE flat, FE jaw or mesh. */
     bool
     fe_platens() const;

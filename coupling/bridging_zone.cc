@@ -560,6 +560,41 @@ namespace Coupling
     return impl->seconds;
   }
 
+  template <int dim>
+  void
+  BridgingZone<dim>::save_state(StateArrays &state, const std::string &prefix) const
+  {
+    // per damage event: time, position, broke
+    std::vector<double> &d = state[prefix + "damage"];
+    d.clear();
+    for (const auto &e : impl->damage)
+      {
+        d.push_back(e.time);
+        append<dim>(d, e.position);
+        d.push_back(e.broke ? 1. : 0.);
+      }
+  }
+
+  template <int dim>
+  void
+  BridgingZone<dim>::load_state(const StateArrays &state, const std::string &prefix)
+  {
+    AssertThrow(impl->initialized, dealii::ExcMessage("BridgingZone::load_state(): call initialize() first."));
+    const auto &d = state_array(state, prefix + "damage");
+    AssertThrow(d.size() % (dim + 2) == 0,
+                dealii::ExcMessage("The checkpoint's array '" + prefix + "damage' is damaged."));
+    impl->damage.clear();
+    for (const double *q = d.data(); q < d.data() + d.size();)
+      {
+        DamageEvent e;
+        e.time = *q++;
+        take<dim>(q, e.position);
+        e.broke = *q++ != 0.;
+        impl->damage.push_back(e);
+      }
+    impl->events_seen = impl->dem.events().size(); // the log covers every event so far
+  }
+
   template class BridgingZone<2>;
   template class BridgingZone<3>;
 } // namespace Coupling

@@ -7,6 +7,7 @@
  */
 #pragma once
 
+#include <coupling/state_arrays.h>
 #include <dem/assembly.h>
 #include <fem/elastic_solid.h>
 
@@ -181,6 +182,17 @@ namespace Coupling
      *  damage watch, s. */
     std::array<double, 3>
     timings() const;
+
+    /** Checkpoint: add the state the zone carries between steps besides the
+     *  DEM's and the FE's own (the damage log; the constraint forces for the
+     *  local damping are in both solids' states) as arrays @p prefix + "...".
+     *  The constraint system is not written: a resumed run rebuilds it with
+     *  initialize() on the reference configuration. */
+    void
+    save_state(StateArrays &state, const std::string &prefix) const;
+    /** Restore what save_state() wrote under @p prefix (after initialize()). */
+    void
+    load_state(const StateArrays &state, const std::string &prefix);
 
   private:
     class Implementation;

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <filesystem>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace Coupling
@@ -96,6 +97,27 @@ namespace Coupling
     : prm_(parameters)
     , scene_(scene)
   {
+    build(a, nullptr);
+  }
+
+  template <int dim>
+  FePlatens<dim>::FePlatens(const FePlatenParameters &parameters,
+                            const FePlatenScene &      scene,
+                            DEM::BondedAssembly<dim> & a,
+                            const StateArrays &        checkpoint)
+    : prm_(parameters)
+    , scene_(scene)
+  {
+    build(a, &checkpoint);
+  }
+
+  template <int dim>
+  void
+  FePlatens<dim>::build(DEM::BondedAssembly<dim> &a, const StateArrays *checkpoint)
+  {
+    // placement (offset top, bottom), time-step cap, VTU frames of the run that wrote the checkpoint
+    const std::vector<double> *placement = checkpoint ? &state_array(*checkpoint, "fe_platen_placement", 4) : nullptr;
+    const FePlatenScene &      scene     = scene_;
     const auto &P = a.particles;
     AssertThrow(P.size() > 0, dealii::ExcMessage("FE platens: the specimen has no particles."));
     double mean_d = 0., r_min = 1e300;
@@ -162,7 +184,9 @@ namespace Coupling
                 centres[i][1] = -centres[i][1];
               }
           }
-        const double offset = FEM::platen_offset<dim>(tria, contact_id, centres, P.radius);
+        const double offset =
+          placement ? (*placement)[s] : FEM::platen_offset<dim>(tria, contact_id, centres, P.radius);
+        offset_[s] = offset;
         FEM::place_platen<dim>(tria, top, offset, jaw_radius);
         velocity_[s][1] = top ? -scene.speed : scene.speed;
         solids_[s]->drive_boundary(back_id, velocity_[s], scene.ramp_time);
@@ -174,6 +198,20 @@ namespace Coupling
                                                             outward, 0.2 * mean_d);
       }
 
+    if (placement)
+      {
+        // the cap of the run (the DEM's own step has changed with the bonds broken since)
+        limit_    = (*placement)[2];
+        n_frames_ = static_cast<unsigned int>((*placement)[3]);
+        a.set_time_step_limit(limit_);
+        for (unsigned int s = 0; s < 2; ++s)
+          {
+            const std::string prefix = s == 0 ? "fe_platen_top." : "fe_platen_bottom.";
+            solids_[s]->load_state(*checkpoint, prefix);
+            contacts_[s]->load_state(*checkpoint, prefix + "contact.");
+          }
+        return;
+      }
     // coupled time step: DEM (without any cap) against the FE and contact bounds
     a.set_time_step_limit(0.);
     const double dem_step = a.stable_time_step();
@@ -300,6 +338,39 @@ namespace Coupling
           pvd_[s]->add(time, record.substr(directory.size() + 1));
       }
     ++n_frames_;
+  }
+
+  template <int dim>
+  void
+  FePlatens<dim>::save_state(StateArrays &state) const
+  {
+    state["fe_platen_placement"] = {offset_[0], offset_[1], limit_, static_cast<double>(n_frames_)};
+    for (unsigned int s = 0; s < 2; ++s)
+      {
+        const std::string prefix = s == 0 ? "fe_platen_top." : "fe_platen_bottom.";
+        solids_[s]->save_state(state, prefix);
+        contacts_[s]->save_state(state, prefix + "contact.");
+      }
+  }
+
+  template <int dim>
+  void
+  FePlatens<dim>::add_existing_frames(const std::string &directory, const std::vector<double> &times)
+  {
+    if (!is_output_rank())
+      return;
+    for (unsigned int s = 0; s < 2; ++s)
+      {
+        const std::string name = s == 0 ? "platen_top" : "platen_bottom";
+        if (!pvd_[s])
+          pvd_[s] = std::make_unique<DEM::PvdCollection>(directory + "/" + name + ".pvd");
+        for (std::size_t k = 0; k < times.size(); ++k)
+          {
+            char counter[16]; // the record name of write_vtu() (deal.II: 4-digit counter)
+            std::snprintf(counter, sizeof(counter), "%04u", static_cast<unsigned int>(k));
+            pvd_[s]->add(times[k], "vtu/" + name + "_" + counter + ".pvtu");
+          }
+      }
   }
 
   template <int dim>

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <coupling/platen_contact.h>
+#include <coupling/state_arrays.h>
 #include <dem/assembly.h>
 #include <dem/vtu_writer.h>
 #include <fem/elastic_solid.h>
@@ -86,6 +87,29 @@ namespace Coupling
      */
     FePlatens(const FePlatenParameters &parameters, const FePlatenScene &scene, DEM::BondedAssembly<dim> &assembly);
 
+    /**
+     * Continue from a checkpoint: @p assembly holds the state read from it and
+     * @p checkpoint the arrays save_state() wrote.  The platens are rebuilt
+     * from the parameters and placed where the checkpoint says (not from the
+     * particles, which have moved since), the coupled time step is the one of
+     * the run, and the FE and contact states are restored.
+     * @throws dealii::ExceptionBase naming the array and the fix if the
+     *         checkpoint holds no FE platens or platens of other parameters.
+     */
+    FePlatens(const FePlatenParameters &parameters, const FePlatenScene &scene, DEM::BondedAssembly<dim> &assembly,
+              const StateArrays &checkpoint);
+
+    /** Checkpoint: add the placement, the time-step cap, the frame counter and
+     *  both platens' FE (FEM::ElasticSolid::save_state()) and contact states
+     *  (arrays "fe_platen_..."). */
+    void
+    save_state(StateArrays &state) const;
+
+    /** After a resume: list the VTU frames written before it (their times) in
+     *  platen_{top,bottom}.pvd again, without writing them. */
+    void
+    add_existing_frames(const std::string &directory, const std::vector<double> &times);
+
     /** One coupled step of the assembly and both platens. */
     void
     step(DEM::BondedAssembly<dim> &assembly);
@@ -141,12 +165,17 @@ namespace Coupling
     }
 
   private:
+    /** Build both platens; with @p checkpoint placed as it says, else touching the particles. */
+    void
+    build(DEM::BondedAssembly<dim> &assembly, const StateArrays *checkpoint);
+
     FePlatenParameters                                     prm_;
     FePlatenScene                                          scene_;
     std::array<std::unique_ptr<FEM::ElasticSolid<dim>>, 2> solids_;   ///< top, bottom
     std::array<std::unique_ptr<PlatenContact<dim>>, 2>     contacts_; ///< top, bottom
     std::array<dealii::Tensor<1, dim>, 2>                  velocity_;
     double                                                 limit_ = 0.;
+    std::array<double, 2>                                  offset_{}; ///< placement of each platen (FEM::place_platen), m
     double time_dem_ = 0., time_fe_ = 0., time_contact_ = 0.;
     unsigned int                                           n_frames_ = 0;
     std::array<std::unique_ptr<DEM::PvdCollection>, 2>     pvd_;

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <sstream>
 
@@ -73,6 +74,73 @@ namespace Coupling
     : dem_(a)
     , prm_(parameters)
   {
+    build(diameter, thickness, porosity, local_damping, nullptr);
+  }
+
+  template <int dim>
+  HybridDisk<dim>::HybridDisk(const HybridParameters &parameters, DEM::BondedAssembly<dim> &a,
+                              const double diameter, const double thickness, const double porosity,
+                              const double local_damping, const StateArrays &checkpoint)
+    : dem_(a)
+    , prm_(parameters)
+  {
+    build(diameter, thickness, porosity, local_damping, &checkpoint);
+  }
+
+  namespace
+  {
+    /** Doubles per particle of HybridDisk::reference_: position, mass, inertia. */
+    template <int dim>
+    constexpr std::size_t
+    reference_size()
+    {
+      return dim + 2;
+    }
+
+    std::vector<double>
+    flatten(const ElasticConstants &c)
+    {
+      std::vector<double> v = {c.youngs_modulus, c.poisson_ratio};
+      for (const auto &row : c.stiffness)
+        v.insert(v.end(), row.begin(), row.end());
+      v.insert(v.end(), {c.c11, c.c12, c.shear_modulus, c.normal_anisotropy, c.shear_mismatch,
+                         c.tension_compression_ratio, c.measurement_radius, static_cast<double>(c.n_free),
+                         static_cast<double>(c.n_prescribed), static_cast<double>(c.steps)});
+      return v;
+    }
+
+    constexpr std::size_t elastic_constants_size = 2 + 36 + 10;
+
+    ElasticConstants
+    unflatten(const std::vector<double> &v)
+    {
+      ElasticConstants c;
+      const double *   q = v.data();
+      c.youngs_modulus   = *q++;
+      c.poisson_ratio    = *q++;
+      for (auto &row : c.stiffness)
+        for (auto &x : row)
+          x = *q++;
+      c.c11                       = *q++;
+      c.c12                       = *q++;
+      c.shear_modulus             = *q++;
+      c.normal_anisotropy         = *q++;
+      c.shear_mismatch            = *q++;
+      c.tension_compression_ratio = *q++;
+      c.measurement_radius        = *q++;
+      c.n_free                    = static_cast<std::size_t>(*q++);
+      c.n_prescribed              = static_cast<std::size_t>(*q++);
+      c.steps                     = static_cast<std::uint64_t>(*q++);
+      return c;
+    }
+  } // namespace
+
+  template <int dim>
+  void
+  HybridDisk<dim>::build(const double diameter, const double thickness, const double porosity,
+                         const double local_damping, const StateArrays *checkpoint)
+  {
+    auto &a = dem_;
     AssertThrow(dim == 2,
                 dealii::ExcMessage("DEM region/Shape = band or disk (a hybrid disk with an FE far field) is "
                                    "available in 2D only so far; use Dimension = 2 or DEM region/Shape = whole disk."));
@@ -86,9 +154,53 @@ namespace Coupling
     FEM::DiskMeshParameters mesh;
     mesh.half_angle           = M_PI / 4.; // arcs are not loaded: no local refinement, no hanging nodes
     mesh.min_elements_per_arc = 1;
-    const auto t0  = std::chrono::steady_clock::now();
-    auto       far = make_hybrid_far_field<dim>(prm_, a, diameter, thickness, porosity, local_damping, mesh);
+    const auto        t0 = std::chrono::steady_clock::now();
+    auto &            P  = a.particles;
+    HybridSetupRecord record;
+    std::vector<std::uint64_t> all_ids; // the whole disk's ids, unweighted masses and inertias
+    std::vector<double>        all_mass, all_inertia;
+    if (checkpoint)
+      {
+        // the configuration the far field and the multipliers were built on
+        reference_ = state_array(*checkpoint, "hybrid_reference", reference_size<dim>() * P.size());
+        const double *q = reference_.data();
+        for (std::size_t i = 0; i < P.size(); ++i)
+          {
+            take<dim>(q, P.position[i]);
+            P.mass[i]    = *q++;
+            P.inertia[i] = *q++;
+          }
+        const auto &setup             = state_array(*checkpoint, "hybrid_setup", 5);
+        record.n_particles_all        = static_cast<std::size_t>(setup[0]);
+        record.mean_particle_diameter = setup[1];
+        record.measured = unflatten(state_array(*checkpoint, "hybrid_measured", elastic_constants_size));
+      }
+    else
+      {
+        all_ids     = P.id;
+        all_mass    = P.mass;
+        all_inertia = P.inertia;
+      }
+    auto far = make_hybrid_far_field<dim>(prm_, a, diameter, thickness, porosity, local_damping, mesh, {}, nullptr,
+                                          checkpoint ? &record : nullptr);
     setup_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    mean_diameter_ = far.mean_particle_diameter;
+    if (!checkpoint)
+      {
+        // the kept particles are a subsequence of the whole disk (keep_particles keeps the order)
+        reference_.clear();
+        reference_.reserve(reference_size<dim>() * P.size());
+        std::size_t j = 0;
+        for (std::size_t i = 0; i < P.size(); ++i)
+          {
+            while (j < all_ids.size() && all_ids[j] != P.id[i])
+              ++j;
+            AssertThrow(j < all_ids.size(), dealii::ExcInternalError());
+            append<dim>(reference_, P.position[i]);
+            reference_.push_back(all_mass[j]);
+            reference_.push_back(all_inertia[j]);
+          }
+      }
     measured_ = far.measured;
     E_        = far.youngs_modulus;
     nu_       = far.poisson_ratio;
@@ -109,6 +221,44 @@ namespace Coupling
 
   template <int dim>
   HybridDisk<dim>::~HybridDisk() = default;
+
+  template <int dim>
+  void
+  HybridDisk<dim>::save_state(StateArrays &state) const
+  {
+    state["hybrid_setup"]     = {static_cast<double>(n_all_), mean_diameter_, initial_energy_, initial_wall_work_,
+                             static_cast<double>(n_frames_)};
+    state["hybrid_measured"]  = flatten(measured_);
+    state["hybrid_reference"] = reference_;
+    fe_->save_state(state, "far_field.");
+    zone_->save_state(state, "bridging.");
+  }
+
+  template <int dim>
+  void
+  HybridDisk<dim>::load_state(const StateArrays &checkpoint)
+  {
+    const auto &setup  = state_array(checkpoint, "hybrid_setup", 5);
+    initial_energy_    = setup[2];
+    initial_wall_work_ = setup[3];
+    n_frames_          = static_cast<unsigned int>(setup[4]);
+    fe_->load_state(checkpoint, "far_field.");
+    zone_->load_state(checkpoint, "bridging.");
+  }
+
+  template <int dim>
+  void
+  HybridDisk<dim>::add_existing_frames(const std::string &directory, const std::vector<double> &times)
+  {
+    if (!pvd_)
+      pvd_ = std::make_unique<DEM::PvdCollection>(directory + "/far_field.pvd");
+    for (std::size_t k = 0; k < times.size(); ++k)
+      {
+        char counter[16]; // the record name of FEM::ElasticSolid::write_vtu() (deal.II: 4-digit counter)
+        std::snprintf(counter, sizeof(counter), "%04u", static_cast<unsigned int>(k));
+        pvd_->add(times[k], std::string("vtu/far_field_") + counter + ".pvtu");
+      }
+  }
 
   template <int dim>
   void

@@ -19,6 +19,7 @@
 #include <coupling/bridging_zone.h>
 #include <coupling/dem_region.h>
 #include <coupling/elastic_calibration.h>
+#include <coupling/state_arrays.h>
 
 #include <dem/assembly.h>
 
@@ -68,7 +69,38 @@ namespace Coupling
      */
     HybridDisk(const HybridParameters &parameters, DEM::BondedAssembly<dim> &assembly, const double diameter,
                const double thickness, const double porosity, const double local_damping);
+
+    /**
+     * Continue from a checkpoint, first part: @p assembly holds the (cut)
+     * particle set read from the checkpoint and @p checkpoint the arrays of
+     * save_state().  The particles are put back into the configuration the
+     * far field was built on (positions, unweighted masses and inertias
+     * stored in the checkpoint) and the far field, the weights and the
+     * multiplier system are built again on it exactly as in the run, with the
+     * run's measured constants (no calibration).  Then read the checkpoint
+     * into @p assembly again (the state it holds now is that setup's) and
+     * call load_state().
+     */
+    HybridDisk(const HybridParameters &parameters, DEM::BondedAssembly<dim> &assembly, const double diameter,
+               const double thickness, const double porosity, const double local_damping,
+               const StateArrays &checkpoint);
     ~HybridDisk();
+
+    /** Checkpoint: add the setup record (measured constants, sizes, the
+     *  reference configuration of the particles), the energy accounting, the
+     *  far field's state (FEM::ElasticSolid::save_state()) and the bridging
+     *  zone's (arrays "hybrid_...", "far_field.", "bridging."). */
+    void
+    save_state(StateArrays &state) const;
+    /** Continue from a checkpoint, second part (after the assembly was read
+     *  again): restore the far field, the bridging zone and the energy
+     *  accounting. */
+    void
+    load_state(const StateArrays &checkpoint);
+    /** After a resume: list the VTU frames written before it (their times)
+     *  in far_field.pvd again, without writing them. */
+    void
+    add_existing_frames(const std::string &directory, const std::vector<double> &times);
 
     /** One coupled step (DEM, FE, constraint projections, damage watch). */
     void
@@ -131,6 +163,11 @@ namespace Coupling
     }
 
   private:
+    /** The constructors' work; @p checkpoint: a resumed run. */
+    void
+    build(const double diameter, const double thickness, const double porosity, const double local_damping,
+          const StateArrays *checkpoint);
+
     DEM::BondedAssembly<dim> &               dem_;
     HybridParameters                          prm_;
     ElasticConstants                          measured_;
@@ -143,6 +180,10 @@ namespace Coupling
     unsigned int                              n_frames_ = 0;
     double                                    initial_energy_ = 0., initial_wall_work_ = 0.;
     double                                    setup_seconds_ = 0.;
+    double                                    mean_diameter_ = 0.; ///< of the whole disk, m
+    /** The cut particles as the far field was built on them, for checkpoints:
+     *  per particle position, unweighted mass and inertia. */
+    std::vector<double>                       reference_;
   };
 
   /** Keep the particles with keep[i] != 0 and the bonds between them (indices remapped). */

@@ -14,7 +14,8 @@ namespace Coupling
                         const double thickness, const double porosity, const double local_damping,
                         FEM::DiskMeshParameters mesh,
                         const std::function<void(FEM::ElasticSolid<dim> &)> &boundary_conditions,
-                        const DEM::BondedAssembly<dim> *calibration_specimen)
+                        const DEM::BondedAssembly<dim> *calibration_specimen,
+                        const HybridSetupRecord *recorded)
   {
     HybridFarField<dim> out;
     auto &              P = a.particles;
@@ -24,6 +25,11 @@ namespace Coupling
     for (std::size_t i = 0; i < P.size(); ++i)
       mean_d += 2. * P.radius[i];
     mean_d /= P.size();
+    if (recorded) // a resumed run: the whole disk's figures
+      {
+        out.n_particles_all = recorded->n_particles_all;
+        mean_d              = recorded->mean_particle_diameter;
+      }
     out.mean_particle_diameter = mean_d;
     DemRegion region           = parameters.region;
     region.disk_diameter       = diameter;
@@ -32,7 +38,8 @@ namespace Coupling
     // 1. far-field constants: measured on the whole packing, or given (with a warning)
     ElasticCalibrationParameters cal;
     cal.strain         = parameters.calibration_strain;
-    out.measured       = measure_elastic_constants<dim>(calibration_specimen ? *calibration_specimen : a, cal);
+    out.measured       = recorded ? recorded->measured :
+                                    measure_elastic_constants<dim>(calibration_specimen ? *calibration_specimen : a, cal);
     out.youngs_modulus = parameters.youngs_modulus > 0. ? parameters.youngs_modulus : out.measured.youngs_modulus;
     out.poisson_ratio  = parameters.poisson_ratio >= 0. ? parameters.poisson_ratio : out.measured.poisson_ratio;
     if (parameters.youngs_modulus > 0. || parameters.poisson_ratio >= 0.)
@@ -84,9 +91,11 @@ namespace Coupling
   template HybridFarField<2>
   make_hybrid_far_field<2>(const HybridParameters &, DEM::BondedAssembly<2> &, const double, const double,
                            const double, const double, FEM::DiskMeshParameters,
-                           const std::function<void(FEM::ElasticSolid<2> &)> &, const DEM::BondedAssembly<2> *);
+                           const std::function<void(FEM::ElasticSolid<2> &)> &, const DEM::BondedAssembly<2> *,
+                           const HybridSetupRecord *);
   template HybridFarField<3>
   make_hybrid_far_field<3>(const HybridParameters &, DEM::BondedAssembly<3> &, const double, const double,
                            const double, const double, FEM::DiskMeshParameters,
-                           const std::function<void(FEM::ElasticSolid<3> &)> &, const DEM::BondedAssembly<3> *);
+                           const std::function<void(FEM::ElasticSolid<3> &)> &, const DEM::BondedAssembly<3> *,
+                           const HybridSetupRecord *);
 } // namespace Coupling

@@ -43,6 +43,15 @@ namespace Coupling
     std::unique_ptr<BridgingZone<dim>>      zone;  ///< initialised: ready to step()
   };
 
+  /** What a resumed run takes from its checkpoint instead of measuring it
+   *  again on a whole disk it no longer has (make_hybrid_far_field()). */
+  struct HybridSetupRecord
+  {
+    ElasticConstants measured;                 ///< as measured by the run
+    std::size_t      n_particles_all = 0;      ///< particles of the whole disk
+    double           mean_particle_diameter = 0.; ///< of the whole disk, m
+  };
+
   /**
    * Cut @p assembly (a whole disk, walls placed, initialised) down to the DEM
    * region of @p parameters plus its overlap, and build the weighted FE far
@@ -60,6 +69,10 @@ namespace Coupling
    *            measured (nullptr: @p assembly itself, before the cut); e.g. a
    *            copy of it with other engine settings (local damping) than
    *            the stepping @p assembly
+   * @param[in] recorded a resumed run (nullptr: a new one): @p assembly is the
+   *            cut disk in the configuration the far field was built on, and
+   *            the constants and sizes of the whole disk are taken from here
+   *            (no calibration)
    * @throws dealii::ExceptionBase for DEM region entries out of range (named,
    *         DemRegion::check()), a failed calibration, or a singular
    *         multiplier system.
@@ -70,5 +83,6 @@ namespace Coupling
                         const double diameter, const double thickness, const double porosity,
                         const double local_damping, FEM::DiskMeshParameters mesh,
                         const std::function<void(FEM::ElasticSolid<dim> &)> &boundary_conditions = {},
-                        const DEM::BondedAssembly<dim> *calibration_specimen = nullptr);
+                        const DEM::BondedAssembly<dim> *calibration_specimen = nullptr,
+                        const HybridSetupRecord *recorded = nullptr);
 } // namespace Coupling

@@ -54,6 +54,16 @@ namespace Coupling
     return rank == 0;
   }
 
+  bool
+  on_any_rank(const bool flag)
+  {
+    if (n_mpi_ranks() == 1)
+      return flag;
+    int local = flag ? 1 : 0, any = 0;
+    MPI_Allreduce(&local, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    return any != 0;
+  }
+
   void
   synchronize_ranks()
   {

@@ -29,6 +29,12 @@ namespace Coupling
   void
   synchronize_ranks();
 
+  /** True if @p flag is true on any rank (one MPI_Allreduce of an int on more
+   *  than one rank; @p flag itself on one): e.g. a stop signal that reached the
+   *  ranks in different steps, so that all of them stop in the same one. */
+  bool
+  on_any_rank(const bool flag);
+
   /**
    * @throws dealii::ExceptionBase naming @p what, the number of ranks and the
    *         fix if the program runs on more than one rank.

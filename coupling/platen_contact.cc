@@ -432,6 +432,140 @@ namespace Coupling
     work_platen_ += work_n;
   }
 
+  namespace
+  {
+    /** Doubles per particle in the "particles" array of PlatenContact::save_state(). */
+    template <int dim>
+    constexpr std::size_t
+    contact_state_size()
+    {
+      // shear history, force on the particle, torque on it, active, stamp
+      return dim + dim + (dim == 2 ? 1 : 3) + 2;
+    }
+
+    template <typename T>
+    std::vector<double>
+    as_doubles(const std::vector<T> &v)
+    {
+      return std::vector<double>(v.begin(), v.end());
+    }
+
+    template <typename T>
+    void
+    from_doubles(const std::vector<double> &in, std::vector<T> &out)
+    {
+      out.resize(in.size());
+      for (std::size_t k = 0; k < in.size(); ++k)
+        out[k] = static_cast<T>(in[k]);
+    }
+
+    template <int dim, typename P>
+    std::vector<double>
+    flatten_points(const std::vector<P> &points)
+    {
+      std::vector<double> out;
+      out.reserve(dim * points.size());
+      for (const auto &x : points)
+        append<dim>(out, x);
+      return out;
+    }
+
+    template <int dim, typename P>
+    void
+    unflatten_points(const std::vector<double> &in, std::vector<P> &points)
+    {
+      points.resize(in.size() / dim);
+      const double *q = in.data();
+      for (auto &x : points)
+        {
+          dealii::Tensor<1, dim> v;
+          take<dim>(q, v);
+          x = P(v);
+        }
+    }
+  } // namespace
+
+  template <int dim>
+  void
+  PlatenContact<dim>::save_state(StateArrays &state, const std::string &prefix) const
+  {
+    state[prefix + "scalars"] = {built_ ? 1. : 0.,
+                                 static_cast<double>(n_rebuilds_),
+                                 static_cast<double>(n_calls_),
+                                 friction_work_,
+                                 work_particles_,
+                                 work_platen_,
+                                 static_cast<double>(state_.size()),
+                                 static_cast<double>(node_force_.size())};
+    std::vector<double> &p = state[prefix + "particles"];
+    p.clear();
+    p.reserve(contact_state_size<dim>() * state_.size());
+    for (const State &st : state_)
+      {
+        append<dim>(p, st.history.shear_force);
+        append<dim>(p, st.force_on_particle);
+        append(p, st.torque_on_particle);
+        p.push_back(st.active ? 1. : 0.);
+        p.push_back(static_cast<double>(st.stamp));
+      }
+    state[prefix + "active"]              = as_doubles(active_);
+    state[prefix + "node_force"]          = flatten_points<dim>(node_force_);
+    state[prefix + "candidate_particles"] = as_doubles(candidate_particles_);
+    state[prefix + "candidate_offsets"]   = as_doubles(candidate_offsets_);
+    state[prefix + "candidate_facets"]    = as_doubles(candidate_facets_);
+    state[prefix + "particle_reference"]  = flatten_points<dim>(particle_reference_);
+    state[prefix + "node_reference"]      = flatten_points<dim>(node_reference_);
+  }
+
+  template <int dim>
+  void
+  PlatenContact<dim>::load_state(const StateArrays &state, const std::string &prefix)
+  {
+    const auto &       scalars = state_array(state, prefix + "scalars", 8);
+    const std::size_t  n       = static_cast<std::size_t>(scalars[6]);
+    const std::size_t  n_nodes = static_cast<std::size_t>(scalars[7]);
+    AssertThrow(n_nodes == surface_.n_nodes(),
+                dealii::ExcMessage("The checkpoint's platen contact '" + prefix + "' has " + std::to_string(n_nodes) +
+                                   " surface nodes, the platen rebuilt from the parameters " +
+                                   std::to_string(surface_.n_nodes()) +
+                                   "; resume with the parameters of the run or rerun the scene from the start."));
+    const auto &p = state_array(state, prefix + "particles", contact_state_size<dim>() * n);
+    state_.assign(n, State());
+    const double *q = p.data();
+    for (State &st : state_)
+      {
+        take<dim>(q, st.history.shear_force);
+        take<dim>(q, st.force_on_particle);
+        take(q, st.torque_on_particle);
+        st.active = *q++ != 0.;
+        st.stamp  = static_cast<std::uint64_t>(*q++);
+      }
+    from_doubles(state_array(state, prefix + "active"), active_);
+    unflatten_points<dim>(state_array(state, prefix + "node_force", dim * n_nodes), node_force_);
+    from_doubles(state_array(state, prefix + "candidate_particles"), candidate_particles_);
+    const bool built = scalars[0] != 0.; // before the first add_forces() there is no candidate list
+    from_doubles(state_array(state, prefix + "candidate_offsets", built ? candidate_particles_.size() + 1 : 0),
+                 candidate_offsets_);
+    from_doubles(state_array(state, prefix + "candidate_facets", built ? candidate_offsets_.back() : 0),
+                 candidate_facets_);
+    unflatten_points<dim>(state_array(state, prefix + "particle_reference"), particle_reference_);
+    unflatten_points<dim>(state_array(state, prefix + "node_reference"), node_reference_);
+    for (const std::uint32_t i : active_)
+      AssertThrow(i < n, dealii::ExcMessage("The checkpoint's platen contact '" + prefix + "' is damaged."));
+    for (const std::uint32_t f : candidate_facets_)
+      AssertThrow(f < surface_.n_facets(),
+                  dealii::ExcMessage("The checkpoint's platen contact '" + prefix + "' names facets the platen "
+                                     "rebuilt from the parameters does not have; resume with the parameters of "
+                                     "the run or rerun the scene from the start."));
+    built_          = built;
+    n_rebuilds_     = static_cast<std::size_t>(scalars[1]);
+    n_calls_        = static_cast<std::uint64_t>(scalars[2]);
+    friction_work_  = scalars[3];
+    work_particles_ = scalars[4];
+    work_platen_    = scalars[5];
+    node_force_old_.assign(n_nodes, dealii::Tensor<1, dim>());
+  }
+
   template <int dim>
   double
   PlatenContact<dim>::stored_energy() const

@@ -40,6 +40,7 @@
 
 #include <dem/assembly.h>
 #include <dem/contact_law.h>
+#include <coupling/state_arrays.h>
 
 #include <fem/elastic_solid.h>
 
@@ -178,6 +179,20 @@ namespace Coupling
     {
       return candidate_facets_.size();
     }
+
+    /**
+     * Checkpoint: add the contact state carried from one add_forces() to the
+     * next (per-particle shear history, last forces and torques, the active
+     * list, the nodal contact forces, the candidate list with its reference
+     * positions, the energy accumulators) as arrays @p prefix + "...".
+     */
+    void
+    save_state(StateArrays &state, const std::string &prefix) const;
+    /** Restore what save_state() wrote under @p prefix (same platen mesh and
+     *  particle set). @throws dealii::ExceptionBase naming the array if one
+     *  is missing or does not fit. */
+    void
+    load_state(const StateArrays &state, const std::string &prefix);
 
   private:
     struct State

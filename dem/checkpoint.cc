@@ -180,6 +180,8 @@ namespace DEM
                                           energy_.boundary_work,   energy_.local_damping,   energy_.viscous_damping,
                                           energy_.friction,        energy_.bond_damage,     energy_.initial};
       out.write_rows(e, "energy", budget);
+      // forces of a bridging zone's constraints seen by the next half kick's local damping (empty without)
+      out.write_rows(e, "damping_force_offset", damping_offset_);
       std::vector<std::uint64_t> ev_step, ev_a, ev_b;
       std::vector<double>        ev_time, ev_radius;
       std::vector<std::uint32_t> ev_bond;
@@ -292,6 +294,10 @@ namespace DEM
     const auto w             = read_all<double>(in, "/engine/walls");
     const auto budget        = read_all<double>(in, "/engine/energy");
     in.check_content(w.size() % wall_size<dim>() == 0 && budget.size() == 9, "the wall or energy records are damaged");
+    std::vector<Vector<dim>> damping_offset; // absent in checkpoints of older versions: none
+    if (H5Lexists(engine.get(), "damping_force_offset", H5P_DEFAULT) > 0)
+      damping_offset = read_all<Vector<dim>>(in, "/engine/damping_force_offset");
+    in.check_content(damping_offset.empty() || damping_offset.size() == n, "the damping force offsets are damaged");
 
     // events
     const auto ev_step = read_all<std::uint64_t>(in, "/engine/event_step");
@@ -362,6 +368,7 @@ namespace DEM
         wall_state_[c].shear_force = wall_shear[c];
       }
     wall_reference_point_ = wall_reference;
+    damping_offset_       = std::move(damping_offset);
     bond_tension_         = tension;
     bond_flags_.assign(bonds.size(), 0);
     csr_valid_ = false;

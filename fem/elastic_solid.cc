@@ -1492,6 +1492,116 @@ namespace FEM
     return impl->energy;
   }
 
+  namespace
+  {
+    /** Layout of the "header" array of ElasticSolid::save_state(). */
+    enum StateHeader : unsigned int
+    {
+      header_n_dofs,
+      header_n_ranks,
+      header_time,
+      header_total_mass,
+      header_kinetic,
+      header_strain,
+      header_external_work,
+      header_damping_work,
+      header_size
+    };
+
+    double
+    total_mass(const Vector<double> &lumped_mass)
+    {
+      double m = 0.;
+      for (const double x : lumped_mass)
+        m += x;
+      return m;
+    }
+  } // namespace
+
+  template <int dim>
+  void
+  ElasticSolid<dim>::save_state(std::map<std::string, std::vector<double>> &state, const std::string &prefix) const
+  {
+    const Implementation &m = *impl;
+    AssertThrow(m.dynamics && !m.in_step,
+                ExcMessage("ElasticSolid::save_state(): only between steps of the explicit dynamics "
+                           "(after initialize_dynamics() or end_step())."));
+    AssertThrow(m.owned_point_forces.size() == 0 || m.owned_point_forces.linfty_norm() == 0.,
+                ExcMessage("ElasticSolid::save_state(): point forces added on more than one rank are pending; "
+                           "save the state after end_step()."));
+    std::vector<double> &header = state[prefix + "header"];
+    header.assign(header_size, 0.);
+    header[header_n_dofs]        = static_cast<double>(m.solution.size());
+    header[header_n_ranks]       = static_cast<double>(m.n_ranks);
+    header[header_time]          = m.current_time;
+    header[header_total_mass]    = total_mass(m.lumped_mass);
+    header[header_kinetic]       = m.energy.kinetic;
+    header[header_strain]        = m.energy.strain;
+    header[header_external_work] = m.energy.external_work;
+    header[header_damping_work]  = m.energy.damping_work;
+    const std::pair<const char *, const Vector<double> *> vectors[] = {
+      {"solution", &m.solution},           {"velocity", &m.velocity},
+      {"external_force", &m.external_force}, {"internal_force", &m.internal_force},
+      {"net_force", &m.net_force},         {"prescribed", &m.prescribed_now},
+      {"point_forces", &m.point_forces},   {"damping_offset", &m.damping_offset}};
+    for (const auto &v : vectors)
+      state[prefix + v.first].assign(v.second->begin(), v.second->end());
+  }
+
+  template <int dim>
+  void
+  ElasticSolid<dim>::load_state(const std::map<std::string, std::vector<double>> &state, const std::string &prefix)
+  {
+    Implementation &m = *impl;
+    AssertThrow(m.dynamics && !m.in_step,
+                ExcMessage("ElasticSolid::load_state(): rebuild the solid and call initialize_dynamics() first."));
+    const std::string fix = " Resume with the parameters of the run that wrote the checkpoint (its parameters.prm, "
+                            "on as many MPI ranks), or rerun the scene from the start.";
+    auto array = [&](const std::string &name) -> const std::vector<double> & {
+      const auto it = state.find(prefix + name);
+      AssertThrow(it != state.end(), ExcMessage("The checkpoint holds no FE state '" + prefix + name +
+                                                "' (it was written by another scene or version)." + fix));
+      return it->second;
+    };
+    const std::vector<double> &header = array("header");
+    AssertThrow(header.size() == header_size,
+                ExcMessage("The checkpoint's FE state '" + prefix + "header' is damaged." + fix));
+    const std::size_t n = m.solution.size();
+    AssertThrow(header[header_n_dofs] == static_cast<double>(n),
+                ExcMessage("The checkpoint's FE state '" + prefix + "' has " + str(header[header_n_dofs]) +
+                           " degrees of freedom, the mesh rebuilt from the parameters has " + str(n) +
+                           ": the mesh or element entries differ from those of the run." + fix));
+    AssertThrow(header[header_n_ranks] == static_cast<double>(m.n_ranks),
+                ExcMessage("The checkpoint's FE state '" + prefix + "' was written on " + str(header[header_n_ranks]) +
+                           " MPI rank(s), this run has " + str(m.n_ranks) +
+                           " (the numbering of the degrees of freedom depends on it)." + fix));
+    const double mass = total_mass(m.lumped_mass);
+    AssertThrow(std::abs(header[header_total_mass] - mass) <= 1e-10 * std::abs(mass),
+                ExcMessage("The checkpoint's FE state '" + prefix + "' has the total mass " +
+                           str(header[header_total_mass]) + " kg, the solid rebuilt from the parameters " + str(mass) +
+                           " kg: the mesh, density or weights differ from those of the run." + fix));
+    const std::pair<const char *, Vector<double> *> vectors[] = {
+      {"solution", &m.solution},             {"velocity", &m.velocity},
+      {"external_force", &m.external_force}, {"internal_force", &m.internal_force},
+      {"net_force", &m.net_force},           {"prescribed", &m.prescribed_now},
+      {"point_forces", &m.point_forces},     {"damping_offset", &m.damping_offset}};
+    for (const auto &v : vectors)
+      {
+        const std::vector<double> &values = array(v.first);
+        const bool optional = std::string(v.first) == "damping_offset"; // empty unless a bridging zone set it
+        AssertThrow(values.size() == n || (optional && values.empty()),
+                    ExcMessage("The checkpoint's FE state '" + prefix + v.first + "' has " + str(values.size()) +
+                               " values for " + str(n) + " degrees of freedom." + fix));
+        v.second->reinit(values.size());
+        std::copy(values.begin(), values.end(), v.second->begin());
+      }
+    m.current_time          = header[header_time];
+    m.energy.kinetic        = header[header_kinetic];
+    m.energy.strain         = header[header_strain];
+    m.energy.external_work  = header[header_external_work];
+    m.energy.damping_work   = header[header_damping_work];
+  }
+
   template <int dim>
   double
   ElasticSolid<dim>::displacement_l2_error(const BodyForceFunction &exact) const

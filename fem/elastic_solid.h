@@ -22,6 +22,7 @@
 
 #include <array>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -390,6 +391,36 @@ namespace FEM
     /** Energies of the dynamics since initialize_dynamics(). */
     const EnergyBalance &
     energy_balance() const;
+
+    /** @name Checkpoints of the explicit dynamics
+     *
+     * The state the explicit dynamics carries from one step to the next:
+     * displacement, velocity, the external, internal and net forces of the
+     * end of the last step (the next half kick uses them), the prescribed
+     * displacements, pending point forces, the damping force offsets, the
+     * time and the energy balance, as named arrays of doubles (the caller
+     * writes them, e.g. into the /extra group of
+     * DEM::BondedAssembly::save_state()). The mesh, the boundary conditions,
+     * the weights and the lumped mass are not written: the caller rebuilds the
+     * solid from its parameters (the same mesh, setup(), initialize_dynamics())
+     * and then calls load_state(), which checks that the rebuilt solid matches
+     * (number of DoFs, number of MPI ranks: the DoF numbering depends on it,
+     * total lumped mass). Both work between steps only and are not collective
+     * (the vectors are replicated on every rank).
+     */
+    //@{
+    /** Add the arrays @p prefix + "header", "solution", "velocity",
+     *  "external_force", "internal_force", "net_force", "prescribed",
+     *  "point_forces" and "damping_offset" to @p state.
+     *  @throws dealii::ExceptionBase inside a step or before initialize_dynamics(). */
+    void
+    save_state(std::map<std::string, std::vector<double>> &state, const std::string &prefix) const;
+    /** Restore what save_state() wrote under @p prefix.
+     *  @throws dealii::ExceptionBase naming the arrays and the fix if one is
+     *  missing or the rebuilt solid does not match the one that was saved. */
+    void
+    load_state(const std::map<std::string, std::vector<double>> &state, const std::string &prefix);
+    //@}
 
     /**
      * Write displacement, velocity and cell-averaged stress as

@@ -10,6 +10,8 @@
 #      the comments below).
 #  (c) rank 0 alone writes the DEM output, every rank its FE piece (.pvtu + .pvd).
 #  (d) a scene without an FE part is refused on 2 ranks (exit 1, with the reason).
+#  (e) a run with FE platens stopped and resumed on 2 ranks gives the results of (b)'s first
+#      1500 steps exactly; its checkpoint is refused on 1 rank.
 # usage: mpi_ranks_test.sh CARNEIRO SOURCE_DIR WORKDIR MPIEXEC
 set -uo pipefail
 carneiro=$1 src=$2 work=$3 mpiexec=$4
@@ -92,6 +94,23 @@ for f in summary.json statistics.csv events.csv results.h5 particles.pvd platen_
   [ -f "$work/platens_np2/$f" ] || fail "missing $f of the 2-rank run"
 done
 [ "$(grep -c "<Piece" "$work/platens_np2/vtu/platen_top_0000.pvtu")" -eq 2 ] || fail "the .pvtu does not list 2 pieces"
+
+# (e) checkpoints on 2 ranks: the first 1500 steps of (b) stopped at step 700 (the step limit writes a
+# checkpoint) and resumed on 2 ranks give the same statistics, events, summary and FE .pvd as the
+# uninterrupted run; a resume on 1 rank is refused (the DoF numbering depends on the number of ranks)
+run cut_np2 2 "$src/apps/brazilian_fe_platens_2d.prm" "${short[@]}" --set "Loading/Maximum steps=700"
+"$mpiexec" -n 2 "$carneiro" --resume "$work/cut_np2" --threads 1 --set "Loading/Maximum steps=1500" \
+  > "$work/resume_np2.log" 2>&1 || { cat "$work/resume_np2.log"; fail "the resume on 2 ranks failed"; }
+for f in statistics.csv events.csv platen_top.pvd platen_bottom.pvd; do
+  cmp -s "$work/short_np2/$f" "$work/cut_np2/$f" || fail "resumed on 2 ranks: $f differs from the uninterrupted run"
+done
+diff <(grep -v wall_time "$work/short_np2/summary.json") <(grep -v wall_time "$work/cut_np2/summary.json") > /dev/null ||
+  fail "resumed on 2 ranks: summary.json differs from the uninterrupted run"
+echo "FE platens: interrupted at step 700 and resumed on 2 ranks: identical results"
+cp -r "$work/cut_np2" "$work/cut_np1"
+"$carneiro" --resume "$work/cut_np1" --threads 1 > "$work/resume_np1.log" 2>&1
+[ $? -eq 1 ] || { cat "$work/resume_np1.log"; fail "a 2-rank checkpoint resumed on 1 rank was not refused"; }
+grep -q "MPI rank" "$work/resume_np1.log" || { cat "$work/resume_np1.log"; fail "no reason given for the refusal"; }
 
 # (d) refusal of a scene without an FE part
 "$mpiexec" -n 2 "$carneiro" "$src/apps/brazilian_2d.prm" --threads 1 --output "$work/rigid" > "$work/rigid.log" 2>&1

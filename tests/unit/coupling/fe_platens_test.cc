@@ -205,21 +205,68 @@ TEST(FePlatens, UnworkableCombinationIsRefusedBeforeStepping)
   EXPECT_FALSE(std::filesystem::exists(dir + "/summary.json"));
 }
 
-// Checkpoints do not hold FE platen state: --resume is refused with a message.
-TEST(FePlatens, ResumeIsRefused)
+// Checkpoints hold the FE platens' state: a run stopped by the step limit
+// (which writes a checkpoint) and continued with --resume gives every record
+// of the uninterrupted run bit for bit (loads from the back-face reactions and
+// from the contact forces, displacements, energies, the combined energy
+// balance), the same peak and the same events; a resume with a platen mesh
+// that differs from the run's is refused naming the degrees of freedom.
+TEST(FePlatens, ResumeContinuesExactly)
 {
-  const std::string dir = scratch("resume");
-  BrazilianParameters p = tiny_disk(dir);
-  p.platen_type         = BrazilianParameters::PlatenType::fe_flat;
+  const std::string   full_dir = scratch("resume_full"), cut_dir = scratch("resume_cut");
+  BrazilianParameters p        = tiny_disk(full_dir);
+  p.platen_type                = BrazilianParameters::PlatenType::fe_flat;
+  p.platen_friction            = 0.3; // shear history in the platen contacts
+  p.max_steps                  = 1200;
+  const auto full              = BrazilianTest<2>(p).run();
+  ASSERT_EQ(full.steps, 1200u);
+  ASSERT_GT(full.peak_contact_load, 0.);
+
+  BrazilianParameters q = p;
+  q.output_directory    = cut_dir;
+  q.max_steps           = 500;
+  const auto first      = BrazilianTest<2>(q).run();
+  ASSERT_EQ(first.steps, 500u);
+  ASSERT_TRUE(std::filesystem::exists(cut_dir + "/checkpoint.h5"));
+  q.max_steps         = 1200;
+  const auto resumed  = BrazilianTest<2>(q).run(cut_dir + "/checkpoint.h5");
+  ASSERT_EQ(resumed.steps, full.steps);
+  // the first run's end row (step 500) is not in the checkpoint
+  ASSERT_EQ(resumed.records.size(), full.records.size());
+  for (std::size_t k = 0; k < full.records.size(); ++k)
+    {
+      const auto &a = full.records[k], &b = resumed.records[k];
+      ASSERT_EQ(a.step, b.step);
+      EXPECT_EQ(a.time, b.time) << "row " << k;
+      EXPECT_EQ(a.displacement_top, b.displacement_top) << "row " << k;
+      EXPECT_EQ(a.load_top, b.load_top) << "row " << k;
+      EXPECT_EQ(a.load_bottom, b.load_bottom) << "row " << k;
+      EXPECT_EQ(a.contact_load_top, b.contact_load_top) << "row " << k;
+      EXPECT_EQ(a.contact_load_bottom, b.contact_load_bottom) << "row " << k;
+      EXPECT_EQ(a.kinetic, b.kinetic) << "row " << k;
+      EXPECT_EQ(a.stored, b.stored) << "row " << k;
+      EXPECT_EQ(a.dissipated, b.dissipated) << "row " << k;
+      EXPECT_EQ(a.balance_error, b.balance_error) << "row " << k;
+    }
+  EXPECT_EQ(resumed.peak_load, full.peak_load);
+  EXPECT_EQ(resumed.peak_contact_load, full.peak_contact_load);
+  EXPECT_EQ(resumed.displacement_at_peak, full.displacement_at_peak);
+  EXPECT_EQ(resumed.energy_balance_error, full.energy_balance_error);
+  EXPECT_EQ(resumed.broken_at_end, full.broken_at_end);
+
+  // a platen mesh other than the run's: refused, nothing overwritten
+  BrazilianParameters r           = q;
+  r.fe_platens.mesh_size_ratio    = 2.;
   try
     {
-      BrazilianTest<2>(p).run(dir + "/checkpoint.h5");
-      FAIL() << "--resume was accepted";
+      BrazilianTest<2>(r).run(cut_dir + "/checkpoint.h5");
+      FAIL() << "a resume with another platen mesh was accepted";
     }
   catch (const dealii::ExceptionBase &e)
     {
       const std::string what = readable_message(e.what());
-      EXPECT_NE(what.find("do not hold the state of FE platens"), std::string::npos) << what;
+      EXPECT_NE(what.find("degrees of freedom"), std::string::npos) << what;
+      EXPECT_NE(what.find("parameters of the run"), std::string::npos) << what;
     }
 }
 
