@@ -126,10 +126,15 @@ if(TARGET carneiro)
             ${CMAKE_CURRENT_SOURCE_DIR}/tests/resume_tension_small.prm ${CMAKE_CURRENT_BINARY_DIR}/resume_tension_test)
   set_tests_properties(resume_after_interrupt_direct_tension PROPERTIES TIMEOUT 600)
   # the same with elastic FE platens and with a hybrid far field (FE state, contacts, bridging zone)
+  # (hybrid: stopped at step 34000 by the step limit, after the first break in the overlap at step 31447)
   foreach(_variant fe_platens hybrid)
+    set(_stop_step "")
+    if(_variant STREQUAL "hybrid")
+      set(_stop_step 34000)
+    endif()
     add_test(NAME resume_after_interrupt_${_variant} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/resume_test.sh
       $<TARGET_FILE:carneiro> ${CMAKE_CURRENT_SOURCE_DIR}/tests/resume_${_variant}_small.prm
-      ${CMAKE_CURRENT_BINARY_DIR}/resume_${_variant}_test)
+      ${CMAKE_CURRENT_BINARY_DIR}/resume_${_variant}_test ${_stop_step})
     set_tests_properties(resume_after_interrupt_${_variant} PROPERTIES TIMEOUT 600)
   endforeach()
   # carneiro sweep: --jobs, collection into sweep.csv, restart, validation, a failing variant.

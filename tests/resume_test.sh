@@ -1,27 +1,41 @@
 #!/usr/bin/env bash
 # A run interrupted by SIGINT and resumed with --resume gives the same
 # summary.json numbers, statistics.csv and events.csv as an uninterrupted run,
-# and the checkpoint is refused by another scene.
-# usage: resume_test.sh CARNEIRO PRM WORKDIR
+# and the checkpoint is refused by another scene.  With STEP the first run is
+# stopped by the step limit (Loading/Maximum steps = STEP, which writes a
+# checkpoint too) instead of SIGINT: a chosen moment, e.g. after an event whose
+# record must come back from the checkpoint.
+# usage: resume_test.sh CARNEIRO PRM WORKDIR [STEP]
 set -euo pipefail
-carneiro=$1 prm=$2 work=$3
+carneiro=$1 prm=$2 work=$3 stop_step=${4:-}
 rm -rf "$work" && mkdir -p "$work"
 common=(--threads 1 --set "Output/Write VTU=false" --set "Output/Quiet=true" --set "Output/Plots=false" --set "Packing/Save to=")
 "$carneiro" "$prm" --output "$work/full" "${common[@]}" > "$work/full.log"
-"$carneiro" "$prm" --output "$work/cut" "${common[@]}" > "$work/cut.log" 2>&1 &
-pid=$!
-# interrupt during the loading stage (after genesis: the checkpoint needs a loop state)
-for i in $(seq 1 200); do
-  sleep 0.1
-  if [ -s "$work/cut/events.csv" ] || [ $i -eq 200 ]; then break; fi
-done
-sleep 1
-kill -INT $pid
-rc=0; wait $pid || rc=$?
-if [ $rc -ne 2 ]; then echo "interrupted run exited with $rc, expected 2"; cat "$work/cut.log"; exit 1; fi
-grep -q "interrupted at step" "$work/cut.log" || { echo "no interruption message"; cat "$work/cut.log"; exit 1; }
+if [ -n "$stop_step" ]; then
+  "$carneiro" "$prm" --output "$work/cut" "${common[@]}" --set "Loading/Maximum steps=$stop_step" > "$work/cut.log" 2>&1 ||
+    { echo "the run to step $stop_step failed"; cat "$work/cut.log"; exit 1; }
+  grep -q "\"steps\": $stop_step," "$work/cut/summary.json" || { echo "the run did not stop at step $stop_step"; exit 1; }
+  echo "interrupted at step $stop_step (step limit)" >> "$work/cut.log"
+  cp "$work/cut/summary.json" "$work/summary_at_step_$stop_step.json"
+  grep -h damage_events "$work/summary_at_step_$stop_step.json" || true
+  resume_set=(--set "Loading/Maximum steps=10000000") # the default (the scenes of this test set none)
+else
+  "$carneiro" "$prm" --output "$work/cut" "${common[@]}" > "$work/cut.log" 2>&1 &
+  pid=$!
+  # interrupt during the loading stage (after genesis: the checkpoint needs a loop state)
+  for i in $(seq 1 200); do
+    sleep 0.1
+    if [ -s "$work/cut/events.csv" ] || [ $i -eq 200 ]; then break; fi
+  done
+  sleep 1
+  kill -INT $pid
+  rc=0; wait $pid || rc=$?
+  if [ $rc -ne 2 ]; then echo "interrupted run exited with $rc, expected 2"; cat "$work/cut.log"; exit 1; fi
+  grep -q "interrupted at step" "$work/cut.log" || { echo "no interruption message"; cat "$work/cut.log"; exit 1; }
+  resume_set=()
+fi
 test -f "$work/cut/checkpoint.h5" || { echo "no checkpoint written"; exit 1; }
-"$carneiro" --resume "$work/cut" --threads 1 > "$work/resume.log"
+"$carneiro" --resume "$work/cut" --threads 1 "${resume_set[@]}" > "$work/resume.log"
 strip() { grep -v -E 'wall_time' "$1"; }
 diff <(strip "$work/full/summary.json") <(strip "$work/cut/summary.json") || { echo "summary.json differs"; exit 1; }
 diff "$work/full/statistics.csv" "$work/cut/statistics.csv" > /dev/null || { echo "statistics.csv differs"; exit 1; }
