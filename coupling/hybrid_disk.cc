@@ -170,9 +170,10 @@ namespace Coupling
             P.mass[i]    = *q++;
             P.inertia[i] = *q++;
           }
-        const auto &setup             = state_array(*checkpoint, "hybrid_setup", 5);
+        const auto &setup             = state_array(*checkpoint, "hybrid_setup", 6);
         record.n_particles_all        = static_cast<std::size_t>(setup[0]);
         record.mean_particle_diameter = setup[1];
+        record.calibration_particles  = static_cast<std::size_t>(setup[5]);
         record.measured = unflatten(state_array(*checkpoint, "hybrid_measured", elastic_constants_size));
       }
     else
@@ -206,6 +207,7 @@ namespace Coupling
     nu_       = far.poisson_ratio;
     warning_  = far.warning;
     n_all_    = far.n_particles_all;
+    n_calibration_ = far.calibration_particles;
     fe_       = std::move(far.solid);
     zone_     = std::move(far.zone);
     reset_energy_accounting();
@@ -226,8 +228,9 @@ namespace Coupling
   void
   HybridDisk<dim>::save_state(StateArrays &state) const
   {
-    state["hybrid_setup"]     = {static_cast<double>(n_all_), mean_diameter_, initial_energy_, initial_wall_work_,
-                             static_cast<double>(n_frames_)};
+    state["hybrid_setup"]     = {static_cast<double>(n_all_), mean_diameter_,           initial_energy_,
+                             initial_wall_work_,           static_cast<double>(n_frames_),
+                             static_cast<double>(n_calibration_)};
     state["hybrid_measured"]  = flatten(measured_);
     state["hybrid_reference"] = reference_;
     fe_->save_state(state, "far_field.");
@@ -238,7 +241,7 @@ namespace Coupling
   void
   HybridDisk<dim>::load_state(const StateArrays &checkpoint)
   {
-    const auto &setup  = state_array(checkpoint, "hybrid_setup", 5);
+    const auto &setup  = state_array(checkpoint, "hybrid_setup", 6);
     initial_energy_    = setup[2];
     initial_wall_work_ = setup[3];
     n_frames_          = static_cast<unsigned int>(setup[4]);
@@ -318,6 +321,7 @@ namespace Coupling
       << "  \"measured_youngs_modulus_Pa\": " << measured_.youngs_modulus << ",\n"
       << "  \"measured_poisson_ratio\": " << measured_.poisson_ratio << ",\n"
       << "  \"measured_tension_compression_ratio\": " << measured_.tension_compression_ratio << ",\n"
+      << "  \"calibration_particles\": " << n_calibration_ << ",\n"
       << "  \"far_field_warning\": \"" << warning_ << "\",\n"
       << "  \"hybrid_setup_wall_time_s\": " << setup_seconds_ << ",\n";
     return s.str();

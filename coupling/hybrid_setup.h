@@ -33,7 +33,8 @@ namespace Coupling
   template <int dim>
   struct HybridFarField
   {
-    ElasticConstants measured;               ///< measured on the whole packing
+    ElasticConstants measured;               ///< measured on the packing (or its central sub-disk)
+    std::size_t      calibration_particles = 0; ///< particles of the calibration specimen
     double           youngs_modulus = 0.;    ///< E used by the far field, Pa
     double           poisson_ratio  = 0.;    ///< nu used by the far field
     std::string      warning;                ///< empty, or: given constants differ from the measured ones
@@ -49,6 +50,7 @@ namespace Coupling
   {
     ElasticConstants measured;                 ///< as measured by the run
     std::size_t      n_particles_all = 0;      ///< particles of the whole disk
+    std::size_t      calibration_particles = 0; ///< particles of the calibration specimen
     double           mean_particle_diameter = 0.; ///< of the whole disk, m
   };
 
