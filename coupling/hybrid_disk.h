@@ -10,9 +10,7 @@
  * measured on it (coupling/elastic_calibration.h), then the particles with
  * alpha = 0 are removed with their bonds, the far field is meshed (a disk of
  * quadrilaterals without hanging nodes, plane stress with the disk thickness
- * in 2D; in 3D its extrusion through the cylinder's thickness, 3D
- * elasticity) and weighted by 1 − alpha, and the multiplier system is
- * factorised.
+ * in 2D) and weighted by 1 − alpha, and the multiplier system is factorised.
  * The platens act on the particles (the DEM region must reach the platen
  * contacts: DemRegion::band or whole_disk).
  */
@@ -21,6 +19,7 @@
 #include <coupling/bridging_zone.h>
 #include <coupling/dem_region.h>
 #include <coupling/elastic_calibration.h>
+#include <coupling/state_arrays.h>
 
 #include <dem/assembly.h>
 
@@ -47,6 +46,12 @@ namespace Coupling
     double             youngs_modulus = 0.; ///< 0: measured on the packing
     double             poisson_ratio  = -1.; ///< < 0: measured on the packing
     double             calibration_strain = 1e-4;
+    /** Diameter of the central sub-disk of the packing on which E and nu are
+     *  measured, in mean particle diameters; 0 or larger than the disk: the
+     *  whole packing. The calibration costs about N^1.5, so a 40-diameter
+     *  sub-disk of a 100-diameter disk is 15x cheaper, and its constants are
+     *  those of the same packing statistics (BENCHMARKS.md). */
+    double             calibration_diameter = 40.;
     bool               stop_on_damage = true;
 
     bool
@@ -65,16 +70,44 @@ namespace Coupling
      * the DEM region and overlap, and build the far field and the coupling.
      * Call after the platens are placed (assembly initialised, walls set).
      * @param porosity of the packing, for the far field's density rho (1 − n)
-     * @param calibration_specimen where E and nu are measured (nullptr: the
-     *        whole disk @p assembly); in 3D a thicker cylinder of the same
-     *        packing statistics when the disk is a few layers thick
      * @throws dealii::ExceptionBase for bad entries (named), a DEM region that
      *         does not reach the platens, or a singular multiplier system.
      */
     HybridDisk(const HybridParameters &parameters, DEM::BondedAssembly<dim> &assembly, const double diameter,
                const double thickness, const double porosity, const double local_damping,
                const DEM::BondedAssembly<dim> *calibration_specimen = nullptr);
+
+    /**
+     * Continue from a checkpoint, first part: @p assembly holds the (cut)
+     * particle set read from the checkpoint and @p checkpoint the arrays of
+     * save_state().  The particles are put back into the configuration the
+     * far field was built on (positions, unweighted masses and inertias
+     * stored in the checkpoint) and the far field, the weights and the
+     * multiplier system are built again on it exactly as in the run, with the
+     * run's measured constants (no calibration).  Then read the checkpoint
+     * into @p assembly again (the state it holds now is that setup's) and
+     * call load_state().
+     */
+    HybridDisk(const HybridParameters &parameters, DEM::BondedAssembly<dim> &assembly, const double diameter,
+               const double thickness, const double porosity, const double local_damping,
+               const StateArrays &checkpoint);
     ~HybridDisk();
+
+    /** Checkpoint: add the setup record (measured constants, sizes, the
+     *  reference configuration of the particles), the energy accounting, the
+     *  far field's state (FEM::ElasticSolid::save_state()) and the bridging
+     *  zone's (arrays "hybrid_...", "far_field.", "bridging."). */
+    void
+    save_state(StateArrays &state) const;
+    /** Continue from a checkpoint, second part (after the assembly was read
+     *  again): restore the far field, the bridging zone and the energy
+     *  accounting. */
+    void
+    load_state(const StateArrays &checkpoint);
+    /** After a resume: list the VTU frames written before it (their times)
+     *  in far_field.pvd again, without writing them. */
+    void
+    add_existing_frames(const std::string &directory, const std::vector<double> &times);
 
     /** One coupled step (DEM, FE, constraint projections, damage watch). */
     void
@@ -137,19 +170,28 @@ namespace Coupling
     }
 
   private:
+    /** The constructors' work; @p checkpoint: a resumed run. */
+    void
+    build(const double diameter, const double thickness, const double porosity, const double local_damping,
+          const StateArrays *checkpoint, const DEM::BondedAssembly<dim> *calibration_specimen = nullptr);
+
     DEM::BondedAssembly<dim> &               dem_;
     HybridParameters                          prm_;
     ElasticConstants                          measured_;
     double                                    E_ = 0., nu_ = 0.;
     std::string                               warning_;
     std::size_t                               n_all_ = 0;
-    std::size_t                               n_calibration_ = 0; ///< particles of the specimen measured
+    std::size_t                               n_calibration_ = 0; ///< particles of the calibration specimen
     std::unique_ptr<FEM::ElasticSolid<dim>>   fe_;
     std::unique_ptr<BridgingZone<dim>>        zone_;
     std::unique_ptr<DEM::PvdCollection>       pvd_;
     unsigned int                              n_frames_ = 0;
     double                                    initial_energy_ = 0., initial_wall_work_ = 0.;
     double                                    setup_seconds_ = 0.;
+    double                                    mean_diameter_ = 0.; ///< of the whole disk, m
+    /** The cut particles as the far field was built on them, for checkpoints:
+     *  per particle position, unweighted mass and inertia. */
+    std::vector<double>                       reference_;
   };
 
   /** Keep the particles with keep[i] != 0 and the bonds between them (indices remapped). */

@@ -16,7 +16,7 @@ namespace Coupling
                         FEM::DiskMeshParameters mesh,
                         const std::function<void(FEM::ElasticSolid<dim> &)> &boundary_conditions,
                         const DEM::BondedAssembly<dim> *calibration_specimen,
-                        const ElasticConstants *        measured_constants)
+                        const HybridSetupRecord *recorded)
   {
     HybridFarField<dim> out;
     auto &              P = a.particles;
@@ -26,6 +26,11 @@ namespace Coupling
     for (std::size_t i = 0; i < P.size(); ++i)
       mean_d += 2. * P.radius[i];
     mean_d /= P.size();
+    if (recorded) // a resumed run: the whole disk's figures
+      {
+        out.n_particles_all = recorded->n_particles_all;
+        mean_d              = recorded->mean_particle_diameter;
+      }
     out.mean_particle_diameter = mean_d;
     DemRegion region           = parameters.region;
     region.disk_diameter       = diameter;
@@ -36,8 +41,42 @@ namespace Coupling
     cal.strain         = parameters.calibration_strain;
     if (dim == 3)
       cal.boundary_layer = 1.; // a small calibration cylinder (ElasticCalibration.RandomCylinder3D)
-    out.measured = measured_constants ? *measured_constants :
-                                        measure_elastic_constants<dim>(calibration_specimen ? *calibration_specimen : a, cal);
+    if (recorded) // a resumed run: the constants the run measured
+      {
+        out.measured              = recorded->measured;
+        out.calibration_particles = recorded->calibration_particles;
+      }
+    else if (calibration_specimen)
+      {
+        out.measured              = measure_elastic_constants<dim>(*calibration_specimen, cal);
+        out.calibration_particles = calibration_specimen->particles.size();
+      }
+    else
+      {
+        // a central sub-disk of the packing (same statistics, a fraction of the cost)
+        const double cut_radius = 0.5 * parameters.calibration_diameter * mean_d;
+        if (parameters.calibration_diameter > 0. && cut_radius < 0.5 * diameter - mean_d)
+          {
+            DEM::BondedAssembly<dim> sub = a;
+            std::vector<std::uint8_t> inner(P.size());
+            for (std::size_t i = 0; i < P.size(); ++i)
+              {
+                double r2 = 0.;
+                for (int d = 0; d < 2; ++d) // the disk axis is z: a cylinder in 3D
+                  r2 += P.position[i][d] * P.position[i][d];
+                inner[i] = r2 < cut_radius * cut_radius ? 1 : 0;
+              }
+            keep_particles(sub, inner);
+            sub.walls.clear();
+            out.measured = measure_elastic_constants<dim>(sub, cal);
+            out.calibration_particles = sub.particles.size();
+          }
+        else
+          {
+            out.measured              = measure_elastic_constants<dim>(a, cal);
+            out.calibration_particles = P.size();
+          }
+      }
     out.youngs_modulus = parameters.youngs_modulus > 0. ? parameters.youngs_modulus : out.measured.youngs_modulus;
     out.poisson_ratio  = parameters.poisson_ratio >= 0. ? parameters.poisson_ratio : out.measured.poisson_ratio;
     if (parameters.youngs_modulus > 0. || parameters.poisson_ratio >= 0.)
@@ -102,10 +141,10 @@ namespace Coupling
   make_hybrid_far_field<2>(const HybridParameters &, DEM::BondedAssembly<2> &, const double, const double,
                            const double, const double, FEM::DiskMeshParameters,
                            const std::function<void(FEM::ElasticSolid<2> &)> &, const DEM::BondedAssembly<2> *,
-                           const ElasticConstants *);
+                           const HybridSetupRecord *);
   template HybridFarField<3>
   make_hybrid_far_field<3>(const HybridParameters &, DEM::BondedAssembly<3> &, const double, const double,
                            const double, const double, FEM::DiskMeshParameters,
                            const std::function<void(FEM::ElasticSolid<3> &)> &, const DEM::BondedAssembly<3> *,
-                           const ElasticConstants *);
+                           const HybridSetupRecord *);
 } // namespace Coupling

@@ -35,7 +35,8 @@ namespace Coupling
   template <int dim>
   struct HybridFarField
   {
-    ElasticConstants measured;               ///< measured on the whole packing
+    ElasticConstants measured;               ///< measured on the packing (or its central sub-disk)
+    std::size_t      calibration_particles = 0; ///< particles of the calibration specimen
     double           youngs_modulus = 0.;    ///< E used by the far field, Pa
     double           poisson_ratio  = 0.;    ///< nu used by the far field
     std::string      warning;                ///< empty, or: given constants differ from the measured ones
@@ -43,6 +44,16 @@ namespace Coupling
     double           mean_particle_diameter = 0.; ///< of the whole disk, m
     std::unique_ptr<FEM::ElasticSolid<dim>> solid; ///< the far field (dynamics initialised)
     std::unique_ptr<BridgingZone<dim>>      zone;  ///< initialised: ready to step()
+  };
+
+  /** What a resumed run takes from its checkpoint instead of measuring it
+   *  again on a whole disk it no longer has (make_hybrid_far_field()). */
+  struct HybridSetupRecord
+  {
+    ElasticConstants measured;                 ///< as measured by the run
+    std::size_t      n_particles_all = 0;      ///< particles of the whole disk
+    std::size_t      calibration_particles = 0; ///< particles of the calibration specimen
+    double           mean_particle_diameter = 0.; ///< of the whole disk, m
   };
 
   /**
@@ -61,15 +72,15 @@ namespace Coupling
    * @param[in] calibration_specimen the whole disk whose constants are
    *            measured (nullptr: @p assembly itself, before the cut); e.g. a
    *            copy of it with other engine settings (local damping) than
-   *            the stepping @p assembly, or (3D) a thicker specimen of the
+   *            the stepping @p assembly, or (3D) a thicker cylinder of the
    *            same packing statistics when the disk is only a few particle
    *            layers thick (the calibration needs a free sphere of several
-   *            diameters inside its boundary layer)
-   * @param[in] measured_constants constants measured beforehand on the same
-   *            packing statistics (nullptr: measure them here); the
-   *            calibration is skipped
-   * In 3D the calibration's boundary layer is one mean particle diameter
-   * (the 2D default is two), so that a calibration cylinder stays small.
+   *            diameters inside its boundary layer; in 3D the layer is one
+   *            mean diameter, the 2D default two)
+   * @param[in] recorded a resumed run (nullptr: a new one): @p assembly is the
+   *            cut disk in the configuration the far field was built on, and
+   *            the constants and sizes of the whole disk are taken from here
+   *            (no calibration)
    * @throws dealii::ExceptionBase for DEM region entries out of range (named,
    *         DemRegion::check()), a failed calibration, or a singular
    *         multiplier system.
@@ -81,5 +92,5 @@ namespace Coupling
                         const double local_damping, FEM::DiskMeshParameters mesh,
                         const std::function<void(FEM::ElasticSolid<dim> &)> &boundary_conditions = {},
                         const DEM::BondedAssembly<dim> *calibration_specimen = nullptr,
-                        const ElasticConstants *        measured_constants   = nullptr);
+                        const HybridSetupRecord *recorded = nullptr);
 } // namespace Coupling

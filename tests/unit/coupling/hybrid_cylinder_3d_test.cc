@@ -103,9 +103,12 @@ namespace
     // far field's constants: skip the calibration (too thin a cylinder for it
     // anyway; the scene measures on a thicker one, BrazilianTest) and use
     // round values of the order of those measured on such packings
-    ElasticConstants given;
-    given.youngs_modulus = 10e9;
-    given.poisson_ratio  = 0.2;
+    HybridSetupRecord given;
+    given.measured.youngs_modulus = 10e9;
+    given.measured.poisson_ratio  = 0.2;
+    given.n_particles_all         = c.dem->particles.size();
+    for (std::size_t i = 0; i < c.dem->particles.size(); ++i)
+      given.mean_particle_diameter += 2. * c.dem->particles.radius[i] / c.dem->particles.size();
     FEM::DiskMeshParameters mesh; // as HybridDisk: no arc refinement, no hanging nodes
     mesh.half_angle           = M_PI / 4.;
     mesh.min_elements_per_arc = 1;
