@@ -105,7 +105,10 @@ foreach(module dem fem coupling)
     gtest_discover_tests(${module}_tests
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
       DISCOVERY_TIMEOUT 120
-      PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_WAIT_POLICY=passive")
+      # one variable per property: gtest_discover_tests splits a list value
+      # ("A;B" made OMP_WAIT_POLICY a property name, and two-thread tests spun
+      # against the other ctest job: 85 s instead of 7 s)
+      PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive" ENVIRONMENT_MODIFICATION "OMP_NUM_THREADS=set:2")
   endif()
 endforeach()
 
