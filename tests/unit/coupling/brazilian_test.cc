@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <unistd.h> // getpid: scratch names unique per process (concurrent suites)
 
 using namespace Coupling;
 
@@ -15,7 +16,7 @@ namespace
   std::string
   temp_dir(const std::string &name)
   {
-    const auto d = std::filesystem::temp_directory_path() / ("carneiro_test_" + name);
+    const auto d = std::filesystem::temp_directory_path() / ("carneiro_test_" + name + "_" + std::to_string(::getpid()));
     std::filesystem::remove_all(d);
     std::filesystem::create_directories(d);
     return d.string();

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <unistd.h> // getpid: scratch names unique per process (concurrent suites)
 
 using namespace Coupling;
 
@@ -22,7 +23,7 @@ namespace
   std::string
   scratch(const std::string &name)
   {
-    const auto d = std::filesystem::temp_directory_path() / ("carneiro_fe_platens_" + name);
+    const auto d = std::filesystem::temp_directory_path() / ("carneiro_fe_platens_" + name + "_" + std::to_string(::getpid()));
     std::filesystem::remove_all(d);
     std::filesystem::create_directories(d);
     return d.string();

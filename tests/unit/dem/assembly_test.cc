@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <unistd.h> // getpid: scratch names unique per process (concurrent suites)
 
 using namespace DEM;
 
@@ -350,7 +351,7 @@ TYPED_TEST(AssemblyTest, CheckpointResumesExactly)
   for (int k = 0; k < 1500; ++k)
     a.step();
   const auto file = (std::filesystem::temp_directory_path() /
-                     ("carneiro_checkpoint_" + std::to_string(dim) + "d.h5")).string();
+                     ("carneiro_checkpoint_" + std::to_string(dim) + "d_" + std::to_string(::getpid()) + ".h5")).string();
   a.save_state(file, {{"scene_value", {1.5, 2.5}}});
   const auto saved_step = a.step_number();
   for (int k = 0; k < 1500; ++k)

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <unistd.h> // getpid: scratch names unique per process (concurrent suites)
 
 using namespace DEM;
 
@@ -102,7 +103,7 @@ TYPED_TEST(PackingTest, DiskPackingSavedAndLoadedIdentically)
       EXPECT_LT(rho, 0.5 * p.diameter);
     }
   const auto file = (std::filesystem::temp_directory_path() /
-                     ("carneiro_packing_" + std::to_string(dim) + "d.h5")).string();
+                     ("carneiro_packing_" + std::to_string(dim) + "d_" + std::to_string(::getpid()) + ".h5")).string();
   PackingInfo info;
   info.shape     = "disk";
   info.thickness = p.thickness;
