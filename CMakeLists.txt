@@ -20,6 +20,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(GTest REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(benchmark QUIET)
+find_package(nlohmann_json 3.9 REQUIRED) # JSON output and readers (Debian nlohmann-json3-dev)
 include(GoogleTest)
 enable_testing()
 
@@ -78,7 +79,19 @@ endif()
 file(GLOB COUPLING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/coupling/*.cc)
 if(COUPLING_SOURCES)
   add_library(carneiro_coupling STATIC ${COUPLING_SOURCES})
-  target_link_libraries(carneiro_coupling PUBLIC carneiro_dem carneiro_fem PRIVATE Eigen3::Eigen)
+  target_link_libraries(carneiro_coupling PUBLIC carneiro_dem carneiro_fem nlohmann_json::nlohmann_json
+                        PRIVATE Eigen3::Eigen)
+  # provenance (coupling/build_info.h): the commit, regenerated at every build
+  add_custom_target(carneiro_commit_header
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/carneiro_commit.h -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_info.cmake
+    BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/carneiro_commit.h)
+  add_dependencies(carneiro_coupling carneiro_commit_header)
+  # only this file sees the generated folder and the definitions: the other units' command lines
+  # (and so their ccache entries) stay as they were
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/coupling/build_info.cc PROPERTIES
+    INCLUDE_DIRECTORIES ${CMAKE_CURRENT_BINARY_DIR}/generated COMPILE_DEFINITIONS
+    "CARNEIRO_VERSION=\"${PROJECT_VERSION}\";CARNEIRO_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";CARNEIRO_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\"")
 else()
   add_library(carneiro_coupling INTERFACE)
   target_link_libraries(carneiro_coupling INTERFACE carneiro_dem carneiro_fem)

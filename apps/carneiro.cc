@@ -12,6 +12,7 @@
 #include "sweep.h"
 
 #include <coupling/brazilian_test.h>
+#include <coupling/build_info.h>
 #include <coupling/scene_output.h>
 #include <coupling/mpi_ranks.h>
 
@@ -122,7 +123,10 @@ main(int argc, char **argv)
         }
       else if (a == "--version")
         {
-          std::cout << "carneiro 0.1.0\n";
+          const auto &b = Coupling::build_info();
+          std::cout << "carneiro " << b.version << "\ncommit " << b.commit << "\nbuild type " << b.build_type
+                    << "\ncompiler " << b.compiler << "\nthreads " << Coupling::thread_count()
+                    << " (OpenMP; --threads N or OMP_NUM_THREADS sets it)\n";
           return 0;
         }
       else if (a == "--print-parameters")
