@@ -166,6 +166,14 @@ if(TARGET carneiro)
   set_tests_properties(sweep_example PROPERTIES TIMEOUT 300)
 endif()
 
+# The failure load is the maximum before the splitting crack spans the disk (about 55 s).
+if(TARGET carneiro)
+  add_test(NAME failure_load_before_the_split
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/failure_load_test.sh $<TARGET_FILE:carneiro>
+            ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/failure_load_test)
+  set_tests_properties(failure_load_before_the_split PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 900)
+endif()
+
 # Hybrid disk: the damage watch stops a run whose DEM band is too narrow, naming the entries.
 if(TARGET carneiro)
   add_test(NAME hybrid_damage_watch

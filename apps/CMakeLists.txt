@@ -6,6 +6,11 @@ function(carneiro_example name prm)
   carneiro_example_of_kind(${name} ${prm} brazilian ${ARGN})
 endfunction()
 function(carneiro_example_of_kind name prm kind)
+  # reference results (tests/reference/README.md; tests/update_references.sh regenerates them)
+  set(_reference "")
+  if(EXISTS ${PROJECT_SOURCE_DIR}/tests/reference/${name}.json)
+    set(_reference ${PROJECT_SOURCE_DIR}/tests/reference/${name}.json)
+  endif()
   add_test(NAME example_${name}
     COMMAND ${CMAKE_COMMAND}
       -DCARNEIRO=$<TARGET_FILE:carneiro>
@@ -13,6 +18,8 @@ function(carneiro_example_of_kind name prm kind)
       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/examples/${name}
       -DKIND=${kind}
       "-DARGS=${ARGN}"
+      -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+      -DREFERENCE=${_reference}
       -P ${PROJECT_SOURCE_DIR}/tests/run_example.cmake)
   set_tests_properties(example_${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 900)
 endfunction()

@@ -65,12 +65,16 @@ namespace
     scene.set_interrupt_check([]() { return stop_requested != 0; });
     const auto r = scene.run(resume_from);
     std::cout << "Brazilian test (" << dim << "D): " << r.n_particles << " particles, " << r.n_bonds << " bonds\n"
-              << "  peak load            " << r.peak_load << " N\n"
+              << "  failure load         " << r.peak_load << " N (" << r.failure_load_rule << ")\n"
+              << "  global maximum load  " << r.global_peak_load << " N\n"
               << "  nominal strength     " << r.nominal_strength / 1e6 << " MPa (2P/(pi D t))\n"
               << "  displacement at peak " << r.displacement_at_peak * 1e6 << " um\n"
               << "  broken bonds         " << r.broken_at_peak << " at peak, " << r.broken_at_end << " at end\n"
               << "  failed               " << (r.failed ? "yes" : "no (stopped by a limit)") << "\n"
               << "  failure scenario     " << r.failure_scenario << " (see summary.json)\n"
+              << "  stopped              " << r.stop_reason << "\n"
+              << "  valid                " << (r.valid ? "yes" : "NO: see the warnings above (summary.json validity_reasons)")
+              << "\n"
               << "  steps                " << r.steps << " (dt = " << r.time_step << " s)\n"
               << "  packing              porosity " << r.packing.porosity << ", mean coordination "
               << r.packing.mean_coordination << ", floaters " << r.packing.floater_fraction << ", "

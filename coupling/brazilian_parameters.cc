@@ -118,6 +118,11 @@ namespace Coupling
                       "text: one particle per line 'x y r' (2D) or 'x y z r' (3D), metres, bonded here.");
     prm.declare_entry("File", "", FileName(), "Packing file for Source = hdf5 or text.");
     prm.declare_entry("Save to", "", FileName(), "Save the generated packing (HDF5) to this file; empty: do not.");
+    prm.declare_entry("Position perturbation", "0", Double(0., 1e-3),
+                      "Displace every particle by up to this fraction of its radius (uniform random per component) "
+                      "once the packing is made or read: a sensitivity check of the results (the reference tests "
+                      "measure their spread under 1e-12). 0: none.");
+    prm.declare_entry("Perturbation seed", "1", Integer(1), "Random seed of Position perturbation.");
     prm.leave_subsection();
 
     DEM::declare_material_parameters(prm);
@@ -179,6 +184,20 @@ namespace Coupling
     prm.declare_entry("Maximum platen strain", "0.05", Double(0., 1.),
                       "Stop when the platen-to-platen displacement exceeds this fraction of D.");
     prm.declare_entry("Maximum steps", "10000000", Integer(1), "Hard limit on the number of time steps.");
+    prm.declare_entry("Failure load drop", "0.2", Double(0.01, 0.99),
+                      "Once a crack spans the disk (platen zone to platen zone), a fall of the load by this fraction "
+                      "of the maximum so far marks failure; the failure load (peak_load_N) is the maximum before "
+                      "it. Without a spanning crack the failure load is the global maximum.");
+    prm.leave_subsection();
+    prm.enter_subsection("Validity");
+    prm.declare_entry("Maximum platen imbalance", "0.05", Double(0., 1.),
+                      "A run whose mean |P_top - P_bottom|/P_f before the peak exceeds this is not valid (not "
+                      "quasi-static).");
+    prm.declare_entry("Minimum time to peak", "100", Double(0.),
+                      "A run whose time to the peak is shorter than this many elastic wave transit times D/c, "
+                      "c = sqrt(E/rho), is not valid (PHYSICS.md 3.5: >~ 100 for a quasi-static test).");
+    prm.declare_entry("Maximum energy error", "0.01", Double(0., 1.),
+                      "A run whose energy-balance error at the end exceeds this is not valid.");
     prm.leave_subsection();
 
     prm.enter_subsection("Output");
@@ -217,6 +236,8 @@ namespace Coupling
                                                       PackingSource::text;
     packing_file      = prm.get("File");
     save_packing_file = prm.get("Save to");
+    position_perturbation = prm.get_double("Position perturbation");
+    perturbation_seed     = prm.get_integer("Perturbation seed");
     prm.leave_subsection();
     AssertThrow(packing_source == PackingSource::generate || !packing_file.empty(),
                 dealii::ExcMessage("Packing/Source = " + source + " needs Packing/File (now empty)."));
@@ -310,6 +331,12 @@ namespace Coupling
     stop_load_fraction = prm.get_double("Stop load fraction");
     max_platen_strain  = prm.get_double("Maximum platen strain");
     max_steps          = prm.get_integer("Maximum steps");
+    failure_load_drop  = prm.get_double("Failure load drop");
+    prm.leave_subsection();
+    prm.enter_subsection("Validity");
+    validity_max_platen_imbalance = prm.get_double("Maximum platen imbalance");
+    validity_min_time_to_peak     = prm.get_double("Minimum time to peak");
+    validity_max_energy_error     = prm.get_double("Maximum energy error");
     prm.leave_subsection();
     AssertThrow(max_platen_strain > 0.,
                 dealii::ExcMessage("Loading/Maximum platen strain = 0: the run would stop at its first step, with no "

@@ -237,23 +237,20 @@ namespace Coupling
   }
 
   template <int dim>
-  std::string
-  BrazilianTest<dim>::fe_platen_summary(const double peak_contact_load) const
+  void
+  BrazilianTest<dim>::add_fe_platen_summary(JsonSummary &s, const double peak_contact_load) const
   {
     if (!platens_)
-      return "";
-    std::ostringstream s;
-    s << std::setprecision(10);
+      return;
     const auto e = platens_->energy(assembly_);
-    s << "  \"fe_platen_time_step_limit_s\": " << platens_->time_step_limit() << ",\n"
-      << "  \"fe_platen_peak_contact_load_N\": " << peak_contact_load << ",\n"
-      << "  \"fe_platen_contact_load_top_N\": " << platens_->contact_load(true) << ",\n"
-      << "  \"fe_platen_contact_load_bottom_N\": " << platens_->contact_load(false) << ",\n"
-      << "  \"fe_platen_kinetic_J\": " << e.fe_kinetic << ",\n"
-      << "  \"fe_platen_strain_J\": " << e.fe_strain << ",\n"
-      << "  \"fe_platen_contact_stored_J\": " << e.contact_stored << ",\n"
-      << "  \"fe_platen_contact_friction_J\": " << e.contact_friction << ",\n";
-    return s.str();
+    s.add("fe_platen_time_step_limit_s", platens_->time_step_limit());
+    s.add("fe_platen_peak_contact_load_N", peak_contact_load);
+    s.add("fe_platen_contact_load_top_N", platens_->contact_load(true));
+    s.add("fe_platen_contact_load_bottom_N", platens_->contact_load(false));
+    s.add("fe_platen_kinetic_J", e.fe_kinetic);
+    s.add("fe_platen_strain_J", e.fe_strain);
+    s.add("fe_platen_contact_stored_J", e.contact_stored);
+    s.add("fe_platen_contact_friction_J", e.contact_friction);
   }
 
   template <int dim>
@@ -316,6 +313,10 @@ namespace Coupling
     std::size_t   n_events_done = 0, broken_now = 0;
     double        peak = 0., disp_at_peak = 0., peak_time = 0., wall_time_before = 0.;
     std::uint64_t peak_step = 0;
+    // failure load (see "failure load" below): the maximum of the whole run beside P_f
+    double        global_peak = 0., disp_at_global_peak = 0.;
+    bool          failure_declared = false;
+    std::int64_t  span_step = -1, failure_step = -1;
     // a rim speed of the rigid spin above this many platen speeds is reported:
     // frictionless flat platens let the default disk spin up to ~20x, while
     // bond breaks in a held disk give samples up to ~2x (D = 100 mm hybrid)
@@ -359,6 +360,20 @@ namespace Coupling
     else
       {
         auto x = load_checkpoint(a, resume_from, "scene"); // coupling/scene_output.h
+        result.resumed_from_step = a.step_number();
+        std::cout << "resuming from step " << result.resumed_from_step << " (" << resume_from << ")" << std::endl;
+        AssertThrow(x.count("failure_load") && x.at("failure_load").size() == 5,
+                    dealii::ExcMessage("The checkpoint '" + resume_from +
+                                       "' was written by an older Carneiro, without the failure-load state "
+                                       "(failure_load); it cannot be continued exactly: run the scene again."));
+        {
+          const auto &f       = x.at("failure_load");
+          global_peak         = f[0];
+          disp_at_global_peak = f[1];
+          failure_declared    = f[2] != 0.;
+          span_step           = static_cast<std::int64_t>(f[3]);
+          failure_step        = static_cast<std::int64_t>(f[4]);
+        }
         AssertThrow(x.at("scene").size() == 15,
                     dealii::ExcMessage("The checkpoint '" + resume_from + "' holds no Brazilian-test state."));
         const auto &s            = x.at("scene");
@@ -429,6 +444,33 @@ namespace Coupling
       }
     result.time_step = a.time_step();
 
+    // Failure load.  A laboratory reads the strength of a Brazilian disk at the
+    // maximum before the splitting crack crosses it: after that the two halves
+    // may carry load again between flat platens (a high shear strength makes
+    // them reload beyond the first peak), and that load measures no tensile
+    // strength.  The rule:
+    // - the span: a connected cluster of breaks reaches both platen zones
+    //   (CrackSpanTracker: the classifier's rule, PHYSICS.md 4.5 item 5);
+    // - failure: at the first step at or after the span where the load P has
+    //   fallen to (1 - Loading/Failure load drop) of the maximum so far
+    //   (default 0.2: the 20 % drop a load frame's break detection uses);
+    // - the failure load P_f is the maximum before that step (reported as
+    //   peak_load_N, with the global maximum beside it).
+    // Without such a span and drop, P_f is the global maximum (a disk that
+    // crushes, or a crack that stops short of a platen zone).  After failure the
+    // run stops when P falls below Loading/Stop load fraction of P_f, as before,
+    // or when the halves carry more than P_f again (reloaded_after_failure).
+    double mean_radius = 0.;
+    for (const double r : a.particles.radius)
+      mean_radius += r;
+    mean_radius /= std::max<std::size_t>(1, a.particles.size());
+    CrackSpanTracker span(0.5 * prm_.diameter, 2. * mean_radius);
+    for (std::size_t k = 0; k < n_events_done; ++k) // a resumed run: the breaks before the checkpoint
+      if (a.events()[k].type != DEM::BondEventType::soft_onset)
+        span.add_break(a.events()[k].position[0], a.events()[k].position[1]);
+    AssertThrow(span.spanned() == (span_step >= 0),
+                dealii::ExcMessage("The checkpoint '" + resume_from + "' is inconsistent (crack span)."));
+
     std::unique_ptr<VtuFrames<dim>> vtu;
     if (prm_.write_vtu && is_output_rank())
       {
@@ -490,6 +532,8 @@ namespace Coupling
                     static_cast<double>(result.n_particles), static_cast<double>(result.n_bonds),
                     result.packing.porosity, result.packing.mean_stress, result.packing.mean_coordination,
                     result.packing.floater_fraction, wall_time_before + seconds_since(t_run)};
+      x["failure_load"] = {global_peak, disp_at_global_peak, failure_declared ? 1. : 0.,
+                           static_cast<double>(span_step), static_cast<double>(failure_step)};
       auto &rec = x["records"];
       for (const auto &r : result.records)
         rec.insert(rec.end(), {static_cast<double>(r.step), r.time, r.displacement_top, r.displacement_bottom,
@@ -577,6 +621,8 @@ namespace Coupling
               {
                 ++broken_now;
                 crack_type[e.bond] = static_cast<int>(e.type);
+                if (span.add_break(e.position[0], e.position[1]) && span_step < 0)
+                  span_step = static_cast<std::int64_t>(a.step_number());
               }
             write_event(e, disp, load);
             event_annotation.push_back(disp);
@@ -585,7 +631,12 @@ namespace Coupling
         if (platens_)
           result.peak_contact_load = std::max(
             result.peak_contact_load, 0.5 * (platens_->contact_load(true) + platens_->contact_load(false)));
-        if (load > peak)
+        if (load > global_peak)
+          {
+            global_peak         = load;
+            disp_at_global_peak = disp;
+          }
+        if (!failure_declared && load > peak)
           {
             peak           = load;
             disp_at_peak   = disp;
@@ -616,10 +667,21 @@ namespace Coupling
                       << ", wall " << std::setprecision(3) << last_print << " s, " << EtaEstimate::format(remaining)
                       << std::endl;
           }
+        if (!failure_declared && span_step >= 0 && load <= (1. - prm_.failure_load_drop) * peak)
+          {
+            failure_declared = true;
+            failure_step     = static_cast<std::int64_t>(a.step_number());
+          }
         const bool dropped = peak > 0. && load < prm_.stop_load_fraction * peak && broken_now > 0 &&
                              a.step_number() > peak_step;
-        if (dropped)
-          result.failed = true;
+        const bool reloaded = failure_declared && load > peak; // the split halves carry more than P_f
+        if (dropped || reloaded)
+          {
+            result.failed                 = true;
+            result.reloaded_after_failure = reloaded;
+            result.stop_reason            = dropped ? "the load fell below Loading/Stop load fraction of P_f" :
+                                                      "the split halves carried more than P_f";
+          }
         if (prm_.checkpoint_interval > 0 && a.step_number() % prm_.checkpoint_interval == 0)
           {
             const auto t_cp = std::chrono::steady_clock::now();
@@ -632,13 +694,19 @@ namespace Coupling
             checkpoint();
             throw RunInterrupted(interruption_message(a.step_number(), dir));
           }
-        if (!dropped && disp <= prm_.max_platen_strain * D && a.step_number() >= prm_.max_steps)
+        if (!dropped && !reloaded && disp <= prm_.max_platen_strain * D && a.step_number() >= prm_.max_steps)
           {
             checkpoint(); // stopped by the step limit: can be continued
+            result.stop_reason = "Loading/Maximum steps reached";
             break;
           }
-        if (dropped || disp > prm_.max_platen_strain * D)
+        if (dropped || reloaded)
           break;
+        if (disp > prm_.max_platen_strain * D)
+          {
+            result.stop_reason = "Loading/Maximum platen strain reached";
+            break;
+          }
       }
     }
     catch (const RunInterrupted &)
@@ -666,6 +734,22 @@ namespace Coupling
         result.max_rigid_rim_speed = std::max(result.max_rigid_rim_speed, rim_speed[k]);
     result.steps                = a.step_number();
     result.peak_load            = peak;
+    result.global_peak_load            = global_peak;
+    result.displacement_at_global_peak = disp_at_global_peak;
+    result.crack_span_step             = span_step;
+    result.failure_step                = failure_step;
+    {
+      const std::string drop = std::to_string(static_cast<int>(std::lround(100. * prm_.failure_load_drop))) + " %";
+      if (failure_declared)
+        result.failure_load_rule = "maximum before the splitting crack: a crack spanned the disk at step " +
+                                   std::to_string(span_step) + " and the load then fell " + drop +
+                                   " below the maximum (step " + std::to_string(failure_step) + ")";
+      else if (span_step >= 0)
+        result.failure_load_rule = "global maximum: a crack spanned the disk at step " + std::to_string(span_step) +
+                                   " but the load did not fall " + drop + " below the maximum after it";
+      else
+        result.failure_load_rule = "global maximum: no crack spanned the disk";
+    }
     result.nominal_strength     = 2. * peak / (M_PI * D * t);
     result.displacement_at_peak = disp_at_peak;
     result.broken_at_end        = broken_now;
@@ -709,6 +793,34 @@ namespace Coupling
       result.peak_time_over_transit_time = peak_time / (D / wave_speed);
     }
 
+    // Validity: a result that a study may use (BrazilianParameters::validity_*)
+    {
+      auto                      &why = result.validity_reasons;
+      const auto                 num = [](const double v) {
+        std::ostringstream o;
+        o << std::setprecision(3) << v;
+        return o.str();
+      };
+      if (!result.failed)
+        why.push_back("stopped (" + result.stop_reason + ") before the specimen failed");
+      if (!(result.mean_platen_imbalance_before_peak <= prm_.validity_max_platen_imbalance))
+        why.push_back("mean platen imbalance before the peak " + num(result.mean_platen_imbalance_before_peak) +
+                      " > Validity/Maximum platen imbalance = " + num(prm_.validity_max_platen_imbalance) +
+                      " (the load is not quasi-static: lower Platens/Speed)");
+      if (!(result.peak_time_over_transit_time >= prm_.validity_min_time_to_peak))
+        why.push_back("time to peak " + num(result.peak_time_over_transit_time) +
+                      " wave transit times < Validity/Minimum time to peak = " + num(prm_.validity_min_time_to_peak) +
+                      " (lower Platens/Speed)");
+      if (!(std::abs(result.energy_balance_error) <= prm_.validity_max_energy_error))
+        why.push_back("energy-balance error " + num(result.energy_balance_error) +
+                      " > Validity/Maximum energy error = " + num(prm_.validity_max_energy_error) +
+                      " (lower DEM/Time step safety factor)");
+      result.valid = why.empty();
+      if (!result.valid && is_output_rank())
+        for (const auto &w : why)
+          std::cerr << "Warning: this run is not valid: " << w << std::endl;
+    }
+
     // failure scenario (PHYSICS.md 4.5) from the bond events
     FailureClassification verdict;
     {
@@ -729,17 +841,6 @@ namespace Coupling
       verdict = classify_failure(in);
       result.failure_scenario = verdict.scenario;
     }
-    auto json_string = [](const std::string &s) {
-      std::string out = "\"";
-      for (const char ch : s)
-        {
-          if (ch == '"' || ch == '\\')
-            out += '\\';
-          out += ch;
-        }
-      return out + "\"";
-    };
-
     if (!is_output_rank())
       return result;
     // statistics.csv
@@ -816,51 +917,58 @@ namespace Coupling
       out.close();
     }
 
-    // summary.json
+    // summary.json (last: its presence means the run finished)
     {
-      std::ofstream s(dir + "/summary.json");
-      AssertThrow(s.good(), dealii::ExcMessage("Cannot write " + dir + "/summary.json"));
-      s << std::setprecision(10) << "{\n"
-        << "  \"scene\": \"brazilian\",\n"
-        << "  \"dimension\": " << dim << ",\n"
-        << "  \"contact_stiffness_convention\": \"" << DEM::contact_stiffness_convention<dim>() << "\",\n"
-        << "  \"platens\": \"" << platen_name() << "\",\n"
-        << "  \"diameter_m\": " << D << ",\n"
-        << "  \"thickness_m\": " << t << ",\n"
-        << "  \"n_particles\": " << result.n_particles << ",\n"
-        << "  \"n_bonds\": " << result.n_bonds << ",\n"
-        << "  \"n_fe_dofs\": " << (platens_ ? platens_->n_dofs() : 0) + (hybrid_ ? hybrid_->n_dofs() : 0) << ",\n"
-        << "  \"packing_porosity\": " << result.packing.porosity << ",\n"
-        << "  \"packing_mean_coordination\": " << result.packing.mean_coordination << ",\n"
-        << "  \"time_step_s\": " << result.time_step << ",\n"
-        << "  \"steps\": " << result.steps << ",\n"
-        << "  \"wall_time_s\": " << result.wall_time << ",\n"
-        << "  \"genesis_wall_time_s\": " << result.genesis_wall_time << ",\n"
-        << "  \"peak_load_N\": " << result.peak_load << ",\n"
-        << "  \"nominal_strength_Pa\": " << result.nominal_strength << ",\n"
-        << "  \"platen_displacement_at_peak_m\": " << result.displacement_at_peak << ",\n"
-        << "  \"platen_displacement_at_end_m\": " << disp_end << ",\n"
-        << "  \"broken_bonds_at_peak\": " << result.broken_at_peak << ",\n"
-        << "  \"broken_bonds_at_end\": " << result.broken_at_end << ",\n"
-        << "  \"failed\": " << (result.failed ? "true" : "false") << ",\n"
-        << "  \"mean_platen_imbalance_before_peak\": " << result.mean_platen_imbalance_before_peak << ",\n"
-        << "  \"max_platen_imbalance_before_peak\": " << result.max_platen_imbalance_before_peak << ",\n"
-        << "  \"peak_time_over_wave_transit_time\": " << result.peak_time_over_transit_time << ",\n"
-        << "  \"max_rigid_rotation_rim_speed_m_s\": " << result.max_rigid_rim_speed << ",\n"
-        << "  \"failure_scenario\": " << json_string(verdict.scenario) << ",\n"
-        << "  \"failure_reason\": " << json_string(verdict.reason) << ",\n"
-        << "  \"failure_nucleus_zone\": " << json_string(verdict.nucleus_zone) << ",\n"
-        << "  \"failure_nucleus_m\": [" << verdict.nucleus_x << ", " << verdict.nucleus_y << "],\n"
-        << "  \"prepeak_breaks\": " << verdict.prepeak_breaks << ",\n"
-        << "  \"fraction_prepeak_breaks_near_platens\": " << verdict.fraction_prepeak_breaks_near_platens << ",\n"
-        << "  \"first_centre_break_time_over_peak_time\": " << verdict.first_centre_break_time_over_peak_time
-        << ",\n"
-        << "  \"crack_spans_disk_before_peak\": " << (verdict.crack_spans_disk_before_peak ? "true" : "false")
-        << ",\n"
-        << "  \"crack_front_direction\": " << json_string(verdict.front_direction) << ",\n"
-        << fe_platen_summary(result.peak_contact_load) << (hybrid_ ? hybrid_->summary() : std::string())
-        << "  \"energy_balance_error\": " << result.energy_balance_error << "\n"
-        << "}\n";
+      JsonSummary s;
+      s.add("scene", "brazilian");
+      s.add("dimension", dim);
+      s.add("contact_stiffness_convention", DEM::contact_stiffness_convention<dim>());
+      s.add("platens", platen_name());
+      s.add("diameter_m", D);
+      s.add("thickness_m", t);
+      s.add_model_size(result.n_particles, result.n_bonds,
+                       (platens_ ? platens_->n_dofs() : 0) + (hybrid_ ? hybrid_->n_dofs() : 0));
+      s.add("packing_porosity", result.packing.porosity);
+      s.add("packing_mean_coordination", result.packing.mean_coordination);
+      s.add("time_step_s", result.time_step);
+      s.add("steps", result.steps);
+      s.add("resumed_from_step", result.resumed_from_step);
+      s.add("wall_time_s", result.wall_time);
+      s.add("genesis_wall_time_s", result.genesis_wall_time);
+      s.add("peak_load_N", result.peak_load);
+      s.add("nominal_strength_Pa", result.nominal_strength);
+      s.add("platen_displacement_at_peak_m", result.displacement_at_peak);
+      s.add("failure_load_rule", result.failure_load_rule);
+      s.add("global_peak_load_N", result.global_peak_load);
+      s.add("platen_displacement_at_global_peak_m", result.displacement_at_global_peak);
+      s.add("crack_span_step", result.crack_span_step);
+      s.add("failure_step", result.failure_step);
+      s.add("reloaded_after_failure", result.reloaded_after_failure);
+      s.add("stop_reason", result.stop_reason);
+      s.add("platen_displacement_at_end_m", disp_end);
+      s.add("broken_bonds_at_peak", result.broken_at_peak);
+      s.add("broken_bonds_at_end", result.broken_at_end);
+      s.add("failed", result.failed);
+      s.add("valid", result.valid);
+      s.add("validity_reasons", result.validity_reasons);
+      s.add("mean_platen_imbalance_before_peak", result.mean_platen_imbalance_before_peak);
+      s.add("max_platen_imbalance_before_peak", result.max_platen_imbalance_before_peak);
+      s.add("peak_time_over_wave_transit_time", result.peak_time_over_transit_time);
+      s.add("max_rigid_rotation_rim_speed_m_s", result.max_rigid_rim_speed);
+      s.add("failure_scenario", verdict.scenario);
+      s.add("failure_reason", verdict.reason);
+      s.add("failure_nucleus_zone", verdict.nucleus_zone);
+      s.add("failure_nucleus_m", std::vector<double>{verdict.nucleus_x, verdict.nucleus_y});
+      s.add("prepeak_breaks", verdict.prepeak_breaks);
+      s.add("fraction_prepeak_breaks_near_platens", verdict.fraction_prepeak_breaks_near_platens);
+      s.add("first_centre_break_time_over_peak_time", verdict.first_centre_break_time_over_peak_time);
+      s.add("crack_spans_disk_before_peak", verdict.crack_spans_disk_before_peak);
+      s.add("crack_front_direction", verdict.front_direction);
+      add_fe_platen_summary(s, result.peak_contact_load);
+      if (hybrid_)
+        hybrid_->add_summary(s);
+      s.add("energy_balance_error", result.energy_balance_error);
+      s.write(dir + "/summary.json");
     }
     return result;
   }

@@ -13,6 +13,7 @@
 
 #include <coupling/fe_platens.h>
 #include <coupling/hybrid_disk.h>
+#include <coupling/scene_output.h>
 #include <dem/assembly.h>
 #include <dem/material.h>
 #include <dem/packing.h>
@@ -61,6 +62,11 @@ namespace Coupling
     PackingSource           packing_source = PackingSource::generate;
     std::string             packing_file;      ///< for hdf5/text
     std::string             save_packing_file; ///< write the generated packing here (empty: no)
+    /** Displace every particle by this fraction of its radius (random direction and size,
+     *  uniform per component) once the packing is made or read: a sensitivity check
+     *  (tests/reference: the spread it causes bounds the reference tolerances). 0: none. */
+    double                  position_perturbation = 0.;
+    unsigned int            perturbation_seed     = 1;
     DEM::PackingParameters  packing;
     DEM::Material           material;
     double                  local_damping    = 0.7;
@@ -89,7 +95,10 @@ namespace Coupling
     FePlatenParameters fe_platens;       ///< Platens/FE (Type = FE flat, FE jaw, mesh)
     HybridParameters   hybrid;           ///< DEM region and Far field (hybrid disk)
 
-    double        stop_load_fraction    = 0.5;  ///< stop after the peak when P < fraction * P_max
+    double        stop_load_fraction    = 0.5;  ///< stop after the peak when P < fraction * P_f
+    /** Load drop (fraction of the maximum so far) that, after a crack spans the
+     *  disk, marks failure: P_f is the maximum before it (brazilian_test.cc, "failure load"). */
+    double        failure_load_drop     = 0.2;
     double        max_platen_strain     = 0.05; ///< stop when the platen–platen displacement / D exceeds this
     std::uint64_t max_steps             = 10000000;
 
@@ -100,6 +109,12 @@ namespace Coupling
     bool         write_vtu           = true;
     bool         quiet               = false; ///< no progress line
     bool         plots               = true;  ///< PNG plots into plots/ at the end (python3-matplotlib)
+
+    /** Validity: a run that breaks one of these is reported as not valid (summary.json "valid",
+     *  "validity_reasons"; sweeps and studies leave it out). */
+    double validity_max_platen_imbalance = 0.05; ///< mean |P_top - P_bottom|/P_f before the peak
+    double validity_min_time_to_peak     = 100.; ///< time to peak over the wave transit time D/c
+    double validity_max_energy_error     = 0.01; ///< energy-balance error at the end
 
     static void
     declare(dealii::ParameterHandler &prm);
@@ -141,11 +156,24 @@ namespace Coupling
     std::uint64_t steps     = 0;
     double        wall_time = 0.; ///< s, loading stage (genesis excluded)
     double        genesis_wall_time = 0.;
-    double        peak_load = 0.;                     ///< N (mean of both platens)
-    double        nominal_strength = 0.;              ///< 2 P_max/(pi D t), Pa
-    double        displacement_at_peak = 0.;          ///< platen–platen, m
+    /** The failure load P_f, N (mean of both platens): the maximum before the
+     *  splitting crack spans the disk (brazilian_test.cc, "failure load"); the
+     *  global maximum when no spanning crack with a load drop was seen. */
+    double        peak_load = 0.;
+    double        global_peak_load = 0.;              ///< maximum load of the whole run, N
+    double        displacement_at_global_peak = 0.;   ///< platen–platen, m
+    double        nominal_strength = 0.;              ///< 2 P_f/(pi D t), Pa
+    double        displacement_at_peak = 0.;          ///< platen–platen at P_f, m
     std::size_t   broken_at_peak = 0, broken_at_end = 0;
-    bool          failed = false;                     ///< the load dropped below the stop fraction after the peak
+    bool          failed = false;                     ///< the specimen failed (load drop after P_f, or reloading after the split)
+    std::string   failure_load_rule;                  ///< how P_f was found, one sentence
+    std::int64_t  crack_span_step    = -1;            ///< step at which a crack first spanned the disk (-1: never)
+    std::int64_t  failure_step       = -1;            ///< step at which the load drop after the span marked failure (-1: none)
+    bool          reloaded_after_failure = false;     ///< stopped because the split halves carried more than P_f
+    std::string   stop_reason;                        ///< why the loading stopped
+    std::uint64_t resumed_from_step = 0;              ///< step of the checkpoint this run continued (0: a fresh run)
+    bool          valid = true;                       ///< see BrazilianParameters::validity_*
+    std::vector<std::string> validity_reasons;        ///< why not valid (empty when valid)
     double        energy_balance_error = 0.;
     /** |P_top - P_bottom|/P_max over the records before the peak with P > 0.5 P_max:
      *  mean (quasi-static check) and max (transients at bond breaks). */
@@ -209,9 +237,9 @@ namespace Coupling
     platen_state() const;
     std::string
     platen_name() const;
-    /** FE-platen lines of summary.json (empty for rigid platens). */
-    std::string
-    fe_platen_summary(const double peak_contact_load) const;
+    /** FE-platen entries of summary.json (none for rigid platens). */
+    void
+    add_fe_platen_summary(JsonSummary &summary, const double peak_contact_load) const;
     /** Energy-balance error of the whole model now: the assembly's own, or
      *  with FE platens and/or a far field that of the coupled system. */
     double

@@ -131,7 +131,7 @@ namespace Coupling
     // the loop's own state, kept in checkpoints
     double        peak = 0., strain_at_peak = 0., wall_time_before = 0.;
     double        load_top = 0., load_bottom = 0., displacement = 0.;
-    std::uint64_t peak_step = 0;
+    std::uint64_t peak_step = 0, resumed_from_step = 0;
     std::size_t   broken_now = 0, n_events_done = 0;
     std::vector<int>    crack_type;
     std::vector<double> event_annotation; // (strain, stress) per event
@@ -249,6 +249,8 @@ namespace Coupling
     else
       {
         auto x = load_checkpoint(a, resume_from, "calibration"); // coupling/scene_output.h
+        resumed_from_step = a.step_number();
+        std::cout << "resuming from step " << resumed_from_step << " (" << resume_from << ")" << std::endl;
         const auto &c = x.at("calibration");
         AssertThrow(c.size() == 26 + 3 * dim,
                     dealii::ExcMessage("The checkpoint '" + resume_from + "' holds no " +
@@ -583,6 +585,7 @@ namespace Coupling
     j.add("bond_tensile_strength_Pa", sp.material.bond.tensile_strength);
     j.add("time_step_s", result.time_step);
     j.add("steps", static_cast<std::size_t>(result.steps));
+    j.add("resumed_from_step", static_cast<std::size_t>(resumed_from_step));
     j.add("wall_time_s", result.wall_time);
     j.add("genesis_wall_time_s", result.genesis_wall_time);
     j.add("peak_load_N", result.peak_load);

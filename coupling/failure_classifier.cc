@@ -308,7 +308,71 @@ namespace Coupling
     {
       return "(" + str(x) + ", " + str(y) + ") m";
     }
+
+    Zones
+    zones_of(const double R, const double d50, const double contact_half_width)
+    {
+      return {R,
+              std::max(centre_half_width_over_radius * R, centre_half_width_over_d50 * d50),
+              centre_half_height_over_radius * R,
+              std::max(platen_radius_over_radius * R, 2. * contact_half_width + platen_radius_extra_over_d50 * d50),
+              span_height_over_radius * R};
+    }
   } // namespace
+
+  struct CrackSpanTracker::Impl
+  {
+    Impl(const double R, const double d50, const double b)
+      : zones(zones_of(R, d50, b))
+      , link_distance2(link_distance_over_d50 * d50 * link_distance_over_d50 * d50)
+      , forest(0)
+      , grid(link_distance_over_d50 * d50, 0)
+    {}
+    Zones               zones;
+    double              link_distance2;
+    ClusterForest       forest;
+    HashGrid            grid;
+    std::vector<double> x, y;
+    bool                spanned = false;
+  };
+
+  CrackSpanTracker::CrackSpanTracker(const double radius, const double d50, const double contact_half_width)
+  {
+    AssertThrow(std::isfinite(radius) && radius > 0. && std::isfinite(d50) && d50 > min_d50_over_radius * radius &&
+                  std::isfinite(contact_half_width) && contact_half_width >= 0.,
+                dealii::ExcMessage("Crack span tracker: R = " + str(radius) + " m, d50 = " + str(d50) +
+                                   " m, b = " + str(contact_half_width) +
+                                   " m; R > 0, d50 > 1e-8 R and b >= 0 are required."));
+    impl_ = std::make_unique<Impl>(radius, d50, contact_half_width);
+  }
+
+  CrackSpanTracker::~CrackSpanTracker() = default;
+
+  bool
+  CrackSpanTracker::add_break(const double x, const double y)
+  {
+    auto &m = *impl_;
+    if (!std::isfinite(x) || !std::isfinite(y) || std::hypot(x, y) > domain_tolerance * m.zones.radius)
+      return m.spanned; // outside the classifier's domain (a fragment thrown out): not a crack of the disk
+    const unsigned int id = m.forest.add(x, y, m.zones.reaches_top(x, y), m.zones.reaches_bottom(x, y));
+    m.x.push_back(x);
+    m.y.push_back(y);
+    m.grid.for_each_near(x, y, [&](const unsigned int other) {
+      const double dx = m.x[other] - x, dy = m.y[other] - y;
+      if (dx * dx + dy * dy <= m.link_distance2)
+        m.forest.unite(id, other);
+    });
+    m.grid.insert(id, x, y);
+    const auto &c = m.forest.cluster(m.forest.find(id));
+    m.spanned     = m.spanned || (c.top && c.bottom);
+    return m.spanned;
+  }
+
+  bool
+  CrackSpanTracker::spanned() const
+  {
+    return impl_->spanned;
+  }
 
 
 
@@ -319,12 +383,7 @@ namespace Coupling
 
     const double R   = input.radius;
     const double d50 = input.d50;
-    const Zones  zones{R,
-                      std::max(centre_half_width_over_radius * R, centre_half_width_over_d50 * d50),
-                      centre_half_height_over_radius * R,
-                      std::max(platen_radius_over_radius * R,
-                                2. * input.contact_half_width + platen_radius_extra_over_d50 * d50),
-                      span_height_over_radius * R};
+    const Zones  zones = zones_of(R, d50, input.contact_half_width);
     const double link_distance  = link_distance_over_d50 * d50;
     const double link_distance2 = link_distance * link_distance;
     const double nucleus_extent = nucleus_extent_over_radius * R;

@@ -30,6 +30,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -92,6 +93,39 @@ namespace Coupling
      *  breaks joining the main cluster (the one holding the nucleus after the
      *  last event) evolves in time. */
     std::string front_direction = "unclear";
+  };
+
+  /**
+   * Follows the breaks of a running test one at a time and tells when a
+   * splitting crack spans the disk: the moment classify_failure() reports as
+   * crack_span_time (the same zones and link distance: a connected cluster of
+   * breaks holds a break in P+ or at y > 0.8 R and one in P- or at y < -0.8 R).
+   * The Brazilian scene takes its failure load from it (brazilian_test.cc,
+   * "failure load").  Breaks beyond 1.05 R (fragments thrown out) are ignored,
+   * as the scene ignores them for the classifier.  Cost O(1) per break.
+   */
+  class CrackSpanTracker
+  {
+  public:
+    /** @param radius R, m (> 0); @param d50 mean particle diameter, m (> 1e-8 R);
+     *  @param contact_half_width b, m (>= 0; 0 if unknown). @throws otherwise. */
+    CrackSpanTracker(double radius, double d50, double contact_half_width = 0.);
+    ~CrackSpanTracker();
+    CrackSpanTracker(const CrackSpanTracker &) = delete;
+    CrackSpanTracker &
+    operator=(const CrackSpanTracker &) = delete;
+
+    /** Add a break (tensile or shear; not a soft onset) at (x, y) in the
+     *  classifier's frame; @return spanned() after it. */
+    bool
+    add_break(double x, double y);
+    /** Some cluster of the breaks added so far spans the disk. */
+    bool
+    spanned() const;
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
   };
 
   /**

@@ -1,4 +1,5 @@
 #include <coupling/hybrid_disk.h>
+#include <coupling/scene_output.h>
 #include <coupling/hybrid_setup.h>
 
 #include <dem/vtu_writer.h>
@@ -303,26 +304,23 @@ namespace Coupling
   }
 
   template <int dim>
-  std::string
-  HybridDisk<dim>::summary() const
+  void
+  HybridDisk<dim>::add_summary(JsonSummary &s) const
   {
-    std::ostringstream s;
-    s << std::setprecision(10);
-    s << "  \"hybrid\": true,\n"
-      << "  \"hybrid_particles_of_the_whole_disk\": " << n_all_ << ",\n"
-      << "  \"hybrid_overlap_particles\": " << zone_->n_overlap_particles() << ",\n"
-      << "  \"hybrid_multipliers\": " << zone_->n_multipliers() << ",\n"
-      << "  \"hybrid_redundant_multipliers_dropped\": " << zone_->n_redundant_multipliers() << ",\n"
-      << "  \"hybrid_overlap_damage_events\": " << zone_->damage_events().size() << ",\n"
-      << "  \"far_field_youngs_modulus_Pa\": " << E_ << ",\n"
-      << "  \"far_field_poisson_ratio\": " << nu_ << ",\n"
-      << "  \"measured_youngs_modulus_Pa\": " << measured_.youngs_modulus << ",\n"
-      << "  \"measured_poisson_ratio\": " << measured_.poisson_ratio << ",\n"
-      << "  \"measured_tension_compression_ratio\": " << measured_.tension_compression_ratio << ",\n"
-      << "  \"calibration_particles\": " << n_calibration_ << ",\n"
-      << "  \"far_field_warning\": \"" << warning_ << "\",\n"
-      << "  \"hybrid_setup_wall_time_s\": " << setup_seconds_ << ",\n";
-    return s.str();
+    s.add("hybrid", true);
+    s.add("hybrid_particles_of_the_whole_disk", n_all_);
+    s.add("hybrid_overlap_particles", zone_->n_overlap_particles());
+    s.add("hybrid_multipliers", zone_->n_multipliers());
+    s.add("hybrid_redundant_multipliers_dropped", zone_->n_redundant_multipliers());
+    s.add("hybrid_overlap_damage_events", zone_->damage_events().size());
+    s.add("far_field_youngs_modulus_Pa", E_);
+    s.add("far_field_poisson_ratio", nu_);
+    s.add("measured_youngs_modulus_Pa", measured_.youngs_modulus);
+    s.add("measured_poisson_ratio", measured_.poisson_ratio);
+    s.add("measured_tension_compression_ratio", measured_.tension_compression_ratio);
+    s.add("calibration_particles", n_calibration_);
+    s.add("far_field_warning", warning_);
+    s.add("hybrid_setup_wall_time_s", setup_seconds_);
   }
 
   template <int dim>

@@ -34,6 +34,8 @@ namespace DEM
 
 namespace Coupling
 {
+  class JsonSummary;
+
   /** DEM region and Far field subsections of a Brazilian scene. */
   struct HybridParameters
   {
@@ -162,9 +164,9 @@ namespace Coupling
     {
       return warning_;
     }
-    /** summary.json lines (each "  \"key\": value,\n"). */
-    std::string
-    summary() const;
+    /** Its entries of summary.json. */
+    void
+    add_summary(JsonSummary &summary) const;
     /** Wall time of the coupled steps: DEM, FE far field, constraints, s. */
     std::array<double, 3>
     timings() const;

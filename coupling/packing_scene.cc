@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <random>
 
 namespace Coupling
 {
@@ -190,6 +191,17 @@ namespace Coupling
         DEM::import_packing_text<dim>(shared.packing_file, shared.material.density, shared.thickness, a.particles);
         a.walls.clear();
         a.install_bonds(shared.packing.bond_gap_tolerance);
+      }
+    if (shared.position_perturbation > 0.)
+      {
+        // a sensitivity check (Packing/Position perturbation): after bonding, so that
+        // the bond network is that of the packing and only the positions move
+        std::mt19937_64                        random(shared.perturbation_seed);
+        std::uniform_real_distribution<double> u(-1., 1.);
+        auto                                  &P = a.particles;
+        for (std::size_t i = 0; i < P.size(); ++i)
+          for (int d = 0; d < dim; ++d)
+            P.position[i][d] += shared.position_perturbation * P.radius[i] * u(random);
       }
     report.n_particles = a.particles.size();
     report.n_bonds     = a.bonds.size();

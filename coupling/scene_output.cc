@@ -1,3 +1,4 @@
+#include <coupling/build_info.h>
 #include <coupling/scene_output.h>
 #include <dem/hdf5_file.h>
 #include <dem/particle_output.h>
@@ -33,60 +34,78 @@ namespace Coupling
   // ------------------------------------------------------------------ JSON
   namespace
   {
-    std::string
-    json_number(const double v)
+    nlohmann::ordered_json
+    finite_or_null(const double v)
     {
-      if (!std::isfinite(v))
-        return "null"; // JSON has no inf/nan
-      std::ostringstream s;
-      s << std::setprecision(10) << v;
-      return s.str();
+      return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+    }
+
+    // Non-finite numbers anywhere in @p j become null (nlohmann writes them as null
+    // too; doing it here makes json() say what the file will say).
+    void
+    null_non_finite(nlohmann::ordered_json &j)
+    {
+      if (j.is_number_float() && !std::isfinite(j.get<double>()))
+        j = nullptr;
+      else if (j.is_structured())
+        for (auto &v : j)
+          null_non_finite(v);
     }
   } // namespace
 
   void
-  JsonSummary::add_raw(const std::string &key, const std::string &json_value)
-  {
-    entries_.emplace_back(key, json_value);
-  }
-
-  void
   JsonSummary::add(const std::string &key, const double value)
   {
-    add_raw(key, json_number(value));
-  }
-
-  void
-  JsonSummary::add(const std::string &key, const std::string &value)
-  {
-    std::string out = "\"";
-    for (const char ch : value)
-      {
-        if (ch == '"' || ch == '\\')
-          out += '\\';
-        out += ch;
-      }
-    add_raw(key, out + "\"");
+    object_[key] = finite_or_null(value);
   }
 
   void
   JsonSummary::add(const std::string &key, const std::vector<double> &values)
   {
-    std::string out = "[";
-    for (std::size_t i = 0; i < values.size(); ++i)
-      out += (i ? ", " : "") + json_number(values[i]);
-    add_raw(key, out + "]");
+    Json a = Json::array();
+    for (const double v : values)
+      a.push_back(finite_or_null(v));
+    object_[key] = std::move(a);
+  }
+
+  void
+  JsonSummary::add(const std::string &key, const Json &value)
+  {
+    Json v = value;
+    null_non_finite(v);
+    object_[key] = std::move(v);
   }
 
   void
   JsonSummary::write(const std::string &filename) const
   {
+    Json        out = object_;
+    const auto &b   = build_info();
+    out["provenance"] = {{"version", b.version},
+                         {"commit", b.commit},
+                         {"build_type", b.build_type},
+                         {"compiler", b.compiler},
+                         {"threads", thread_count()}};
     std::ofstream s(filename);
     AssertThrow(s.good(), dealii::ExcMessage("Cannot write " + filename));
-    s << "{\n";
-    for (std::size_t i = 0; i < entries_.size(); ++i)
-      s << "  \"" << entries_[i].first << "\": " << entries_[i].second << (i + 1 < entries_.size() ? ",\n" : "\n");
-    s << "}\n";
+    s << out.dump(2) << '\n';
+    AssertThrow(s.good(), dealii::ExcMessage("Cannot write " + filename));
+  }
+
+  nlohmann::ordered_json
+  read_json_file(const std::string &filename)
+  {
+    std::ifstream in(filename);
+    AssertThrow(in.good(), dealii::ExcMessage("Cannot read " + filename + " (missing or not readable)."));
+    try
+      {
+        return nlohmann::ordered_json::parse(in);
+      }
+    catch (const nlohmann::json::exception &e)
+      {
+        AssertThrow(false, dealii::ExcMessage(filename + " is not valid JSON: " + e.what()));
+      }
+    return {};
   }
 
   // ------------------------------------------------------------ time series

@@ -10,6 +10,8 @@
 #include <dem/assembly.h>
 #include <dem/vtu_writer.h>
 
+#include <nlohmann/json.hpp>
+
 #include <chrono>
 #include <cstdint>
 #include <map>
@@ -27,29 +29,44 @@ namespace Coupling
   void
   ensure_output_directory(const std::string &dir);
 
-  /** A flat JSON object written in the order the entries were added. */
+  /**
+   * The summary.json of a scene: a JSON object (nlohmann-json) written in the
+   * order the entries were added.  A number that is not finite is written as
+   * null (JSON has no NaN or inf), so every reader sees it as missing, never as
+   * a number.  write() appends "provenance": the version, commit, build type,
+   * compiler and thread count of the program that wrote it (build_info.h).
+   */
   class JsonSummary
   {
   public:
+    using Json = nlohmann::ordered_json;
     void
     add(const std::string &key, const double value);
     void
     add(const std::string &key, const int value)
     {
-      add_raw(key, std::to_string(value));
+      object_[key] = value;
     }
     void
     add(const std::string &key, const std::size_t value)
     {
-      add_raw(key, std::to_string(value));
+      object_[key] = value;
+    }
+    void
+    add(const std::string &key, const std::int64_t value)
+    {
+      object_[key] = value;
     }
     void
     add(const std::string &key, const bool value)
     {
-      add_raw(key, value ? "true" : "false");
+      object_[key] = value;
     }
     void
-    add(const std::string &key, const std::string &value);
+    add(const std::string &key, const std::string &value)
+    {
+      object_[key] = value;
+    }
     void
     add(const std::string &key, const char *value)
     {
@@ -57,6 +74,14 @@ namespace Coupling
     }
     void
     add(const std::string &key, const std::vector<double> &values);
+    void
+    add(const std::string &key, const std::vector<std::string> &values)
+    {
+      object_[key] = values;
+    }
+    /** Any JSON value (an object, an array of objects, ...); non-finite numbers in it become null. */
+    void
+    add(const std::string &key, const Json &value);
     /** The sizes every summary carries: n_particles, n_bonds, n_fe_dofs. */
     void
     add_model_size(const std::size_t n_particles, const std::size_t n_bonds, const std::size_t n_fe_dofs)
@@ -65,15 +90,23 @@ namespace Coupling
       add("n_bonds", n_bonds);
       add("n_fe_dofs", n_fe_dofs);
     }
-    /** Write the object to @p filename. @throws if it cannot be written. */
+    /** The object so far. */
+    const Json &
+    json() const
+    {
+      return object_;
+    }
+    /** Write the object and its provenance to @p filename. @throws if it cannot be written. */
     void
     write(const std::string &filename) const;
 
   private:
-    void
-    add_raw(const std::string &key, const std::string &json_value);
-    std::vector<std::pair<std::string, std::string>> entries_;
+    Json object_ = Json::object();
   };
+
+  /** Parse a summary.json (or any JSON file). @throws naming the file when it is missing or not JSON. */
+  nlohmann::ordered_json
+  read_json_file(const std::string &filename);
 
   /**
    * A time series: named columns (SI units in the names, e.g. "time_s") and

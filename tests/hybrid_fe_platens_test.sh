@@ -10,8 +10,8 @@ carneiro=$1 src=$2 work=$3
 rm -rf "$work" && mkdir -p "$work"
 common=(--threads 1 --set "Platens/Type=FE flat" --set "Platens/Speed=0.025"
         --set "Output/Write VTU=false" --set "Output/Plots=false" --set "Output/Quiet=true")
-value() { # value KEY FILE: a number or a quoted string of summary.json
-  sed -n "s/^ *\"$1\": *\"\{0,1\}\([^\",]*\)\"\{0,1\},\{0,1\}$/\1/p" "$2" | head -n 1
+value() { # value KEY FILE: a value of summary.json (fails on a missing key, null, NaN or inf)
+  python3 "$src/tests/json_value.py" "$2" "$1" || kill -TERM $$
 }
 for model in hybrid whole; do
   shape=band; [ $model = whole ] && shape="whole disk"
@@ -27,7 +27,7 @@ eh=$(value energy_balance_error "$h") ew=$(value energy_balance_error "$w")
 nh=$(value n_particles "$h") nw=$(value n_particles "$w")
 echo "hybrid: $nh particles, P_max $ph N, scenario $sh, energy error $eh"
 echo "whole:  $nw particles, P_max $pw N, scenario $sw, energy error $ew"
-grep -q '"hybrid": true' "$h" || { echo "FAIL: the hybrid run reports no far field"; exit 1; }
+[ "$(value hybrid "$h")" = true ] || { echo "FAIL: the hybrid run reports no far field"; exit 1; }
 [ "$nh" -lt "$nw" ] || { echo "FAIL: the hybrid keeps $nh particles of $nw"; exit 1; }
 awk -v a="$ph" -v b="$pw" 'BEGIN { d = a / b - 1; printf "peak difference %+.3f %%\n", 100 * d; exit (d < -0.03 || d > 0.03) }' ||
   { echo "FAIL: the peak loads differ by more than 3 %"; exit 1; }

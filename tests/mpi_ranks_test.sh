@@ -26,8 +26,8 @@ run() { # run NAME NP ARGS...
   local rc=$?
   [ $rc -eq 0 ] || { cat "$work/$name.log"; fail "$name exited with $rc"; }
 }
-json() { # json FILE KEY
-  sed -n "s/^ *\"$2\": \([-0-9.eE+]*\).*/\1/p" "$1" | head -1
+json() { # json FILE KEY: the value (fails on a missing key, null, NaN or inf)
+  python3 "$src/tests/json_value.py" "$1" "$2" || kill -TERM $$
 }
 
 # (a) Hondros, FE only
@@ -80,7 +80,7 @@ for key in n_particles n_bonds n_fe_dofs time_step_s; do
   [ "$(json "$work/platens_np1/summary.json" $key)" = "$(json "$work/platens_np2/summary.json" $key)" ] ||
     fail "FE platens: $key differs between 1 and 2 ranks"
 done
-grep -q '"failed": true' "$work/platens_np2/summary.json" || fail "FE platens: the disk did not fail on 2 ranks"
+[ "$(json "$work/platens_np2/summary.json" failed)" = true ] || fail "FE platens: the disk did not fail on 2 ranks"
 a=$(json "$work/platens_np1/summary.json" peak_load_N) b=$(json "$work/platens_np2/summary.json" peak_load_N)
 awk -v a="$a" -v b="$b" 'BEGIN { d = (a - b) / a; if (d < 0) d = -d; printf "  peak load %s N and %s N (%.3g)\n", a, b, d;
   exit !(d < 0.02) }' || fail "FE platens: peak loads $a and $b differ by more than 2 %"
@@ -104,8 +104,10 @@ run cut_np2 2 "$src/apps/brazilian_fe_platens_2d.prm" "${short[@]}" --set "Loadi
 for f in statistics.csv events.csv platen_top.pvd platen_bottom.pvd; do
   cmp -s "$work/short_np2/$f" "$work/cut_np2/$f" || fail "resumed on 2 ranks: $f differs from the uninterrupted run"
 done
-diff <(grep -v wall_time "$work/short_np2/summary.json") <(grep -v wall_time "$work/cut_np2/summary.json") > /dev/null ||
-  fail "resumed on 2 ranks: summary.json differs from the uninterrupted run"
+python3 "$src/tests/json_value.py" --same "$work/short_np2/summary.json" "$work/cut_np2/summary.json" \
+  --ignore resumed_from_step || fail "resumed on 2 ranks: summary.json differs from the uninterrupted run"
+[ "$(json "$work/cut_np2/summary.json" resumed_from_step)" = 700 ] ||
+  fail "the resumed run does not say it continued from step 700 (resumed_from_step)"
 echo "FE platens: interrupted at step 700 and resumed on 2 ranks: identical results"
 cp -r "$work/cut_np2" "$work/cut_np1"
 "$carneiro" --resume "$work/cut_np1" --threads 1 > "$work/resume_np1.log" 2>&1

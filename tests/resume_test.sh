@@ -8,13 +8,14 @@
 # usage: resume_test.sh CARNEIRO PRM WORKDIR [STEP]
 set -euo pipefail
 carneiro=$1 prm=$2 work=$3 stop_step=${4:-}
+json=$(cd "$(dirname "$0")" && pwd)/json_value.py
 rm -rf "$work" && mkdir -p "$work"
 common=(--threads 1 --set "Output/Write VTU=false" --set "Output/Quiet=true" --set "Output/Plots=false" --set "Packing/Save to=")
 "$carneiro" "$prm" --output "$work/full" "${common[@]}" > "$work/full.log"
 if [ -n "$stop_step" ]; then
   "$carneiro" "$prm" --output "$work/cut" "${common[@]}" --set "Loading/Maximum steps=$stop_step" > "$work/cut.log" 2>&1 ||
     { echo "the run to step $stop_step failed"; cat "$work/cut.log"; exit 1; }
-  grep -q "\"steps\": $stop_step," "$work/cut/summary.json" || { echo "the run did not stop at step $stop_step"; exit 1; }
+  [ "$(python3 "$json" "$work/cut/summary.json" steps)" = "$stop_step" ] || { echo "the run did not stop at step $stop_step"; exit 1; }
   echo "interrupted at step $stop_step (step limit)" >> "$work/cut.log"
   cp "$work/cut/summary.json" "$work/summary_at_step_$stop_step.json"
   grep -h damage_events "$work/summary_at_step_$stop_step.json" || true
@@ -36,8 +37,14 @@ else
 fi
 test -f "$work/cut/checkpoint.h5" || { echo "no checkpoint written"; exit 1; }
 "$carneiro" --resume "$work/cut" --threads 1 "${resume_set[@]}" > "$work/resume.log"
-strip() { grep -v -E 'wall_time' "$1"; }
-diff <(strip "$work/full/summary.json") <(strip "$work/cut/summary.json") || { echo "summary.json differs"; exit 1; }
+# the resumed run says where it continued: the checkpoint's step, after the start
+resumed=$(python3 "$json" "$work/cut/summary.json" resumed_from_step) || exit 1
+[ "$resumed" -gt 0 ] || { echo "resumed_from_step = $resumed: the run restarted from the beginning"; exit 1; }
+[ -z "$stop_step" ] || [ "$resumed" = "$stop_step" ] || { echo "resumed from step $resumed, not $stop_step"; exit 1; }
+grep -q "resuming from step $resumed" "$work/resume.log" || { echo "the resumed run does not say its step"; exit 1; }
+[ "$(python3 "$json" "$work/full/summary.json" resumed_from_step)" = 0 ] || { echo "a fresh run claims a resume"; exit 1; }
+python3 "$json" --same "$work/full/summary.json" "$work/cut/summary.json" --ignore resumed_from_step ||
+  { echo "summary.json differs"; exit 1; }
 diff "$work/full/statistics.csv" "$work/cut/statistics.csv" > /dev/null || { echo "statistics.csv differs"; exit 1; }
 diff "$work/full/events.csv" "$work/cut/events.csv" > /dev/null || { echo "events.csv differs"; exit 1; }
 echo "interrupted at $(grep -o 'step [0-9]*' "$work/cut.log" | head -1), resumed: identical results"

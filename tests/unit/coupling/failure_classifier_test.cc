@@ -572,3 +572,56 @@ TEST(FailureClassifier, HundredThousandRandomEventsAreClassified)
   EXPECT_TRUE(r.crack_spans_disk_before_peak);
   EXPECT_GT(r.largest_cluster_size, breaks / 2);
 }
+
+// The scene's failure load rests on CrackSpanTracker: it must see the span at
+// the very break the classifier reports as crack_span_time.  A vertical crack
+// from the centre grows one break at a time (1 mm apart, within the 1.5 mm link
+// distance); it reaches y > 0.8 R = 20 mm, the top zone, at the break at 20.5 mm,
+// and the bottom one when the lower branch passes -20 mm: that break spans.
+TEST(CrackSpanTracker, SpansAtTheBreakTheClassifierNames)
+{
+  CrackSpanTracker        tracker(R, d50);
+  FailureClassifierInput  in = disk(1.);
+  double                  t  = 0.;
+  int                     spanned_at = -1, k = 0;
+  // upper branch first (0 .. 20.5 mm), then the lower one (-1 .. -20.5 mm)
+  std::vector<double> ys;
+  for (int i = 0; i <= 20; ++i)
+    ys.push_back((0.5 + i) * mm);
+  for (int i = 0; i <= 20; ++i)
+    ys.push_back(-(0.5 + i) * mm);
+  for (const double y : ys)
+    {
+      t += 1e-3;
+      in.events.push_back({t, 0.2 * mm, y, tensile});
+      if (tracker.add_break(0.2 * mm, y) && spanned_at < 0)
+        spanned_at = k;
+      ++k;
+    }
+  // by construction: the last break (-20.5 mm) is the first beyond -0.8 R, so it spans
+  EXPECT_EQ(spanned_at, static_cast<int>(ys.size()) - 1);
+  const auto verdict = classify_failure(in);
+  EXPECT_DOUBLE_EQ(verdict.crack_span_time, in.events[spanned_at].time);
+  EXPECT_TRUE(tracker.spanned());
+}
+
+// Two cracks, one from each platen, that never link (5 mm apart across the load
+// axis, beyond the link distance) do not span; a bridge of breaks joining them does.
+TEST(CrackSpanTracker, SeparateCracksDoNotSpanUntilLinked)
+{
+  CrackSpanTracker tracker(R, d50);
+  for (int i = 24; i >= 2; --i) // y = 24 .. 2 mm
+    EXPECT_FALSE(tracker.add_break(-2.5 * mm, i * mm));
+  for (int i = 24; i >= 2; --i) // y = -24 .. -2 mm
+    EXPECT_FALSE(tracker.add_break(2.5 * mm, -i * mm));
+  EXPECT_FALSE(tracker.spanned());
+  // a bridge from (-2.5, 2) to (2.5, -2) mm in 1 mm steps
+  bool spanned = false;
+  for (int i = 1; i <= 5; ++i)
+    spanned = tracker.add_break(-2.5 * mm + i * mm, 2. * mm - i * 0.8 * mm);
+  EXPECT_TRUE(spanned);
+  // a fragment thrown beyond 1.05 R is ignored, as the scene ignores it for the classifier
+  CrackSpanTracker other(R, d50);
+  EXPECT_FALSE(other.add_break(0., 1.1 * R));
+  EXPECT_THROW(CrackSpanTracker(0., d50), dealii::ExceptionBase);
+}
