@@ -59,3 +59,13 @@ function(carneiro_sweep_example name prm)
 endfunction()
 
 carneiro_sweep_example(platens sweep_platens.prm)
+
+# The plots show the run's numbers (tests/plot_test.py): drawn on the outputs of two example runs.
+find_program(CARNEIRO_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(CARNEIRO_SYSTEM_PYTHON)
+  add_test(NAME plot_scripts
+    COMMAND ${CARNEIRO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/tests/plot_test.py ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/examples/brazilian_2d ${CMAKE_CURRENT_BINARY_DIR}/examples/uniaxial_2d)
+  set_tests_properties(example_brazilian_2d example_uniaxial_2d PROPERTIES FIXTURES_SETUP plot_inputs)
+  set_tests_properties(plot_scripts PROPERTIES FIXTURES_REQUIRED plot_inputs TIMEOUT 120)
+endif()

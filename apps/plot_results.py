@@ -74,7 +74,13 @@ def brazilian(directory):
     ax.plot(disp, [p / 1e3 for p in column(stats, "load_top_N")], label="top platen")
     ax.plot(disp, [p / 1e3 for p in column(stats, "load_bottom_N")], "--", label="bottom platen")
     peak_disp = 1e6 * summary.get("platen_displacement_at_peak_m", float("nan"))
-    ax.plot([peak_disp], [summary["peak_load_N"] / 1e3], "kv", label="peak %.4g kN" % (summary["peak_load_N"] / 1e3))
+    ax.plot([peak_disp], [summary["peak_load_N"] / 1e3], "kv",
+            label="failure load %.4g kN" % (summary["peak_load_N"] / 1e3))
+    glob = summary.get("global_peak_load_N")
+    if glob is not None and glob > summary["peak_load_N"] * (1 + 1e-9):
+        # the split halves carried more later: not a strength (summary.json failure_load_rule)
+        ax.plot([1e6 * summary["platen_displacement_at_global_peak_m"]], [glob / 1e3], "k^", mfc="none",
+                label="global maximum %.4g kN (after the split)" % (glob / 1e3))
     ax.set_ylabel("load P (kN)")
     sec = ax.secondary_yaxis("right", functions=(
         lambda p: 2e3 * p / (3.141592653589793 * summary["diameter_m"] * summary["thickness_m"]) / 1e6,

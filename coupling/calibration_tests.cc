@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -566,6 +567,25 @@ namespace Coupling
     }
 
     series.write(dir, dim, {{"width_m", result.width}, {"height_m", result.height}, {"area_m2", result.area}});
+    // validity (Validity/ entries, as for the Brazilian scene): a result a calibration may use
+    std::vector<std::string> invalid;
+    {
+      const auto num = [](const double v) {
+        std::ostringstream o;
+        o << std::setprecision(3) << v;
+        return o.str();
+      };
+      if (!result.failed)
+        invalid.push_back("stopped by a limit (Loading/Maximum steps or Maximum platen strain) before the specimen "
+                          "failed");
+      if (!(result.youngs_modulus_tangent > 0.))
+        invalid.push_back("E not measured (fewer than 2 statistics rows between 10 and 50 % of the peak)");
+      if (!(std::abs(result.energy_balance_error) <= sp.validity_max_energy_error))
+        invalid.push_back("energy-balance error " + num(result.energy_balance_error) +
+                          " > Validity/Maximum energy error = " + num(sp.validity_max_energy_error));
+      for (const auto &w : invalid)
+        std::cerr << "Warning: this run is not valid: " << w << std::endl;
+    }
     const bool  ucs = !tension;
     JsonSummary j;
     j.add("scene", ucs ? "uniaxial compression" : "direct tension");
@@ -606,6 +626,8 @@ namespace Coupling
     j.add("broken_bonds_at_peak", result.broken_at_peak);
     j.add("broken_bonds_at_end", result.broken_at_end);
     j.add("failed", result.failed);
+    j.add("valid", invalid.empty());
+    j.add("validity_reasons", invalid);
     j.add("energy_balance_error", result.energy_balance_error);
     j.write(dir + "/summary.json"); // last: its presence means the run finished
     return result;

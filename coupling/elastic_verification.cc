@@ -265,6 +265,16 @@ namespace Coupling
     j.add("kinetic_over_stored_energy", r.kinetic_over_stored);
     j.add("wall_time_s", r.wall_time);
     j.add("energy_balance_error", r.energy_balance_error);
+    {
+      // validity: a verification is read at static equilibrium, with no bond broken
+      std::vector<std::string> invalid;
+      if (!r.equilibrium)
+        invalid.push_back("stopped before equilibrium (raise Maximum steps)");
+      if (r.broken_bonds > 0)
+        invalid.push_back(std::to_string(r.broken_bonds) + " bonds broke: the disk is not elastic (lower the load)");
+      j.add("valid", invalid.empty());
+      j.add("validity_reasons", invalid);
+    }
     if (hyb)
       {
         const auto &region = prm_.shared.hybrid.region;

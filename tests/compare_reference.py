@@ -12,7 +12,7 @@ value that moves beyond what such a perturbation can do is a regression.
 
 Tolerance of each number (see tolerance() below):
     tol = max(K * spread, RELATIVE_FLOOR * |reference|, ABSOLUTE_FLOOR)
-- K = 4: the spread is the largest of a few (update_references.sh: 4) perturbed
+- K = 4: the spread is the largest of a few (update_references.sh: 3) perturbed
   deviations; a fresh rounding difference (a reordered sum, another compiler)
   acts on a chaotic quantity like one more perturbation, and the maximum of n
   samples of a spread-out deviation underestimates the next one by about the

@@ -98,9 +98,7 @@ def reference_of(name, example, runs):
     columns = COLUMNS.get(example["kind"], [])
     if columns and stats:
         steps = sorted(stats)
-        peak = max(steps, key=lambda k: float(stats[k][columns[0]]) * (1 if example["kind"] == "brazilian" else 1))
-        if example["kind"] == "calibration":
-            peak = max(steps, key=lambda k: abs(float(stats[k]["axial_stress_Pa"])))
+        peak = max(steps, key=lambda k: abs(float(stats[k][columns[0]])))  # load or axial stress
         chosen = sorted({max(k for k in steps if k <= f * peak) for f in FRACTIONS if any(k <= f * peak for k in steps)})
         for step in chosen:
             for c in columns:
@@ -118,7 +116,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("build_dir")
     ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--perturbations", type=int, default=4)
+    ap.add_argument("--perturbations", type=int, default=3)
     ap.add_argument("--only", default="")
     ap.add_argument("--output", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "reference"))
     a = ap.parse_args()
