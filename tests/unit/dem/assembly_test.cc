@@ -7,8 +7,10 @@
 #include <omp.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <vector>
 #include <unistd.h> // getpid: scratch names unique per process (concurrent suites)
 
 using namespace DEM;
@@ -31,11 +33,12 @@ namespace
   /** Two equal particles with a surface gap, bonded, moving apart at +-v0. */
   template <int dim>
   BondedAssembly<dim>
-  oscillator(const double damping, const double v0)
+  oscillator(const double damping, const double v0, const unsigned int check_interval = 50)
   {
     typename BondedAssembly<dim>::Settings s;
-    s.thickness     = 0.01;
-    s.local_damping = damping;
+    s.thickness      = 0.01;
+    s.local_damping  = damping;
+    s.check_interval = check_interval;
     BondedAssembly<dim> a(s, {test_material()});
     const double        r = 1e-3;
     Vector<dim>         x;
@@ -206,19 +209,77 @@ TYPED_TEST(AssemblyTest, PrescribedParticleWorkClosesTheBalance)
   EXPECT_LT(error[1], 1e-4);
 }
 
-// The automatic step follows sqrt(m/k): for the bonded pair (no contact)
-// k_tran = max(k_n, k_s) of the bond, k_rot = k_s R^2 + k_bending (+ k_twist).
-TYPED_TEST(AssemblyTest, StableTimeStepFormula)
+// The critical step against the measured stability limit of velocity Verlet
+// on the bonded pair (no contact), all modes excited (random velocities and
+// spins).  Verlet is stable iff omega_max dt <= 2.  Two independent bounds:
+//  * critical_time_step() promises stability (PHYSICS.md §3.2): the measured
+//    limit s* dt_c (dt_c = critical_time_step()) must have s* > 1;
+//  * Rayleigh: omega_max^2 = lambda_max(M^-1 K) >= K_ii / M_ii for every
+//    degree of freedom i (the Rayleigh quotient of the unit vector e_i), so
+//    the limit 2 / omega_max <= 2 min_i sqrt(M_ii / K_ii).  The code's k per
+//    body is max(k_n, k_s) = K_xx (the axis along x) and k_s R^2 + k_b
+//    (+ k_t in 3D) >= K_thetatheta, so dt_c <= min_i sqrt(M_ii / K_ii) and s* <= 2.
+// A larger step is refused, so the step is kept at dt_c and all the bond
+// stiffnesses are multiplied by s^2 instead (same omega dt; the stability
+// watch is disabled: check interval 1e9).  Unstable: the energy grows beyond
+// 1e6 times its start within 4000 steps (near the limit Verlet's bounded
+// energy is at most ~1/(1 - (omega dt/2)^2) = 50 times the start at
+// omega dt = 1.98; beyond it the growth is >= 1.3 per step at s = 1.01 s*).
+// Measured s* (bisection to 0.006): 1.42 (2D), 1.57 (3D); the rotational
+// bound binds (dt_c = 0.826 / 0.686 sqrt(m/k_n)).  (This replaces a test that
+// re-derived the code's formula min(sqrt(m/k_tran), sqrt(I/k_rot)) and
+// compared the two to 1e-12.)
+TYPED_TEST(AssemblyTest, CriticalStepAgainstMeasuredStabilityLimit)
 {
   constexpr int dim = TypeParam::value;
-  auto          a   = oscillator<dim>(0., 0.);
-  const auto    g   = bond_geometry<dim>(a.materials()[0].bond, 1e-3, 1e-3, 0.01);
-  // the gap (0.3 r) exceeds the skin (0.2 r): no candidate contact, only the bond
-  const double kt = std::max(g.k_normal, g.k_shear);
-  const double kr = g.k_shear * 1e-6 + g.k_bending + g.k_twist;
-  const double expected =
-    0.8 * std::min(std::sqrt(a.particles.mass[0] / kt), std::sqrt(a.particles.inertia[0] / kr));
-  EXPECT_NEAR(a.stable_time_step(), expected, 1e-12 * expected);
+  auto          run = [](const double s_factor) {
+    auto a = oscillator<dim>(0., 0., 1000000000u);
+    // a fixed pseudo-random start exciting every mode: speeds ~ 1e-4 m/s, spins ~ 1e-4 m/s / R
+    unsigned int seed = 12345u;
+    auto         next = [&seed]() {
+      seed = 1664525u * seed + 1013904223u;
+      return static_cast<double>(seed) / 4294967296. - 0.5;
+    };
+    for (unsigned int i = 0; i < 2; ++i)
+      {
+        for (unsigned int c = 0; c < dim; ++c)
+          a.particles.velocity[i][c] = 2e-4 * next();
+        if constexpr (dim == 2)
+          a.particles.angular_velocity[i] = 0.2 * next();
+        else
+          for (unsigned int c = 0; c < 3; ++c)
+            a.particles.angular_velocity[i][c] = 0.2 * next();
+      }
+    const double critical = a.critical_time_step();
+    a.set_time_step(critical);
+    a.materials()[0].bond.modulus *= s_factor * s_factor;
+    a.reset_energy_accounting();
+    const double e0      = a.energy().kinetic;
+    double       largest = 0.;
+    for (int k = 0; k < 4000 && largest < 1e6; ++k)
+      {
+        a.step();
+        const auto e = a.energy();
+        largest      = std::max(largest, (e.kinetic + e.stored_bonds + e.stored_contacts) / e0);
+        if (!std::isfinite(largest))
+          largest = 1e300;
+      }
+    return largest;
+  };
+  const double at_critical = run(1.);
+  EXPECT_LT(at_critical, 1e3);
+  // bisection on s in [1, 2.5] to 0.006: stable at lo, unstable at hi
+  double lo = 1., hi = 2.5;
+  ASSERT_GE(run(hi), 1e6);
+  while (hi - lo > 0.006)
+    (run(0.5 * (lo + hi)) >= 1e6 ? hi : lo) = 0.5 * (lo + hi);
+  const double s_star = hi;
+  auto         a      = oscillator<dim>(0., 0.);
+  const auto   g      = bond_geometry<dim>(a.materials()[0].bond, 1e-3, 1e-3, 0.01);
+  std::printf("critical step %.4f sqrt(m/k_n): energy at it <= %.3g x start; measured limit s* = %.2f dt_c\n",
+              a.critical_time_step() / std::sqrt(a.particles.mass[0] / g.k_normal), at_critical, s_star);
+  EXPECT_GT(s_star, 1.);
+  EXPECT_LE(s_star, 2.);
 }
 
 // Contact dashpots shrink the stable step of the explicit scheme from 2/omega
@@ -263,6 +324,164 @@ TYPED_TEST(AssemblyTest, ContactDashpotsShrinkTheStableStep)
   EXPECT_TRUE(std::isfinite(a.particles.position[0][0]));
   EXPECT_LE(max_speed, 0.01 * (1. + 1e-9));
   EXPECT_LT(a.particles.velocity[0].norm(), 1e-4);
+}
+
+// PFC local damping (PHYSICS.md §3.4) on a free oscillation, tested on its own.
+// Each particle of the symmetric bonded pair moves as a mass m on a spring
+// K = 2 k_n to the fixed centre of the pair (u = 2x), with the unbalanced force
+// F = -K x and the applied force F - alpha |F| sign(v) per component:
+//  * moving away from equilibrium (F and v opposed) the applied force is
+//    F (1 + alpha): an undamped quarter cycle of stiffness K (1 + alpha);
+//  * moving back (F and v of the same sign) it is F (1 - alpha): a quarter
+//    cycle of stiffness K (1 - alpha).
+// Energy is conserved within each quarter for its own stiffness, so leaving
+// equilibrium at speed v_n: m v_n^2 = K (1 + alpha) A^2 at the turning point A,
+// and back at equilibrium m v_{n+1}^2 = K (1 - alpha) A^2.  Between two
+// turning points (one quarter of each kind) the speed peak therefore falls by
+//   v_{n+1} / v_n = sqrt((1 - alpha) / (1 + alpha))
+// (kinetic energy ratio (1 - alpha)/(1 + alpha); ((1 - alpha)/(1 + alpha))^2
+// ~ 1 - 4 alpha per full cycle: PHYSICS.md's dW/W = 4 alpha), whatever the
+// amplitude and the stiffness; and the time between two turning points is
+// (pi/2) sqrt(m/K) (1/sqrt(1 - alpha) + 1/sqrt(1 + alpha)).  Viscous damping
+// c v gives exp(-zeta pi / sqrt(1 - zeta^2)) and a half period pi / omega_d,
+// the same in each quarter; sign(F) instead of sign(v) gives F (1 - alpha)
+// throughout: ratio 1.  (Both were tried in dem/assembly.cc and fail here:
+// sign(F) ratio 1.0000 at every alpha; viscous with the equivalent zeta =
+// alpha/pi ratio 0.9066 / 0.7534 / 0.5402 at alpha 0.1 / 0.3 / 0.7 against
+// 0.9045 / 0.7338 / 0.4201, half period off by 0.7 / 6.4 / 54 dt.)
+// Tolerances, from the time step (omega dt = 2 pi / 400 = 0.0157): the damping
+// sign is that of the velocity at the start of each half kick (h = dt/2), so
+// at a turning point the switch from K (1 + alpha) to K (1 - alpha) lags by
+// up to h.  The work mis-assigned there, 2 alpha |F| v h with v <= a h, is
+// O(alpha (omega dt)^2) of the energy: the ratio is second order, bound
+// (omega dt)^2 = 2.5e-4 (measured at alpha = 0.7: 1.05e-4, 2.4e-5, 5.5e-6 at
+// 400, 800, 1600 steps per period; at 0.1 and 0.3: 2e-5).  The lag adds the
+// speed 2 alpha a h, a = K (1 + alpha) A / m, to the return quarter
+// (omega'^2 = K (1 - alpha)/m), which reaches equilibrium earlier by
+// 2 alpha a h / (omega'^2 A) = alpha (1 + alpha)/(1 - alpha) dt: the time
+// between turning points is first order, bound
+// (1 + alpha (1 + alpha)/(1 - alpha)) dt (one dt for locating the zero
+// crossings; 1.12, 1.56, 4.97 dt at alpha = 0.1, 0.3, 0.7; measured 0.11,
+// 0.32-0.35, 2.1-2.3 dt at 400-1600 steps per period).
+TYPED_TEST(AssemblyTest, LocalDampingRatioPerHalfCycle)
+{
+  constexpr int dim = TypeParam::value;
+  for (const double alpha : {0.1, 0.3, 0.7})
+    {
+      const double v0    = 1e-4;
+      auto         a     = oscillator<dim>(alpha, v0);
+      const auto   g     = bond_geometry<dim>(a.materials()[0].bond, 1e-3, 1e-3, 0.01);
+      const double m     = a.particles.mass[1];
+      const double K     = 2. * g.k_normal;
+      const double omega = std::sqrt(K / m);
+      const double dt    = 2. * M_PI / omega / 400.;
+      a.set_time_step(dt);
+      const double expected_ratio = std::sqrt((1. - alpha) / (1. + alpha));
+      const double expected_half  = 0.5 * M_PI / omega * (1. / std::sqrt(1. - alpha) + 1. / std::sqrt(1. + alpha));
+      std::vector<double> peaks{v0}, turning_times;
+      double              peak = 0., v_old = v0, t = 0.;
+      while (peaks.size() < 7 && t < 20. * 2. * M_PI / omega)
+        {
+          a.step();
+          t += dt;
+          const double v = a.particles.velocity[1][0];
+          peak           = std::max(peak, std::abs(v));
+          if (v * v_old <= 0. && v_old != 0.)
+            {
+              // a turning point between the steps: linear interpolation of v = 0
+              turning_times.push_back(t - dt * v / (v - v_old));
+              if (turning_times.size() > 1)
+                peaks.push_back(peak);
+              peak = 0.;
+            }
+          v_old = v;
+        }
+      ASSERT_EQ(peaks.size(), 7u) << "alpha " << alpha;
+      double worst_ratio = 0., worst_half = 0.;
+      for (std::size_t n = 0; n + 1 < peaks.size(); ++n)
+        {
+          const double ratio = peaks[n + 1] / peaks[n];
+          worst_ratio        = std::max(worst_ratio, std::abs(ratio - expected_ratio));
+          EXPECT_NEAR(ratio, expected_ratio, omega * dt * omega * dt) << "alpha " << alpha << ", half cycle " << n;
+        }
+      for (std::size_t n = 0; n + 1 < turning_times.size(); ++n)
+        {
+          const double half = turning_times[n + 1] - turning_times[n];
+          worst_half        = std::max(worst_half, std::abs(half - expected_half));
+          EXPECT_NEAR(half, expected_half, (1. + alpha * (1. + alpha) / (1. - alpha)) * dt)
+            << "alpha " << alpha << ", half cycle " << n;
+        }
+      std::printf("local damping %.1f: ratio per half cycle %.5f (exact %.5f), worst error %.2e; half period worst "
+                  "error %.2f dt\n",
+                  alpha, peaks[1] / peaks[0], expected_ratio, worst_ratio, worst_half / dt);
+    }
+}
+
+// Contact dashpots (PHYSICS.md §1.2): a head-on collision of two equal free
+// particles with Normal viscous damping = beta, no local damping.  The force
+// loop's dashpot is 2 beta sqrt(m_c K_n) times the normal relative speed with
+// the reduced mass m_c = m/2, so the relative motion m_c x'' + c x' + K_n x = 0
+// has the critical-damping fraction zeta = c / (2 sqrt(m_c K_n)) = beta.  From
+// touching at relative speed w0: x = (w0/omega_d) exp(-zeta omega t) sin(omega_d t),
+// the overlap closes at t = pi/omega_d with speed w0 exp(-zeta omega pi/omega_d):
+//   e = exp(-zeta pi / sqrt(1 - zeta^2))   (0.7292, 0.3723, 0.0948 at zeta 0.1, 0.3, 0.6).
+// (The dashpot pulls in the last part of the contact: the force ends with the
+// overlap, as in the closed form.)  Conservation: after the separation nothing
+// is stored, so the dashpot's dissipation equals the kinetic energy lost.
+// Tolerance: the contact lasts pi/omega_d = 500 steps (omega dt = 2 pi/1000 =
+// 6.3e-3 at zeta = 0); entering and leaving the contact within a step and the
+// dashpot's speed taken from the half-step velocity are O(zeta omega dt)
+// errors (zeta < 1): bound omega dt on e and on the energy error relative to
+// the kinetic energy before.  Measured (2D and 3D alike) at zeta 0.1 / 0.3 /
+// 0.6: |e - exact| = 2.6e-4 / 6.0e-4 / 3.1e-4 (1.9e-4 / 0.6e-4 / 0.8e-4 at four
+// times the steps); |dissipated - lost| / kinetic = 3e-4 / 1.6e-3 / 3.8e-3
+// (first order: 7e-5 at zeta 0.1 with four times the steps).
+TYPED_TEST(AssemblyTest, DashpotRestitutionAndDissipation)
+{
+  constexpr int dim = TypeParam::value;
+  for (const double zeta : {0.1, 0.3, 0.6})
+    {
+      typename BondedAssembly<dim>::Settings s;
+      s.thickness     = 0.01;
+      s.local_damping = 0.;
+      Material m      = test_material();
+      m.contact.normal_damping = zeta;
+      BondedAssembly<dim> a(s, {m});
+      const double        r = 1e-3, v0 = 0.01;
+      Vector<dim>         x;
+      a.particles.add(x, r, m.density, s.thickness);
+      x[0] = 2. * r; // touching: the contact starts now, with no force
+      a.particles.add(x, r, m.density, s.thickness);
+      a.initialize();
+      a.particles.velocity[0][0] = v0;
+      a.particles.velocity[1][0] = -v0;
+      const auto   k     = contact_stiffness<dim>(m.contact, r, r, s.thickness);
+      const double mc    = 0.5 * a.particles.mass[0];
+      const double omega = std::sqrt(k.normal / mc);
+      const double dt    = 2. * M_PI / omega / 1000.;
+      a.set_time_step(dt);
+      a.reset_energy_accounting();
+      const double kinetic0 = a.energy().kinetic;
+      ASSERT_NEAR(kinetic0, mc * 2. * v0 * v0, 1e-12 * kinetic0); // (1/2) m_c w0^2, w0 = 2 v0
+      bool separated = false;
+      for (int n = 0; n < 5000 && !separated; ++n)
+        {
+          a.step();
+          separated = (a.particles.position[1] - a.particles.position[0]).norm() > 2. * r;
+        }
+      ASSERT_TRUE(separated);
+      a.step(); // forces and both half kicks past the separation
+      const double e        = (a.particles.velocity[1][0] - a.particles.velocity[0][0]) / (2. * v0);
+      const double expected = std::exp(-zeta * M_PI / std::sqrt(1. - zeta * zeta));
+      const auto   en       = a.energy();
+      const double lost     = kinetic0 - en.kinetic;
+      std::printf("dashpot zeta %.1f: e %.5f (exact %.5f), dissipated %.6g J, kinetic lost %.6g J, stored %.2g J\n",
+                  zeta, e, expected, en.viscous_damping, lost, en.stored_contacts);
+      EXPECT_NEAR(e, expected, omega * dt) << "zeta " << zeta;
+      EXPECT_EQ(en.stored_contacts, 0.);
+      EXPECT_NEAR(en.viscous_damping, lost, omega * dt * kinetic0) << "zeta " << zeta;
+      EXPECT_EQ(en.local_damping, 0.);
+    }
 }
 
 // A particle squeezed between two plane walls by delta comes to rest with an

@@ -41,14 +41,17 @@ TEST(Hertz, RockOnSteelExample)
   const double k = line_contact_compliance(30e9, 0.25, PlaneModel::plane_strain) +
                    line_contact_compliance(200e9, 0.3, PlaneModel::plane_strain);
   const HertzLineContact contact = hertz_line_contact(q, radius, k);
-  EXPECT_NEAR(contact.half_width, 0.95e-3, 0.005e-3);  // 0.946 mm
-  EXPECT_NEAR(contact.half_angle / degree, 2.2, 0.05); // 2.17 deg
-  EXPECT_NEAR(contact.peak_pressure, 530e6, 5e6);      // 528.5 MPa
-  // p0 = sqrt(q E* / (pi R)) with 1/E* = k1 + k2
-  EXPECT_NEAR(contact.peak_pressure, std::sqrt(q / (k * M_PI * radius)),
-              1e-9 * contact.peak_pressure);
-  // the load balances the elliptical pressure: integral of p = pi b p0 / 2 = q
-  EXPECT_NEAR(M_PI * contact.half_width * contact.peak_pressure / 2., q, 1e-9 * q);
+  // By hand (Johnson 1985, 4.3: b = sqrt(4 q R / (pi E*)), p0 = 2 q / (pi b)):
+  // 1/E* = 0.9375/30e9 + 0.91/200e9 = 3.125e-11 + 0.455e-11 = 3.58e-11 1/Pa; with
+  // q = pi D T0 / 2, 4 q R / pi = 2 D T0 R = 2 x 0.05 x 1e7 x 0.025 = 25000 N/m,
+  // so b^2 = 25000 x 3.58e-11 = 8.95e-7 m^2, b = 0.946044 mm; p0 = 2q/(pi b) =
+  // D T0 / b = 5e5 / 0.946044e-3 = 528.516 MPa; alpha = asin(b/R) =
+  // asin(0.0378418) = 2.16869 deg.  Tolerances: the last printed digit.  (This
+  // replaces p0 = sqrt(q E*/(pi R)) and pi b p0 / 2 = q checked to 1e-9: the
+  // code's own algebra, true of any b.)
+  EXPECT_NEAR(contact.half_width, 0.946044e-3, 0.000001e-3);
+  EXPECT_NEAR(contact.peak_pressure, 528.516e6, 0.001e6);
+  EXPECT_NEAR(contact.half_angle / degree, 2.16869, 0.00001);
 
   // Thin disk (plane stress, k = 1/E): a slightly wider contact.
   const HertzLineContact thin =
@@ -64,9 +67,13 @@ TEST(Hertz, OtherExamples)
   // Rock on a rock-like platen, both 30 GPa / 0.25: b = 1.25 mm, alpha = 2.9 deg.
   const double           q10  = splitting_load_per_thickness(10e6);
   const double           k    = 2. * line_contact_compliance(30e9, 0.25, PlaneModel::plane_strain);
+  // By hand: 1/E* = 2 x 0.9375/30e9 = 6.25e-11 1/Pa, b^2 = 2 D T0 R / E* =
+  // 25000 x 6.25e-11 = 1.5625e-6 m^2: b = 1.25 mm exactly, p0 = D T0 / b =
+  // 5e5 / 1.25e-3 = 400 MPa, alpha = asin(0.05) = 2.86598 deg.
   const HertzLineContact soft = hertz_line_contact(q10, radius, k);
-  EXPECT_NEAR(soft.half_width, 1.25e-3, 0.005e-3);
-  EXPECT_NEAR(soft.half_angle / degree, 2.9, 0.05);
+  EXPECT_NEAR(soft.half_width, 1.25e-3, 1e-12);
+  EXPECT_NEAR(soft.peak_pressure, 400e6, 1e-3);
+  EXPECT_NEAR(soft.half_angle / degree, 2.86598, 0.00001);
 
   // 60 GPa rock, T0 = 15 MPa, on steel: PHYSICS.md prints b = 0.88 mm,
   // alpha = 2.0 deg, p0 ~ 850 MPa without giving the rock's nu. With nu = 0.25
