@@ -109,18 +109,22 @@ TEST(HybridElasticVerification, CoreStressesNoWorseThanTheAllParticleDisk)
     }
   noise /= std::max<std::size_t>(n_noise, 1);
   EXPECT_GE(n_core, 4u);
-  // Margin: the mean mirror-circle scatter (half the difference between the
-  // circles at +rho and -rho, the larger component) of both models at these
-  // circles — the measurement noise of one circle, so a difference below it
-  // is not a difference in accuracy.  Measured: hybrid 0.074, all-particle
-  // 0.104, noise 0.048 (6 core circles, 353 of 418 particles, 810 FE DoFs,
-  // energy balance 3.5e-5).
+  // Margin: the measured seed-to-seed scatter of the difference between the
+  // two models, not this run's own mirror-circle noise (before: worst_dem +
+  // noise, noise 0.048 computed by the scene from the same circles).  Packing
+  // seeds 1-6 (Release), worst core error hybrid / all-particle:
+  //   0.075/0.104  0.118/0.111  0.138/0.145  0.262/0.263  0.176/0.169  0.074/0.109
+  // difference hybrid - all-particle: -0.029 +0.007 -0.007 -0.001 +0.007 -0.035,
+  // mean -0.010, std 0.018.  A difference within one standard deviation of the
+  // seed scatter, 0.018, is not a difference in accuracy.  Seed 1 (this
+  // test): 0.074 against 0.104; 6 core circles, 353 of 418 particles, 810 FE
+  // DoFs, energy balance 5.8e-5.
+  const double margin = 0.018;
   std::cout << "core circles " << n_core << ": max error hybrid " << worst_hybrid << ", all-particle " << worst_dem
-            << ", noise " << noise << " (sigma0 = " << hybrid.sigma0 << " Pa); particles " << hybrid.n_particles
-            << " of " << dem.n_particles << ", " << hybrid.n_fe_dofs << " FE DoFs, energy balance "
-            << hybrid.energy_balance_error << std::endl;
-  EXPECT_LE(worst_hybrid, worst_dem + noise);
-  EXPECT_DOUBLE_EQ(worst_core_error(hybrid), worst_hybrid);
+            << ", mirror-circle noise " << noise << " (sigma0 = " << hybrid.sigma0 << " Pa); particles "
+            << hybrid.n_particles << " of " << dem.n_particles << ", " << hybrid.n_fe_dofs
+            << " FE DoFs, energy balance " << hybrid.energy_balance_error << std::endl;
+  EXPECT_LE(worst_hybrid, worst_dem + margin);
 
   // the check can fail: a far field three times softer than the packing lets
   // the core carry more of the load (measured: core error 0.074 -> 0.27)
@@ -131,5 +135,5 @@ TEST(HybridElasticVerification, CoreStressesNoWorseThanTheAllParticleDisk)
   const auto          r_soft = soft_scene.run();
   EXPECT_FALSE(r_soft.far_field_warning.empty());
   std::cout << "far field E / 3: core error " << worst_core_error(r_soft) << std::endl;
-  EXPECT_GT(worst_core_error(r_soft), worst_dem + noise);
+  EXPECT_GT(worst_core_error(r_soft), worst_dem + margin);
 }

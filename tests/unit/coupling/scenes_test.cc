@@ -6,7 +6,8 @@
 //   UCS 12.5 x 25 mm, 190 particles, beta 0.1: E tangent 55.6 GPa, internal 66.6 GPa, nu 0.37
 //   UTS brittle: UTS / affine estimate 0.60; beta 0.1: 0.97; UCS/UTS 3.2 (brittle), 11.1 (beta 0.1)
 //   Hondros FE (Q2, 4 refinements, 6464 DoFs): max error / sigma0 (rho <= 0.5) 2.2e-3 loaded, 1.4e-3 horizontal
-//   Hondros DEM (D 50 mm, 1150 particles): 0.43 loaded, 0.32 horizontal; noise (mirror circles) 0.09, 0.14
+//   Hondros DEM (D 50 mm, 1150 particles): 0.43 loaded, 0.32 horizontal; noise (mirror circles) 0.09, 0.14;
+//     seeds 1-6: loaded 0.225 +- 0.119, horizontal 0.191 +- 0.097 (mean +- std)
 #include <coupling/calibration_tests.h>
 #include <coupling/elastic_verification.h>
 #include <coupling/packing_scene.h>
@@ -386,12 +387,19 @@ TEST(ElasticVerification, DemDiskAgainstHondros)
   const double R = 0.5 * p.shared.diameter;
   EXPECT_NEAR(r.applied_resultant / (2. * p.arc_pressure * R * p.shared.thickness * std::sin(p.half_angle)), 1.,
               0.02);
-  // band: PHYSICS.md 5.5 expects +-5-10 % scatter of the local stress with circles of
-  // 5 d50; |sigma_yy| reaches 4.1 sigma0 at rho = 0.5, so 10 % of it plus the
-  // measured mirror-circle noise (0.09-0.14 sigma0 here) gives ~0.55 sigma0.
-  // Measured: 0.43 (loaded), 0.32 (horizontal); with half the particle size 0.15, 0.12.
-  EXPECT_LT(r.max_error_loaded, 0.41 + r.noise_loaded);
-  EXPECT_LT(r.max_error_horizontal, 0.41 + r.noise_horizontal);
+  // Bound from the measured seed-to-seed scatter, not from this run's own
+  // mirror-circle noise (before: 0.41 + r.noise_*, i.e. 0.50 / 0.55 here).
+  // Packing seeds 1-6 (this test, Release), max error / sigma0 at rho <= 0.5:
+  //   loaded     0.428 0.078 0.271 0.151 0.203 0.219  mean 0.225, std 0.119
+  //   horizontal 0.321 0.091 0.245 0.064 0.202 0.224  mean 0.191, std 0.097
+  // Bound: mean + 2 std of the seeds, 0.46 / 0.39; a program whose error is
+  // two seed standard deviations worse than the packings' spread fails.
+  // Target missed: PHYSICS.md 5.5 expects +-5-10 % of the local stress;
+  // 10 % of |sigma_yy| = 4.1 sigma0 at rho = 0.5 is 0.41, and seed 1 (this
+  // test) reaches 0.428 on the loaded diameter (sigma_yy 14 % too compressive
+  // at rho = 0.15; 11 % at the centre, where the seed mean is +5 %).
+  EXPECT_LT(r.max_error_loaded, 0.225 + 2. * 0.119);
+  EXPECT_LT(r.max_error_horizontal, 0.191 + 2. * 0.097);
   // the centre: transverse tension and axial compression of the right size
   const auto &c = r.profile.front();
   EXPECT_NEAR(c.sigma_xx / c.hondros_avg_xx, 1., 0.2);
