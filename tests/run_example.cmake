@@ -59,18 +59,21 @@ elseif(KIND STREQUAL "hondros_fe")
   expect_in_range(max_error_loaded_diameter 0 0.01)
   expect_in_range(max_error_horizontal_diameter 0 0.01)
 elseif(KIND STREQUAL "hondros_dem")
-  # band justified in tests/unit/coupling/scenes_test.cc (10 % of 4.1 sigma0 plus the circle noise)
-  expect_in_range(max_error_loaded_diameter 0 0.55)
-  expect_in_range(max_error_horizontal_diameter 0 0.55)
+  # the measured seed-to-seed scatter, mean + 2 std over packing seeds 1-6 (tests/unit/coupling/scenes_test.cc,
+  # DemDiskAgainstHondros: the same disk and packing; this example gives the same numbers, seeds 1-3:
+  # 0.428 0.078 0.271 loaded, 0.321 0.091 0.245 horizontal); was 0.55 = 10 % of 4.1 sigma0 plus the run's own noise
+  expect_in_range(max_error_loaded_diameter 0 0.46)
+  expect_in_range(max_error_horizontal_diameter 0 0.39)
   if(NOT summary MATCHES "\"equilibrium_reached\": true")
     message(FATAL_ERROR "the DEM disk did not reach equilibrium:\n${summary}")
   endif()
 elseif(KIND STREQUAL "hondros_hybrid")
-  # the same band as the DEM disk (the core circles are DEM circles; the FE
-  # points beyond the overlap feel the core's stiffer compression: measured
-  # 0.30 loaded, 0.28 horizontal on the example); the relaxation conserves energy
-  expect_in_range(max_error_loaded_diameter 0 0.55)
-  expect_in_range(max_error_horizontal_diameter 0 0.55)
+  # the same band as the DEM disk (the core circles are DEM circles, no worse than the all-particle disk's
+  # within the seed scatter of the difference, 0.018: hybrid_verification_test.cc; the FE points beyond the
+  # overlap feel the core's stiffer compression: measured 0.30 loaded, 0.28 horizontal on the example); the
+  # relaxation conserves energy
+  expect_in_range(max_error_loaded_diameter 0 0.46)
+  expect_in_range(max_error_horizontal_diameter 0 0.39)
   expect_in_range(energy_balance_error 0 1e-3)
   expect_in_range(profile_points_dem_core 2 1000)
   expect_in_range(profile_points_fe_far_field 2 1000)
