@@ -164,6 +164,17 @@ if(TARGET carneiro)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/sweep_test.sh $<TARGET_FILE:carneiro>
             ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sweep_test)
   set_tests_properties(sweep_example PROPERTIES TIMEOUT 300)
+  # SIGTERM (what a batch system or `kill` sends) stops a run like SIGINT: checkpoint, exit 2, resume
+  add_test(NAME resume_after_sigterm
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/resume_test.sh $<TARGET_FILE:carneiro>
+            ${CMAKE_CURRENT_SOURCE_DIR}/tests/resume_small.prm ${CMAKE_CURRENT_BINARY_DIR}/resume_sigterm_test TERM)
+  set_tests_properties(resume_after_sigterm PROPERTIES TIMEOUT 600)
+  # the command line: --help, --version (commit of this checkout), --print-parameters, and
+  # every refusal of carneiro and carneiro sweep (options, sweep file errors): exit 1, named
+  add_test(NAME command_line
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_test.sh $<TARGET_FILE:carneiro>
+            ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_test)
+  set_tests_properties(command_line PROPERTIES TIMEOUT 300)
 endif()
 
 # The failure load is the maximum before the splitting crack spans the disk (about 55 s).

@@ -43,9 +43,9 @@ namespace
     "  --threads N                   threads for the particle loops (default: all cores)\n"
     "  --resume DIR                  continue the run in DIR from its checkpoint (DIR/parameters.prm\n"
     "                                and DIR/checkpoint.h5; --set may change e.g. Loading/Maximum steps)\n"
-    "  --print-parameters            print every entry with documentation, default and range\n"
-    "  --help                        this text\n"
-    "  --version                     program version\n"
+    "  --print-parameters            print every entry with its documentation and allowed values\n"
+    "  --help, -h                    this text\n"
+    "  --version                     version, commit, build type, compiler and threads\n"
     "Exit codes: 0 success, 1 bad input, 2 the run failed.\n";
 
   /** Set by SIGINT/SIGTERM: the run writes a checkpoint and stops. */
@@ -144,14 +144,7 @@ main(int argc, char **argv)
       else if (a == "--threads")
         {
           const std::string v = next();
-          try
-            {
-              threads = std::stoi(v);
-            }
-          catch (...)
-            {
-              threads = -1;
-            }
+          threads             = Sweep::positive_integer(v);
           if (threads < 1)
             {
               std::cerr << "carneiro: --threads " << v << ": expected a positive integer\n";
@@ -186,6 +179,12 @@ main(int argc, char **argv)
         {
           std::cerr << "carneiro: --resume DIR takes the parameters and the output directory from DIR; "
                        "give no parameter file and no --output\n";
+          return 1;
+        }
+      if (!std::filesystem::is_directory(resume))
+        {
+          std::cerr << "carneiro: --resume " << resume
+                    << ": no such directory (give the output directory of the interrupted run)\n";
           return 1;
         }
       file   = resume + "/parameters.prm";

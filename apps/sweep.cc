@@ -5,17 +5,23 @@
 #include "sweep.h"
 
 #include <coupling/brazilian_test.h>
+#include <coupling/scene_output.h>
 
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <nlohmann/json.hpp>
+
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <csignal>
 #include <cstring>
 #include <cstdlib>
 #include <filesystem>
@@ -25,6 +31,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 extern char **environ;
@@ -39,7 +46,19 @@ namespace Sweep
       "Usage: carneiro sweep SWEEP.prm [--jobs N] [--output DIR]\n"
       "  --jobs N       variants run at once (default 1; each runs with --threads 1)\n"
       "  --output DIR   sweep output directory (overrides 'Output directory' of SWEEP.prm)\n"
-      "Exit codes: 0 all variants succeeded, 1 bad input (nothing run), 2 some variant failed.\n";
+      "  --help, -h     this text\n"
+      "Exit codes: 0 all variants succeeded, 1 bad input (nothing run), 2 some variant failed or the\n"
+      "sweep was interrupted (SIGINT/SIGTERM: the running variants write checkpoints; the same command\n"
+      "again resumes them, runs the rest and skips the finished ones whose parameters are unchanged).\n";
+
+    /** Set by SIGINT/SIGTERM: the sweep passes the signal on to its running variants and stops. */
+    volatile std::sig_atomic_t stop_signal = 0;
+
+    extern "C" void
+    on_sweep_stop_signal(int signal)
+    {
+      stop_signal = signal;
+    }
 
     /** Thrown for problems in the sweep file; the message is shown as is. */
     struct BadSweep : std::runtime_error
@@ -81,9 +100,12 @@ namespace Sweep
     struct Variant
     {
       std::string              name;   ///< variant_NNN
-      std::vector<std::string> values; ///< one per variable
-      std::string              status; ///< ok, failed
+      std::vector<std::string> values;  ///< one per variable
+      std::string              status;  ///< ok, failed, bad summary, interrupted, not run
+      std::string              problem; ///< why the status is not ok (empty when ok)
+      std::vector<std::string> summary; ///< the summary_keys cells (read when the run ended ok)
       bool                     skipped   = false;
+      bool                     resume    = false; ///< continue from the checkpoint of an interrupted run
       int                      exit_code = 0;
     };
 
@@ -216,7 +238,7 @@ namespace Sweep
         {
           std::ostringstream name;
           name << "variant_" << std::setw(3) << std::setfill('0') << i + 1;
-          s.variants.push_back(Variant{name.str(), rows[i], "", false, 0});
+          s.variants.push_back(Variant{name.str(), rows[i], "", "", {}, false, false, 0});
         }
       return s;
     }
@@ -287,26 +309,111 @@ namespace Sweep
           }
     }
 
-    /** Text that identifies a variant's overrides; a finished variant is skipped only if it matches. */
+    /** The whole parameter set variant @p v runs with: the base scene as parsed
+     *  now, its overrides and its output directory, printed as carneiro writes
+     *  it into the variant's parameters.prm (defaults included). */
     std::string
-    overrides_text(const SweepSpec &s, const Variant &v)
+    resolved_parameters(const SweepSpec &s, const Variant &v)
     {
-      std::string t = "base " + s.base_scene + "\n";
-      for (const auto &o : overrides(s, v))
-        t += o + "\n";
-      return t;
+      dealii::ParameterHandler prm;
+      Coupling::declare_scene_parameters(prm);
+      std::ifstream in(s.base_scene);
+      prm.parse_input(in, s.base_scene);
+      for (const auto &a : overrides(s, v))
+        Coupling::set_parameter(prm, a);
+      prm.enter_subsection("Output");
+      prm.set("Directory", s.output + "/" + v.name);
+      prm.leave_subsection();
+      std::ostringstream out;
+      prm.print_parameters(out, dealii::ParameterHandler::PRM);
+      return out.str();
     }
 
-    bool
-    finished_earlier(const SweepSpec &s, const Variant &v)
+    /** The entries (Section/Entry = value) of a printed parameter file. */
+    std::map<std::string, std::string>
+    entries(const std::string &text)
+    {
+      std::map<std::string, std::string> m;
+      std::vector<std::string>           sections;
+      std::istringstream                 in(text);
+      std::string                        line;
+      while (std::getline(in, line))
+        {
+          line = trim(line.substr(0, line.find('#')));
+          if (line.rfind("subsection ", 0) == 0)
+            sections.push_back(trim(line.substr(11)));
+          else if (line == "end" && !sections.empty())
+            sections.pop_back();
+          else if (line.rfind("set ", 0) == 0 && line.find('=') != std::string::npos)
+            {
+              std::string path;
+              for (const auto &section : sections)
+                path += section + "/";
+              const auto eq = line.find('=');
+              m[path + trim(line.substr(4, eq - 4))] = trim(line.substr(eq + 1));
+            }
+        }
+      return m;
+    }
+
+    /** The entries that differ between two printed parameter files, "Section/Entry: old -> new; ...". */
+    std::string
+    changed_entries(const std::string &before, const std::string &now)
+    {
+      const auto  a = entries(before), b = entries(now);
+      std::string out;
+      auto        add = [&](const std::string &path, const std::string &x, const std::string &y) {
+        out += (out.empty() ? "" : "; ") + path + ": " + (x.empty() ? "(empty)" : x) + " -> " +
+               (y.empty() ? "(empty)" : y);
+      };
+      for (const auto &[path, value] : b)
+        {
+          const auto it = a.find(path);
+          if (it == a.end())
+            add(path, "(absent)", value);
+          else if (it->second != value)
+            add(path, it->second, value);
+        }
+      for (const auto &[path, value] : a)
+        if (b.find(path) == b.end())
+          add(path, value, "(absent)");
+      return out.empty() ? "the printed parameter file differs in its comments or layout" : out;
+    }
+
+    /** What a restart finds of an earlier run of a variant. */
+    struct Earlier
+    {
+      enum Kind
+      {
+        none,      ///< no earlier run (or one that left neither summary nor checkpoint): run it
+        finished,  ///< summary.json, the same parameters: skipped
+        resumable, ///< a checkpoint and no summary.json, the same parameters: continued with --resume
+        changed    ///< the parameters differ: run again from the start
+      } kind = none;
+      std::string what; ///< for changed: the entries that differ
+    };
+
+    /** A restarted sweep compares the whole resolved parameter set (the base
+     *  scene's content, Fixed, the variables' values, the defaults) with the
+     *  parameters.prm the variant's earlier run wrote, not only the overrides:
+     *  an edited base scene or a changed value is not taken for finished. */
+    Earlier
+    earlier_run(const SweepSpec &s, const Variant &v)
     {
       const std::string dir = s.output + "/" + v.name;
-      if (!fs::exists(dir + "/summary.json"))
-        return false;
-      std::ifstream      in(dir + "/overrides.txt");
+      if (!fs::exists(dir + "/parameters.prm"))
+        return {};
+      std::ifstream      in(dir + "/parameters.prm");
       std::ostringstream text;
       text << in.rdbuf();
-      return text.str() == overrides_text(s, v);
+      const std::string now = resolved_parameters(s, v);
+      if (text.str() != now)
+        return {Earlier::changed, changed_entries(text.str(), now)};
+      if (fs::exists(dir + "/summary.json"))
+        return {Earlier::finished, ""};
+      if (fs::exists(Coupling::checkpoint_file(dir)))
+        return {Earlier::resumable, ""};
+      return {};
     }
 
     std::string
@@ -328,23 +435,28 @@ namespace Sweep
       return ec ? std::string("carneiro") : p.string();
     }
 
-    /** Start variant @p v; returns its pid, or -1 (with a message) if it could not start. */
+    /** Start variant @p v (with --resume if v.resume; its run.log is then appended to); returns its pid, or -1 (with a message) if it could not start. */
     pid_t
     launch(const SweepSpec &s, const Variant &v, const std::string &exe)
     {
       const std::string dir = s.output + "/" + v.name;
       std::error_code   ec;
       fs::remove(dir + "/summary.json", ec);
-      fs::create_directories(dir, ec);
-      {
-        std::ofstream o(dir + "/overrides.txt");
-        o << overrides_text(s, v);
-      }
-      std::vector<std::string> args = {exe, s.base_scene, "--output", dir, "--threads", "1"};
-      for (const auto &o : overrides(s, v))
+      std::vector<std::string> args;
+      if (v.resume)
+        args = {exe, "--resume", dir, "--threads", "1"};
+      else
         {
-          args.push_back("--set");
-          args.push_back(o);
+          // a fresh start: nothing of an earlier run may be taken for this one's
+          fs::remove(Coupling::checkpoint_file(dir), ec);
+          fs::remove(dir + "/parameters.prm", ec);
+          fs::create_directories(dir, ec);
+          args = {exe, s.base_scene, "--output", dir, "--threads", "1"};
+          for (const auto &o : overrides(s, v))
+            {
+              args.push_back("--set");
+              args.push_back(o);
+            }
         }
       std::vector<char *> argv;
       for (auto &a : args)
@@ -354,7 +466,8 @@ namespace Sweep
       const std::string          log = dir + "/run.log";
       posix_spawn_file_actions_t actions;
       posix_spawn_file_actions_init(&actions);
-      posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                       O_WRONLY | O_CREAT | (v.resume ? O_APPEND : O_TRUNC), 0644);
       posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
       posix_spawn_file_actions_addclose(&actions, STDIN_FILENO);
       pid_t     pid = -1;
@@ -368,32 +481,79 @@ namespace Sweep
       return pid;
     }
 
-    /** The flat summary.json written by the scene: one "key": value per line. */
-    std::map<std::string, std::string>
+    /** The columns taken from summary.json and the JSON type each must have. */
+    enum class Type
+    {
+      number,
+      string,
+      boolean
+    };
+    const std::vector<std::pair<std::string, Type>> summary_keys = {{"n_particles", Type::number},
+                                                                   {"peak_load_N", Type::number},
+                                                                   {"nominal_strength_Pa", Type::number},
+                                                                   {"platen_displacement_at_peak_m", Type::number},
+                                                                   {"failure_scenario", Type::string},
+                                                                   {"failed", Type::boolean},
+                                                                   {"wall_time_s", Type::number}};
+
+    /** The summary_keys cells of a variant's row, empty where a value is
+     *  missing or unusable, and what was wrong: a summary.json that does not
+     *  parse (NaN and Infinity are not JSON), a missing key, null (a
+     *  non-finite number as the scenes write it), a value out of the double
+     *  range, or a value of another type. */
+    struct SummaryRow
+    {
+      std::vector<std::string> cells;
+      std::string              problem;
+    };
+
+    SummaryRow
     read_summary(const std::string &file)
     {
-      std::map<std::string, std::string> m;
-      std::ifstream                      in(file);
-      std::string                        line;
-      while (std::getline(in, line))
+      SummaryRow row;
+      row.cells.assign(summary_keys.size(), "");
+      auto add = [&](const std::string &p) { row.problem += (row.problem.empty() ? "" : "; ") + p; };
+      std::ifstream  in(file);
+      nlohmann::json j;
+      if (!in.good())
         {
-          const auto q1 = line.find('"');
-          if (q1 == std::string::npos)
-            continue;
-          const auto q2 = line.find('"', q1 + 1);
-          if (q2 == std::string::npos)
-            continue;
-          const auto colon = line.find(':', q2);
-          if (colon == std::string::npos)
-            continue;
-          std::string value = trim(line.substr(colon + 1));
-          if (!value.empty() && value.back() == ',')
-            value = trim(value.substr(0, value.size() - 1));
-          if (value.size() >= 2 && value.front() == '"' && value.back() == '"')
-            value = value.substr(1, value.size() - 2);
-          m[line.substr(q1 + 1, q2 - q1 - 1)] = value;
+          add("no summary.json");
+          return row;
         }
-      return m;
+      try
+        {
+          j = nlohmann::json::parse(in);
+        }
+      catch (const nlohmann::json::exception &e)
+        {
+          add("summary.json does not parse (" + std::string(e.what()) + ")");
+          return row;
+        }
+      if (!j.is_object())
+        {
+          add("summary.json is not a JSON object");
+          return row;
+        }
+      for (std::size_t k = 0; k < summary_keys.size(); ++k)
+        {
+          const auto &[key, type] = summary_keys[k];
+          const auto it           = j.find(key);
+          if (it == j.end())
+            add(key + " missing");
+          else if (it->is_null())
+            add(key + " is null (not a finite number)");
+          else if (type == Type::number && !it->is_number())
+            add(key + " = " + it->dump() + ": not a number");
+          else if (type == Type::number && !std::isfinite(it->get<double>()))
+            add(key + " = " + it->dump() + ": not finite");
+          else if (type == Type::string && !it->is_string())
+            add(key + " = " + it->dump() + ": not a string");
+          else if (type == Type::boolean && !it->is_boolean())
+            add(key + " = " + it->dump() + ": not true or false");
+          else
+            row.cells[k] = it->is_string() ? it->get<std::string>() : it->dump();
+        }
+      return row;
     }
 
     std::string
@@ -407,14 +567,10 @@ namespace Sweep
       return q + "\"";
     }
 
-    const std::vector<std::string> summary_keys = {"n_particles",
-                                                   "peak_load_N",
-                                                   "nominal_strength_Pa",
-                                                   "platen_displacement_at_peak_m",
-                                                   "failure_scenario",
-                                                   "failed",
-                                                   "wall_time_s"};
-
+    /** sweep.csv: one row per variant. status is ok, failed (the run failed),
+     *  bad summary (the run exited 0 but its summary.json does not parse or a
+     *  value is missing, null, NaN or inf: that cell stays empty), interrupted
+     *  or not run (the sweep was stopped); problem says why a row is not ok. */
     void
     write_csv(const SweepSpec &s, const std::string &file)
     {
@@ -422,23 +578,19 @@ namespace Sweep
       out << "variant";
       for (const auto &v : s.variables)
         out << ',' << csv_field(v.path);
-      out << ",status,skipped,exit_code";
+      out << ",status,skipped,exit_code,problem";
       for (const auto &k : summary_keys)
-        out << ',' << k;
+        out << ',' << k.first;
       out << '\n';
       for (const auto &v : s.variants)
         {
           out << v.name;
           for (const auto &value : v.values)
             out << ',' << csv_field(value);
-          out << ',' << v.status << ',' << (v.skipped ? "yes" : "no") << ',' << v.exit_code;
-          const auto summary = v.status == "ok" ? read_summary(s.output + "/" + v.name + "/summary.json") :
-                                                  std::map<std::string, std::string>();
-          for (const auto &k : summary_keys)
-            {
-              const auto it = summary.find(k);
-              out << ',' << (it == summary.end() ? "" : csv_field(it->second));
-            }
+          out << ',' << v.status << ',' << (v.skipped ? "yes" : "no") << ',' << v.exit_code << ','
+              << csv_field(v.problem);
+          for (std::size_t k = 0; k < summary_keys.size(); ++k)
+            out << ',' << (k < v.summary.size() ? csv_field(v.summary[k]) : std::string());
           out << '\n';
         }
     }
@@ -455,6 +607,21 @@ namespace Sweep
         std::cout << "plot: " << s.output << "/sweep.png\n";
     }
   } // namespace
+
+  int
+  positive_integer(const std::string &text)
+  {
+    try
+      {
+        std::size_t used  = 0;
+        const int   value = std::stoi(text, &used);
+        return used == text.size() && value > 0 ? value : -1;
+      }
+    catch (const std::exception &)
+      {
+        return -1;
+      }
+  }
 
   int
   main(int argc, char **argv)
@@ -481,17 +648,7 @@ namespace Sweep
               output = v;
             else
               {
-                try
-                  {
-                    std::size_t used = 0;
-                    jobs             = std::stoi(v, &used);
-                    if (used != v.size())
-                      jobs = -1;
-                  }
-                catch (...)
-                  {
-                    jobs = -1;
-                  }
+                jobs = positive_integer(v);
                 if (jobs < 1)
                   {
                     std::cerr << "carneiro sweep: --jobs " << v << ": expected a positive integer\n";
@@ -549,32 +706,74 @@ namespace Sweep
         std::cout << (k ? ", " : " (") << s.variables[k].path << "=" << v.values[k];
       std::cout << "): " << what << std::endl;
     };
-    while (next < n || !running.empty())
+    // a run that exited 0 counts only with a summary.json that gives every column
+    auto collect = [&](Variant &v) {
+      const auto summary = read_summary(s.output + "/" + v.name + "/summary.json");
+      v.summary          = summary.cells;
+      v.status           = summary.problem.empty() ? "ok" : "bad summary";
+      v.problem          = summary.problem;
+    };
+
+    // SIGINT/SIGTERM: no new variant starts, the running ones get the same
+    // signal (they write checkpoints and exit 2), sweep.csv is written with
+    // their status, and the sweep exits 2
+    struct sigaction action = {};
+    action.sa_handler       = on_sweep_stop_signal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, nullptr);
+    sigaction(SIGTERM, &action, nullptr);
+    bool passed_on = false;
+    while ((next < n && stop_signal == 0) || !running.empty())
       {
-        while (next < n && running.size() < static_cast<std::size_t>(jobs))
+        while (stop_signal == 0 && next < n && running.size() < static_cast<std::size_t>(jobs))
           {
-            Variant &v = s.variants[next++];
-            if (finished_earlier(s, v))
+            Variant   &v       = s.variants[next++];
+            const auto earlier = earlier_run(s, v);
+            if (earlier.kind == Earlier::finished)
               {
-                v.status  = "ok";
                 v.skipped = true;
-                report(v, "skipped (finished earlier)");
+                collect(v);
+                report(v, v.status == "ok" ? "skipped (finished earlier)" :
+                                             "skipped (finished earlier), BAD SUMMARY: " + v.problem);
                 continue;
               }
+            v.resume = earlier.kind == Earlier::resumable;
+            if (v.resume)
+              std::cout << "  " << v.name << ": continuing the interrupted run from its checkpoint" << std::endl;
+            if (earlier.kind == Earlier::changed)
+              std::cout << "  " << v.name << ": the parameters changed since the earlier run (" << earlier.what
+                        << "): running it again" << std::endl;
             const pid_t pid = launch(s, v, exe);
             if (pid < 0)
               {
                 v.status    = "failed";
+                v.problem   = "could not start " + exe;
                 v.exit_code = 127;
                 report(v, "FAILED (could not start)");
                 continue;
               }
             running[pid] = {static_cast<std::size_t>(&v - s.variants.data()), clock::now()};
           }
+        if (stop_signal != 0 && !passed_on)
+          {
+            passed_on = true;
+            std::cout << "sweep: " << (stop_signal == SIGINT ? "SIGINT" : "SIGTERM") << " received: stopping the "
+                      << running.size() << " running variants (each writes a checkpoint)" << std::endl;
+            for (const auto &r : running)
+              kill(r.first, stop_signal);
+          }
         if (running.empty())
           continue;
         int         status = 0;
-        const pid_t pid    = waitpid(-1, &status, 0);
+        const pid_t pid    = waitpid(-1, &status, WNOHANG);
+        if (pid == 0)
+          {
+            // polled rather than blocking: a signal that came between the
+            // check above and a blocking wait would be passed on only when a
+            // variant ends
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+            continue;
+          }
         if (pid < 0)
           {
             if (errno == EINTR)
@@ -589,23 +788,39 @@ namespace Sweep
         const double seconds = std::chrono::duration<double>(clock::now() - it->second.second).count();
         running.erase(it);
         v.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        const std::string dir = s.output + "/" + v.name;
+        const std::string  dir = s.output + "/" + v.name;
         std::ostringstream time;
         time << std::fixed << std::setprecision(1) << seconds << " s";
         if (v.exit_code == 0 && fs::exists(dir + "/summary.json"))
           {
-            v.status = "ok";
-            report(v, "ok (" + time.str() + ")");
+            collect(v);
+            report(v, (v.status == "ok" ? "ok (" : "BAD SUMMARY (") + time.str() + ")" +
+                        (v.problem.empty() ? "" : ": " + v.problem));
+          }
+        else if (passed_on)
+          {
+            v.status  = "interrupted";
+            v.problem = fs::exists(Coupling::checkpoint_file(dir)) ? "interrupted; checkpoint written" :
+                                                                      "interrupted before its first checkpoint";
+            report(v, "interrupted, exit code " + std::to_string(v.exit_code) + " (" + time.str() +
+                        "): " + v.problem);
           }
         else
           {
             v.status = "failed";
             if (v.exit_code == 0)
               v.exit_code = 2; // exited 0 without a summary
-            report(v, "FAILED, exit code " + std::to_string(v.exit_code) + " (" + time.str() +
-                        "): " + last_line(dir + "/run.log") + "  [log: " + dir + "/run.log]");
+            v.problem = last_line(dir + "/run.log");
+            report(v, "FAILED, exit code " + std::to_string(v.exit_code) + " (" + time.str() + "): " + v.problem +
+                        "  [log: " + dir + "/run.log]");
           }
       }
+    for (auto &v : s.variants)
+      if (v.status.empty())
+        {
+          v.status  = "not run";
+          v.problem = "the sweep was interrupted before it started";
+        }
 
     write_csv(s, s.output + "/sweep.csv");
     std::size_t failed = 0, skipped = 0;
@@ -615,10 +830,18 @@ namespace Sweep
         skipped += v.skipped;
       }
     std::cout << "sweep: " << n - failed << " ok (" << skipped << " finished earlier), " << failed
-              << " failed; table: " << s.output << "/sweep.csv\n";
+              << " not ok; table: " << s.output << "/sweep.csv\n";
     for (const auto &v : s.variants)
       if (v.status != "ok")
-        std::cout << "  failed: " << v.name << " (exit code " << v.exit_code << ")\n";
+        std::cout << "  " << v.status << ": " << v.name << " (exit code " << v.exit_code << "): " << v.problem
+                  << "\n";
+    if (passed_on)
+      {
+        std::cout << "sweep: interrupted; run the same command again to complete it (interrupted variants "
+                     "continue from their checkpoints, finished ones are skipped)"
+                  << std::endl;
+        return 2;
+      }
     plot(s);
     return failed == 0 ? 0 : 2;
   }

@@ -1,13 +1,18 @@
 #!/usr/bin/env bash
-# A run interrupted by SIGINT and resumed with --resume gives the same
+# A run interrupted by SIGINT (or SIGTERM) and resumed with --resume gives the same
 # summary.json numbers, statistics.csv and events.csv as an uninterrupted run,
 # and the checkpoint is refused by another scene.  With STEP the first run is
 # stopped by the step limit (Loading/Maximum steps = STEP, which writes a
 # checkpoint too) instead of SIGINT: a chosen moment, e.g. after an event whose
-# record must come back from the checkpoint.
-# usage: resume_test.sh CARNEIRO PRM WORKDIR [STEP]
+# record must come back from the checkpoint.  With INT or TERM the run is
+# stopped by that signal (default INT) during its loading stage.
+# usage: resume_test.sh CARNEIRO PRM WORKDIR [STEP|INT|TERM]
 set -euo pipefail
-carneiro=$1 prm=$2 work=$3 stop_step=${4:-}
+carneiro=$1 prm=$2 work=$3 stop_step=${4:-} signal=INT
+case $stop_step in
+  INT | TERM) signal=$stop_step stop_step= ;;
+  '' | *[!0-9]*) [ -z "$stop_step" ] || { echo "usage: resume_test.sh CARNEIRO PRM WORKDIR [STEP|INT|TERM]"; exit 1; } ;;
+esac
 json=$(cd "$(dirname "$0")" && pwd)/json_value.py
 rm -rf "$work" && mkdir -p "$work"
 common=(--threads 1 --set "Output/Write VTU=false" --set "Output/Quiet=true" --set "Output/Plots=false" --set "Packing/Save to=")
@@ -29,9 +34,9 @@ else
     if [ -s "$work/cut/events.csv" ] || [ $i -eq 200 ]; then break; fi
   done
   sleep 1
-  kill -INT $pid
+  kill -$signal $pid
   rc=0; wait $pid || rc=$?
-  if [ $rc -ne 2 ]; then echo "interrupted run exited with $rc, expected 2"; cat "$work/cut.log"; exit 1; fi
+  if [ $rc -ne 2 ]; then echo "run interrupted by SIG$signal exited with $rc, expected 2"; cat "$work/cut.log"; exit 1; fi
   grep -q "interrupted at step" "$work/cut.log" || { echo "no interruption message"; cat "$work/cut.log"; exit 1; }
   resume_set=()
 fi
@@ -47,7 +52,8 @@ python3 "$json" --same "$work/full/summary.json" "$work/cut/summary.json" --igno
   { echo "summary.json differs"; exit 1; }
 diff "$work/full/statistics.csv" "$work/cut/statistics.csv" > /dev/null || { echo "statistics.csv differs"; exit 1; }
 diff "$work/full/events.csv" "$work/cut/events.csv" > /dev/null || { echo "events.csv differs"; exit 1; }
-echo "interrupted at $(grep -o 'step [0-9]*' "$work/cut.log" | head -1), resumed: identical results"
+how="by SIG$signal"; [ -z "$stop_step" ] || how="by the step limit"
+echo "interrupted $how at $(grep -o 'step [0-9]*' "$work/cut.log" | head -1), resumed: identical results"
 # a checkpoint is refused by another scene (exit 1, a message naming the checkpoint)
 other="direct tension"
 if grep -qE '^[[:space:]]*set Scene[[:space:]]*=[[:space:]]*(uniaxial compression|direct tension)' "$prm"; then other=brazilian; fi
