@@ -6,7 +6,8 @@
  *   carneiro --print-parameters     every entry with its documentation and range
  *   carneiro --help | --version
  *
- * Exit codes: 0 success; 1 bad input (nothing run); 2 the run failed.
+ * Exit codes: 0 success; 1 bad input (nothing run); 2 the run failed, or was
+ * interrupted by SIGINT/SIGTERM (checkpoint written; --resume DIR continues it).
  */
 #include "scenes.h"
 #include "sweep.h"
@@ -42,11 +43,13 @@ namespace
     "  --set Section/Entry=value     override an entry of the file (repeatable)\n"
     "  --threads N                   threads for the particle loops (default: all cores)\n"
     "  --resume DIR                  continue the run in DIR from its checkpoint (DIR/parameters.prm\n"
-    "                                and DIR/checkpoint.h5; --set may change e.g. Loading/Maximum steps)\n"
+    "                                and DIR/checkpoint.h5; --set may change e.g. Loading/Maximum steps;\n"
+    "                                no parameter file and no --output: the run stays in DIR)\n"
     "  --print-parameters            print every entry with its documentation and allowed values\n"
     "  --help, -h                    this text\n"
     "  --version                     version, commit, build type, compiler and threads\n"
-    "Exit codes: 0 success, 1 bad input, 2 the run failed.\n";
+    "Exit codes: 0 success, 1 bad input (nothing run), 2 the run failed or was interrupted (SIGINT or\n"
+    "SIGTERM: it writes a checkpoint; continue with --resume DIR).\n";
 
   /** Set by SIGINT/SIGTERM: the run writes a checkpoint and stops. */
   volatile std::sig_atomic_t stop_requested = 0;
