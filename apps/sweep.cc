@@ -20,7 +20,6 @@
 
 #include <cerrno>
 #include <chrono>
-#include <cmath>
 #include <csignal>
 #include <cstring>
 #include <cstdlib>
@@ -498,9 +497,9 @@ namespace Sweep
 
     /** The summary_keys cells of a variant's row, empty where a value is
      *  missing or unusable, and what was wrong: a summary.json that does not
-     *  parse (NaN and Infinity are not JSON), a missing key, null (a
-     *  non-finite number as the scenes write it), a value out of the double
-     *  range, or a value of another type. */
+     *  parse (NaN and Infinity are not JSON, and 1e999 overflows: the parser
+     *  refuses them, so a number it returns is finite), a missing key, null (a
+     *  non-finite number as the scenes write it), or a value of another type. */
     struct SummaryRow
     {
       std::vector<std::string> cells;
@@ -544,8 +543,6 @@ namespace Sweep
             add(key + " is null (not a finite number)");
           else if (type == Type::number && !it->is_number())
             add(key + " = " + it->dump() + ": not a number");
-          else if (type == Type::number && !std::isfinite(it->get<double>()))
-            add(key + " = " + it->dump() + ": not finite");
           else if (type == Type::string && !it->is_string())
             add(key + " = " + it->dump() + ": not a string");
           else if (type == Type::boolean && !it->is_boolean())

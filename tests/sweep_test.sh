@@ -52,13 +52,15 @@ rc=$?; cat "$work/again.log"
 cp "$csv" "$work/beta_full.csv"
 
 # 2a. a summary.json that does not parse (NaN is not JSON), or that holds null
-# (a non-finite number as the scenes write it) or a value of another type: the
-# cell stays empty, status "bad summary", problem names the key, exit code 2
+# (a non-finite number as the scenes write it), a value of another type or
+# lacks a key: the cell stays empty, status "bad summary", problem names the
+# key, exit code 2
 for v in variant_001 variant_002; do cp "$work/beta/$v/summary.json" "$work/$v.summary.json"; done
 python3 -c 'import json, sys
 d = json.load(open(sys.argv[1]))
 d["peak_load_N"] = None
 d["failed"] = "yes"
+del d["platen_displacement_at_peak_m"]
 json.dump(d, open(sys.argv[1], "w"), indent=2)' "$work/beta/variant_001/summary.json"
 python3 -c 'import json, sys
 d = json.load(open(sys.argv[1]))
@@ -76,6 +78,8 @@ done
   fail "variant_001: the good values of a bad summary are lost"
 grep -q "peak_load_N is null" <<< "$(cell "$csv" variant_001 problem)" || fail "variant_001: problem does not name peak_load_N"
 grep -q "failed" <<< "$(cell "$csv" variant_001 problem)" || fail "variant_001: problem does not name failed"
+grep -q "platen_displacement_at_peak_m missing" <<< "$(cell "$csv" variant_001 problem)" ||
+  fail "variant_001: problem does not name the missing key"
 [ -z "$(cell "$csv" variant_002 nominal_strength_Pa)" ] || fail "variant_002: NaN gave a number"
 grep -q "does not parse" <<< "$(cell "$csv" variant_002 problem)" || fail "variant_002: problem does not say the summary does not parse"
 for v in variant_001 variant_002; do cp "$work/$v.summary.json" "$work/beta/$v/summary.json"; done
@@ -178,4 +182,24 @@ rc=$?; cat "$work/cut_again.log"
 [ "$(grep -c 'continuing the interrupted run from its checkpoint' "$work/cut_again.log")" -eq 2 ] ||
   fail "the interrupted variants did not continue from their checkpoints"
 same_table "$work/beta_full.csv" "$work/cut/sweep.csv" || fail "the completed sweep differs from the uninterrupted one"
+
+# 6. SIGTERM while the first of two variants starts (--jobs 1; a missing packing
+# file keeps the runs short): the second is "not run" and never started
+cat > "$work/short.prm" <<PRM
+set Base scene = $src/apps/brazilian_2d.prm
+set Fixed = Disk/Diameter=0.02; Output/Write VTU=false; Output/Plots=false; Output/Quiet=true; Packing/Source=hdf5; Packing/File=$work/nonexistent.h5
+subsection Variables
+  set Variable 1 = Material/Bond/Softening coefficient: 0.05, 0.2
+end
+PRM
+"$carneiro" sweep "$work/short.prm" --jobs 1 --output "$work/short" > "$work/short.log" 2>&1 &
+pid=$!
+for i in $(seq 1 200); do [ -e "$work/short/variant_001/run.log" ] && break; sleep 0.02; done
+kill -TERM $pid
+rc=0; wait $pid || rc=$?
+cat "$work/short.log"
+[ $rc -eq 2 ] || fail "sweep interrupted during its first variant exited with $rc, expected 2"
+[ "$(cell "$work/short/sweep.csv" variant_001 status)" = interrupted ] || { cat "$work/short/sweep.csv"; fail "variant_001 not interrupted"; }
+[ "$(cell "$work/short/sweep.csv" variant_002 status)" = "not run" ] || { cat "$work/short/sweep.csv"; fail "variant_002 not 'not run'"; }
+[ ! -e "$work/short/variant_002" ] || fail "variant_002 was started after the signal"
 echo "sweep test passed"
