@@ -28,7 +28,12 @@ def main(csv_path, png_path, n_variables):
     variables = header[1:1 + n_variables]
     status = header.index("status")
     strength = header.index("nominal_strength_Pa")
-    rows = [r for r in rows if r[status] == "ok" and as_number(r[strength]) is not None]
+    # runs that are not valid (summary.json "valid": stopped before failing, not quasi-static,
+    # energy error) are left out and counted in the title
+    valid = header.index("valid") if "valid" in header else None
+    ok = [r for r in rows if r[status] == "ok" and as_number(r[strength]) is not None]
+    rows = [r for r in ok if valid is None or r[valid] == "true"]
+    n_invalid = len(ok) - len(rows)
     xs_all = [r[1] for r in rows]
     numeric = all(as_number(x) is not None for x in xs_all)
     categories = sorted(set(xs_all), key=xs_all.index)
@@ -49,7 +54,7 @@ def main(csv_path, png_path, n_variables):
         ax.set_xticks(range(len(categories)), categories)
     ax.set_xlabel(variables[0] if variables else "variant")
     ax.set_ylabel("nominal strength 2P/(pi D t) [MPa]")
-    ax.set_title(f"sweep: {len(rows)} variants ok")
+    ax.set_title(f"sweep: {len(rows)} variants ok" + (f", {n_invalid} not valid (left out)" if n_invalid else ""))
     ax.grid(alpha=0.3)
     if len(lines) > 1:
         ax.legend(fontsize="small")

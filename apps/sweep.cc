@@ -493,6 +493,7 @@ namespace Sweep
                                                                    {"platen_displacement_at_peak_m", Type::number},
                                                                    {"failure_scenario", Type::string},
                                                                    {"failed", Type::boolean},
+                                                                   {"valid", Type::boolean},
                                                                    {"wall_time_s", Type::number}};
 
     /** The summary_keys cells of a variant's row, empty where a value is

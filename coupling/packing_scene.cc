@@ -268,6 +268,9 @@ namespace Coupling
     s.add("genesis_steps", static_cast<std::size_t>(report.steps));
     s.add("time_step_s", a.time_step());
     s.add("wall_time_s", wall);
+    // the genesis refuses a packing it cannot make (locked-in stress, memory): one written is valid
+    s.add("valid", true);
+    s.add("validity_reasons", std::vector<std::string>{});
     s.write(p.shared.output_directory + "/summary.json");
     return report;
   }
