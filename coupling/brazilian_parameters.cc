@@ -117,6 +117,14 @@ namespace Coupling
                       "generate: dense random packing from the entries below; hdf5: a packing saved by Carneiro; "
                       "text: one particle per line 'x y r' (2D) or 'x y z r' (3D), metres, bonded here.");
     prm.declare_entry("File", "", FileName(), "Packing file for Source = hdf5 or text.");
+    prm.declare_entry("Imported overlaps", "keep", Selection("keep|stress free"),
+                      "Source = hdf5 or text: what the overlaps of the packing read mean. keep: contact forces "
+                      "K_n delta locked in (a packing made by another program typically overlaps by 0.1-1 % of "
+                      "the radius: tens of MPa); the packing is relaxed on a copy as the genesis does after "
+                      "bonding and refused if more than 5 % of its bonds break. stress free: each initial "
+                      "overlap delta_0 is the contact's reference, normal force K_n max(0, delta - delta_0), "
+                      "remembered while the pair touches and forgotten when it separates (PFC's linear contact "
+                      "with a reference gap): the packing starts unstressed.");
     prm.declare_entry("Save to", "", FileName(), "Save the generated packing (HDF5) to this file; empty: do not.");
     prm.declare_entry("Position perturbation", "0", Double(0., 1e-3),
                       "Displace every particle by up to this fraction of its radius (uniform random per component) "
@@ -238,6 +246,8 @@ namespace Coupling
     save_packing_file = prm.get("Save to");
     position_perturbation = prm.get_double("Position perturbation");
     perturbation_seed     = prm.get_integer("Perturbation seed");
+    imported_overlaps =
+      prm.get("Imported overlaps") == "keep" ? ImportedOverlaps::keep : ImportedOverlaps::stress_free;
     prm.leave_subsection();
     AssertThrow(packing_source == PackingSource::generate || !packing_file.empty(),
                 dealii::ExcMessage("Packing/Source = " + source + " needs Packing/File (now empty)."));

@@ -67,6 +67,18 @@ namespace Coupling
      *  (tests/reference: the spread it causes bounds the reference tolerances). 0: none. */
     double                  position_perturbation = 0.;
     unsigned int            perturbation_seed     = 1;
+    /** Packing/Imported overlaps: what the overlaps of a packing read from a
+     *  file (Source = hdf5 or text) mean.  keep: locked-in contact forces (the
+     *  packing is refused if their relaxation breaks more than
+     *  DEM::max_genesis_broken_fraction of the bonds); stress free: each
+     *  initial overlap is its contact's reference (normal force K_n max(0,
+     *  delta - delta_0), DEM::BondedAssembly::set_contact_reference_overlaps()). */
+    enum class ImportedOverlaps
+    {
+      keep,
+      stress_free
+    };
+    ImportedOverlaps        imported_overlaps = ImportedOverlaps::keep;
     DEM::PackingParameters  packing;
     DEM::Material           material;
     double                  local_damping    = 0.7;

@@ -3,13 +3,17 @@
 #include <dem/parameters.h>
 #include <dem/particle_io.h>
 
+#include <nlohmann/json.hpp>
+
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/parameter_handler.h>
 
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <random>
+#include <sstream>
 
 namespace Coupling
 {
@@ -152,6 +156,64 @@ namespace Coupling
     return p;
   }
 
+  namespace
+  {
+    std::string
+    source_name(const BrazilianParameters &shared)
+    {
+      return shared.packing_source == BrazilianParameters::PackingSource::hdf5 ? "hdf5" : "text";
+    }
+
+    /** Overlap statistics line of a packing read from a file. */
+    std::string
+    overlap_line(const DEM::ImportedOverlapStatistics &s)
+    {
+      std::ostringstream m;
+      m << s.n_overlapping_pairs << " overlapping pairs, overlap/smaller radius median " << s.median_overlap
+        << ", 95th percentile " << s.p95_overlap << ", max " << s.max_overlap << "; mean stress "
+        << s.mean_stress << " Pa";
+      return m.str();
+    }
+
+    /**
+     * Packing/Imported overlaps on a packing read from a file: references
+     * (stress free), statistics, and the genesis's locked-in-stress check
+     * (refusal when more than DEM::max_genesis_broken_fraction of the bonds
+     * break while it relaxes).
+     */
+    template <int dim>
+    DEM::ImportedOverlapStatistics
+    check_imported(const BrazilianParameters &shared, DEM::BondedAssembly<dim> &a)
+    {
+      const bool stress_free = shared.imported_overlaps == BrazilianParameters::ImportedOverlaps::stress_free;
+      if (stress_free)
+        a.set_contact_reference_overlaps();
+      const auto s = DEM::check_imported_packing<dim>(a);
+      if (!shared.quiet)
+        std::cout << "Imported packing (Packing/Source = " << source_name(shared) << ", Imported overlaps = "
+                  << (stress_free ? "stress free" : "keep") << "): " << overlap_line(s) << "; check relaxation: "
+                  << s.n_broken << " of " << s.n_bonds << " bonds broke in " << s.relaxation_steps << " steps"
+                  << std::endl;
+      if (s.n_bonds > 0 && s.n_broken > DEM::max_genesis_broken_fraction * s.n_bonds)
+        {
+          std::ostringstream m;
+          m << "Packing/Imported overlaps = " << (stress_free ? "stress free" : "keep") << ": " << s.n_broken
+            << " of " << s.n_bonds << " bonds (" << 100. * s.broken_fraction << " %, more than "
+            << 100. * DEM::max_genesis_broken_fraction << " %) broke while the locked-in contact forces of the "
+            << "packing read with Packing/Source = " << source_name(shared) << " (File '" << shared.packing_file
+            << "': " << overlap_line(s) << ") relaxed before any loading, as the genesis checks after bonding. ";
+          if (stress_free)
+            m << "The bonds cannot hold the packing even without its overlaps: raise Material/Bond strengths or "
+                 "check the file.";
+          else
+            m << "Set Packing/Imported overlaps = stress free (each initial overlap becomes its contact's "
+                 "reference: the packing starts unstressed), or remove the overlaps from the file.";
+          AssertThrow(false, dealii::ExcMessage(m.str()));
+        }
+      return s;
+    }
+  } // namespace
+
   template <int dim>
   DEM::PackingReport
   make_specimen(const BrazilianParameters &shared, const SpecimenParameters &specimen,
@@ -203,9 +265,28 @@ namespace Coupling
           for (int d = 0; d < dim; ++d)
             P.position[i][d] += shared.position_perturbation * P.radius[i] * u(random);
       }
+    // the check sees the packing the run starts from (perturbed, if asked)
+    if (shared.packing_source != Source::generate)
+      report.imported = check_imported<dim>(shared, a);
     report.n_particles = a.particles.size();
     report.n_bonds     = a.bonds.size();
     return report;
+  }
+
+  void
+  add_imported_overlap_summary(nlohmann::ordered_json &summary, const DEM::ImportedOverlapStatistics &s)
+  {
+    if (!s.checked)
+      return;
+    // nlohmann writes NaN (no overlaps, no bonds) as null
+    summary["imported_overlapping_pairs"]        = s.n_overlapping_pairs;
+    summary["imported_median_overlap"]           = s.median_overlap;
+    summary["imported_p95_overlap"]              = s.p95_overlap;
+    summary["imported_max_overlap"]              = s.max_overlap;
+    summary["imported_mean_stress_Pa"]           = s.mean_stress;
+    summary["imported_check_broken_bonds"]       = s.n_broken;
+    summary["imported_check_broken_fraction"]    = s.broken_fraction;
+    summary["imported_check_relaxation_steps"]   = s.relaxation_steps;
   }
 
   void

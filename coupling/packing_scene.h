@@ -14,6 +14,8 @@
 #include <dem/assembly.h>
 #include <dem/packing.h>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <string>
 
 namespace dealii
@@ -72,13 +74,30 @@ namespace Coupling
    * (Packing/Source = generate; saved to Packing/Save to if set), or load an
    * HDF5 packing (its stored shape must be @p specimen's) or a text packing
    * (bonded here).  Returns what the genesis achieved (for loaded packings:
-   * the numbers stored in the file, and the counts).
+   * the numbers stored in the file, the counts and the overlap statistics).
+   * A loaded packing gets the genesis's locked-in-stress check
+   * (DEM::check_imported_packing(), on a copy) after Packing/Imported
+   * overlaps is applied, and is refused if its relaxation breaks more than
+   * DEM::max_genesis_broken_fraction of the bonds; not quiet: the statistics
+   * are printed.
    * @throws dealii::ExceptionBase naming the file or entry on bad input.
    */
   template <int dim>
   DEM::PackingReport
   make_specimen(const BrazilianParameters &shared, const SpecimenParameters &specimen,
                 DEM::BondedAssembly<dim> &assembly);
+
+  /**
+   * Add the overlap statistics of a packing read from a file (@p statistics
+   * = PackingReport::imported of make_specimen()) to a scene's @p summary:
+   * imported_overlapping_pairs, imported_median_overlap, imported_p95_overlap,
+   * imported_max_overlap (over the smaller radius), imported_mean_stress_Pa,
+   * imported_check_broken_bonds, imported_check_broken_fraction,
+   * imported_check_relaxation_steps; undefined values as null.  Nothing for a
+   * generated packing (statistics.checked false).
+   */
+  void
+  add_imported_overlap_summary(nlohmann::ordered_json &summary, const DEM::ImportedOverlapStatistics &statistics);
 
   /** Engine settings (DEM subsection and the 2D thickness) of the shared parameters. */
   template <int dim>

@@ -130,6 +130,10 @@ namespace DEM
     mean_r = n > 0 ? mean_r / n : 1.;
     neighbors_.set_skin(settings_.skin_fraction * mean_r);
     contact_state_.clear(); // history of a new configuration starts afresh
+    // reference overlaps belong to the packing, not to the history: carried
+    // to the rebuilt pair list (update_neighbors) unless the particles changed
+    if (neighbors_.reference_positions().size() != n)
+      contact_reference_overlap_.clear();
     wall_candidates_.clear();
     wall_state_.clear();
     update_neighbors(true);
@@ -228,6 +232,11 @@ namespace DEM
           contact_state_ = transfer_history(neighbors_.previous_pairs(), contact_state_, neighbors_.pairs());
         else
           contact_state_.assign(neighbors_.pairs().size(), PointContactState<dim>());
+        if (!contact_reference_overlap_.empty())
+          contact_reference_overlap_ =
+            contact_reference_overlap_.size() == neighbors_.previous_pairs().size() ?
+              transfer_history(neighbors_.previous_pairs(), contact_reference_overlap_, neighbors_.pairs()) :
+              std::vector<double>();
         neighbors_.release_previous_pairs();
         csr_valid_ = false;
       }
@@ -288,6 +297,34 @@ namespace DEM
       }
     initialize();
     return bonds.size();
+  }
+
+  template <int dim>
+  std::size_t
+  BondedAssembly<dim>::set_contact_reference_overlaps()
+  {
+    const auto &pairs = neighbors_.pairs();
+    AssertThrow(neighbors_.reference_positions().size() == particles.size(),
+                dealii::ExcMessage("set_contact_reference_overlaps() needs an initialized assembly."));
+    contact_reference_overlap_.assign(pairs.size(), 0.);
+    std::size_t n_overlapping = 0;
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      {
+        const auto   a = pairs[k].first, b = pairs[k].second;
+        const double d = (particles.position[b] - particles.position[a]).norm();
+        // the same gap as the force loop computes, so that gap + delta_0 is exactly 0
+        const double gap = d - (particles.radius[a] + particles.radius[b]);
+        if (gap < 0.)
+          {
+            contact_reference_overlap_[k] = -gap;
+            ++n_overlapping;
+          }
+      }
+    if (n_overlapping == 0)
+      contact_reference_overlap_.clear();
+    // the forces of the current step without the locked-in part
+    compute_forces();
+    return n_overlapping;
   }
 
   template <int dim>
@@ -527,6 +564,8 @@ namespace DEM
       }
     auto &sums = chunk_sums_;
     sums.assign(ncc, {{0., 0., 0., 0.}});
+    // reference overlaps (imported packings only): null without, one test per pair
+    double *const reference = contact_reference_overlap_.empty() ? nullptr : contact_reference_overlap_.data();
 #pragma omp parallel for schedule(static) if (!scatter)
     for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(ncc); ++c)
       {
@@ -539,7 +578,22 @@ namespace DEM
             const double        rsum = r[a] + r[b];
             const double        d2   = dx.norm_square();
             auto &              st   = contact_state_[k];
-            if (d2 >= rsum * rsum)
+            bool                open = d2 >= rsum * rsum;
+            double              d = 0., gap = 0., normal_gap = 0.;
+            if (open)
+              {
+                if (reference)
+                  reference[k] = 0.; // separated: a later contact starts without reference
+              }
+            else
+              {
+                d   = std::sqrt(d2);
+                gap = d - rsum;
+                // normal force K_n max(0, delta - delta_0): the law sees gap + delta_0
+                normal_gap = reference ? gap + reference[k] : gap;
+                open       = reference && !(normal_gap < 0.);
+              }
+            if (open)
               {
                 if (st.shear_force.norm_square() > 0.)
                   {
@@ -555,9 +609,7 @@ namespace DEM
                   }
                 continue;
               }
-            const double      d       = std::sqrt(d2);
             const Vector<dim> nrm     = dx / d;
-            const double      gap     = d - rsum;
             const double      lever_a = r[a] + 0.5 * gap, lever_b = r[b] + 0.5 * gap;
             const Vector<dim> vrel =
               v[b] + cross(w[b], (-lever_b) * nrm) - v[a] - cross(w[a], lever_a * nrm);
@@ -566,7 +618,7 @@ namespace DEM
             const auto &      m  = materials_[particles.material[a]];
             const auto        s  = contact_stiffness<dim>(m.contact, r[a], r[b], t);
             st.shear_force       = rotate_into_plane<dim>(st.shear_force, nrm, spin_about(w[a], w[b], nrm, dt));
-            const auto resp      = evaluate_point_contact<dim>(s, m.contact.friction, gap, nrm, vs * dt, st);
+            const auto resp      = evaluate_point_contact<dim>(s, m.contact.friction, normal_gap, nrm, vs * dt, st);
             // bridging weight of the pair (exactly 1 without weights)
             const double wp      = pair_weight(a, b);
             Vector<dim> f        = wp * resp.force;
@@ -962,8 +1014,8 @@ namespace DEM
     for (std::size_t k = 0; k < neighbors_.pairs().size(); ++k)
       {
         const auto   a = neighbors_.pairs()[k].first, b = neighbors_.pairs()[k].second;
-        const double gap = (particles.position[b] - particles.position[a]).norm() - particles.radius[a] -
-                           particles.radius[b];
+        const double gap = force_gap(k, (particles.position[b] - particles.position[a]).norm() -
+                                            particles.radius[a] - particles.radius[b]);
         if (gap >= 0.)
           continue;
         const auto &m = materials_[particles.material[a]];
@@ -1093,7 +1145,7 @@ namespace DEM
       {
         const auto        a = neighbors_.pairs()[k].first, b = neighbors_.pairs()[k].second;
         const Vector<dim> L = P.position[b] - P.position[a];
-        const double      d = L.norm(), gap = d - P.radius[a] - P.radius[b];
+        const double      d = L.norm(), gap = force_gap(k, d - P.radius[a] - P.radius[b]);
         if (gap >= 0.)
           continue;
         const auto s = contact_stiffness<dim>(materials_[P.material[a]].contact, P.radius[a], P.radius[b], t);
@@ -1179,6 +1231,7 @@ namespace DEM
            bond_flags_.capacity() +
            bond_entries_.capacity() * sizeof(std::uint32_t) + bond_offsets_.capacity() * sizeof(std::uint32_t) +
            contact_state_.capacity() * sizeof(PointContactState<dim>) +
+           contact_reference_overlap_.capacity() * sizeof(double) +
            contact_force_.capacity() * sizeof(Vector<dim>) + contact_torque_.capacity() * sizeof(contact_torque_[0]) +
            contact_entries_.capacity() * sizeof(std::uint32_t) + contact_offsets_.capacity() * sizeof(std::uint32_t) +
            neighbors_.memory_consumption();

@@ -347,6 +347,40 @@ namespace DEM
       return contact_state_;
     }
 
+    /** @name Reference overlaps of imported packings (Packing/Imported overlaps = stress free)
+     *
+     * Law: the normal force of a point contact is K_n max(0, delta - delta_0)
+     * (compressive), delta = R_a + R_b - d the overlap and delta_0 >= 0 the
+     * pair's reference overlap; the shear force and friction act only while
+     * that force is non-zero.  delta_0 is the overlap of the pair when
+     * set_contact_reference_overlaps() was called (a packing made by another
+     * program, whose small overlaps would otherwise be locked-in contact
+     * forces: the contact is force free at the imported configuration, as
+     * PFC's linear parallel bond model with a gap/overlap reference).  It is
+     * remembered per particle pair while the pair stays in contact (d <
+     * R_a + R_b, force or not) and is set to 0 when the pair separates: a
+     * pair that re-contacts later is an ordinary contact (delta_0 = 0).  The
+     * force is continuous throughout (zero at delta = delta_0 and at
+     * separation), so the energy balance holds.  Kept across neighbour-list
+     * rebuilds, initialize() (while the number of particles is unchanged) and
+     * checkpoints.  Without references (the default) the vector is empty and
+     * the force loop tests one pointer per pair: results are bit-identical
+     * to an assembly without this feature.
+     */
+    //@{
+    /** Store every current overlap max(0, -gap) as its pair's reference
+     *  delta_0 (call after initialize() or install_bonds()); returns the
+     *  number of pairs with delta_0 > 0 (none: the references are removed). */
+    std::size_t
+    set_contact_reference_overlaps();
+    /** Reference overlaps delta_0 (m), aligned with contact_pairs(); empty: none. */
+    const std::vector<double> &
+    contact_reference_overlaps() const
+    {
+      return contact_reference_overlap_;
+    }
+    //@}
+
     /**
      * Checkpoint: write everything needed to continue this run exactly —
      * particles (with forces), bonds, walls, contact list and history, the
@@ -408,6 +442,14 @@ namespace DEM
 
     NeighborList<dim>                   neighbors_;
     std::vector<PointContactState<dim>> contact_state_;
+    /** delta_0 per candidate pair (see set_contact_reference_overlaps()); empty: none. */
+    std::vector<double> contact_reference_overlap_;
+    /** Gap that the normal force sees: gap + delta_0 of pair @p k (@p gap without references). */
+    double
+    force_gap(const std::size_t k, const double gap) const
+    {
+      return contact_reference_overlap_.empty() ? gap : gap + contact_reference_overlap_[k];
+    }
     /** Per-pair force on b and torques on a and b: only with several threads,
      *  for the gather.  Measurements rebuild forces from the states instead. */
     std::vector<Vector<dim>>                       contact_force_, bond_force_;

@@ -155,6 +155,8 @@ namespace DEM
       for (const auto &s : contact_state_)
         contact_shear.push_back(s.shear_force);
       out.write_rows(e, "contact_shear_force", contact_shear);
+      // reference overlaps delta_0 of an imported stress-free packing, aligned with the pairs (empty without)
+      out.write_rows(e, "contact_reference_overlap", contact_reference_overlap_);
       out.write_rows(e, "reference_position", neighbors_.reference_positions());
       std::vector<std::uint32_t> cw, cp;
       std::vector<Vector<dim>>   wall_shear;
@@ -295,6 +297,11 @@ namespace DEM
     std::vector<Vector<dim>> contact_shear, reference;
     in.read_rows("/engine/contact_shear_force", pa.size(), "the pairs", contact_shear);
     in.read_rows("/engine/reference_position", n, "the positions", reference);
+    std::vector<double> reference_overlap; // absent in checkpoints of older versions: none
+    if (H5Lexists(engine.get(), "contact_reference_overlap", H5P_DEFAULT) > 0)
+      reference_overlap = read_all<double>(in, "/engine/contact_reference_overlap");
+    in.check_content(reference_overlap.empty() || reference_overlap.size() == pa.size(),
+                     "the contact reference overlaps are damaged");
     const auto cw = read_all<std::uint32_t>(in, "/engine/wall_candidate_wall");
     std::vector<std::uint32_t> cp;
     std::vector<Vector<dim>>   wall_shear, wall_reference;
@@ -370,6 +377,7 @@ namespace DEM
     contact_state_.resize(pairs.size());
     for (std::size_t k = 0; k < pairs.size(); ++k)
       contact_state_[k].shear_force = contact_shear[k];
+    contact_reference_overlap_ = std::move(reference_overlap);
     wall_candidates_.resize(cw.size());
     wall_state_.resize(cw.size());
     for (std::size_t c = 0; c < cw.size(); ++c)

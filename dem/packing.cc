@@ -212,6 +212,58 @@ namespace DEM
   }
 
   template <int dim>
+  ImportedOverlapStatistics
+  check_imported_packing(const BondedAssembly<dim> &a)
+  {
+    ImportedOverlapStatistics s;
+    s.checked = true;
+    const auto &P = a.particles;
+    AssertThrow(P.size() > 0, dealii::ExcMessage("A packing without particles cannot be checked."));
+    // every overlapping pair is a candidate pair of the (initialized) contact list
+    std::vector<double> overlap;
+    for (const auto &pr : a.contact_pairs())
+      {
+        const double ra = P.radius[pr.first], rb = P.radius[pr.second];
+        const double delta = ra + rb - (P.position[pr.second] - P.position[pr.first]).norm();
+        if (delta > 0.)
+          overlap.push_back(delta / std::min(ra, rb));
+      }
+    s.n_overlapping_pairs = overlap.size();
+    if (!overlap.empty())
+      {
+        std::sort(overlap.begin(), overlap.end());
+        const std::size_t n = overlap.size();
+        s.median_overlap    = n % 2 == 1 ? overlap[n / 2] : 0.5 * (overlap[n / 2 - 1] + overlap[n / 2]);
+        s.p95_overlap = overlap[static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(n))) - 1];
+        s.max_overlap = overlap.back();
+      }
+    {
+      // central region of the particles' bounding box (the vessel of a file is unknown)
+      Vector<dim> lo = P.position[0], hi = P.position[0];
+      for (const auto &x : P.position)
+        for (int d = 0; d < dim; ++d)
+          {
+            lo[d] = std::min(lo[d], x[d]);
+            hi[d] = std::max(hi[d], x[d]);
+          }
+      double radius = std::numeric_limits<double>::infinity();
+      for (int d = 0; d < dim; ++d)
+        radius = std::min(radius, 0.4 * (hi[d] - lo[d]));
+      s.mean_stress = -dealii::trace(a.average_stress(0.5 * (lo + hi), radius)) / dim;
+    }
+    // the genesis's check after bonding, on a copy: the packing itself stays as read
+    BondedAssembly<dim> copy = a;
+    copy.set_local_damping(std::max(a.settings().local_damping, genesis_local_damping));
+    const std::size_t broken_before = a.bond_counts().broken;
+    s.relaxation_steps              = relax(copy, 5000);
+    s.n_bonds                       = a.bonds.size();
+    s.n_broken                      = copy.bond_counts().broken - broken_before;
+    if (s.n_bonds > 0)
+      s.broken_fraction = static_cast<double>(s.n_broken) / s.n_bonds;
+    return s;
+  }
+
+  template <int dim>
   PackingReport
   generate_packing(const PackingParameters &p, BondedAssembly<dim> &a)
   {
@@ -485,6 +537,8 @@ namespace DEM
 
   template PackingReport generate_packing<2>(const PackingParameters &, BondedAssembly<2> &);
   template PackingReport generate_packing<3>(const PackingParameters &, BondedAssembly<3> &);
+  template ImportedOverlapStatistics check_imported_packing<2>(const BondedAssembly<2> &);
+  template ImportedOverlapStatistics check_imported_packing<3>(const BondedAssembly<3> &);
   template double estimated_particles<2>(const PackingParameters &);
   template double estimated_particles<3>(const PackingParameters &);
   template double vessel_volume<2>(const PackingParameters &);

@@ -22,6 +22,7 @@
 #include <dem/particles.h>
 
 #include <cstdint>
+#include <limits>
 #include <string>
 
 namespace DEM
@@ -75,6 +76,44 @@ namespace DEM
   double
   estimated_particles(const PackingParameters &p);
 
+  /**
+   * Overlaps and locked-in stress of a packing read from a file (Packing/Source
+   * = hdf5 or text), and what the genesis's locked-in-stress check found on
+   * it: the bonded packing relaxed, on a copy, as the genesis relaxes after
+   * bonding (local damping >= genesis_local_damping, at most 5000 steps), and
+   * the bonds that broke counted.  Overlaps are delta/min(R_a, R_b), delta =
+   * R_a + R_b - d > 0, over the overlapping pairs; the median of an even count
+   * is the mean of the two middle values, the 95th percentile the nearest rank
+   * (the ceil(0.95 n)-th smallest).  NaN where undefined (no overlaps, no
+   * bonds).
+   */
+  struct ImportedOverlapStatistics
+  {
+    bool        checked             = false; ///< filled (a packing read from a file)
+    std::size_t n_overlapping_pairs = 0;
+    double      median_overlap      = std::numeric_limits<double>::quiet_NaN(); ///< over the smaller radius
+    double      p95_overlap         = std::numeric_limits<double>::quiet_NaN(); ///< over the smaller radius
+    double      max_overlap         = std::numeric_limits<double>::quiet_NaN(); ///< over the smaller radius
+    /** Mean compressive stress -tr(sigma)/dim of the contact and bond forces at
+     *  the start (after the reference overlaps of Imported overlaps = stress
+     *  free), in a central sphere of 0.4 times the smallest extent of the
+     *  particle centres' bounding box, Pa. */
+    double        mean_stress      = std::numeric_limits<double>::quiet_NaN();
+    std::size_t   n_bonds          = 0; ///< bonds of the packing
+    std::size_t   n_broken         = 0; ///< bonds the check's relaxation broke
+    double        broken_fraction  = std::numeric_limits<double>::quiet_NaN(); ///< n_broken / n_bonds
+    std::uint64_t relaxation_steps = 0; ///< steps the check's relaxation took
+  };
+
+  /**
+   * The overlap statistics of @p assembly (initialized, bonded) and its
+   * locked-in-stress check (ImportedOverlapStatistics).  The relaxation runs
+   * on a copy: @p assembly is not changed.
+   */
+  template <int dim>
+  ImportedOverlapStatistics
+  check_imported_packing(const BondedAssembly<dim> &assembly);
+
   /** What the genesis achieved. */
   struct PackingReport
   {
@@ -85,6 +124,7 @@ namespace DEM
     double       floater_fraction = 0.;
     double       volume = 0.;            ///< vessel volume, m^3
     std::uint64_t steps = 0;             ///< relaxation steps used
+    ImportedOverlapStatistics imported;  ///< packings read from a file: overlaps and the check
   };
 
   /**

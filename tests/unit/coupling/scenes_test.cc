@@ -13,12 +13,15 @@
 #include <coupling/scene_output.h>
 #include <dem/particle_io.h>
 
+#include <nlohmann/json.hpp>
+
 #include "../temporary_directory.h"
 
 #include <mpi.h>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -61,6 +64,24 @@ namespace
     c.specimen.width         = 0.0125;
     c.specimen.height        = 0.025;
     return c;
+  }
+
+  /** The particles of @p g and @p l, their motion and forces, and the time step, bit for bit. */
+  void
+  expect_same_particles(const DEM::BondedAssembly<2> &g, const DEM::BondedAssembly<2> &l)
+  {
+    ASSERT_EQ(g.particles.size(), l.particles.size());
+    for (std::size_t i = 0; i < g.particles.size(); ++i)
+      {
+        EXPECT_EQ(g.particles.position[i], l.particles.position[i]) << i;
+        EXPECT_EQ(g.particles.velocity[i], l.particles.velocity[i]) << i;
+        EXPECT_EQ(g.particles.force[i], l.particles.force[i]) << i;
+        EXPECT_EQ(g.particles.torque[i], l.particles.torque[i]) << i;
+        EXPECT_EQ(g.particles.angular_velocity[i], l.particles.angular_velocity[i]) << i;
+        if (::testing::Test::HasFailure())
+          break;
+      }
+    EXPECT_EQ(g.time_step(), l.time_step());
   }
 
   std::string
@@ -133,20 +154,9 @@ TEST(PackingScene, SavedPackingGivesTheSameBrazilianResult)
     make_specimen<2>(from_file, disk, l);
     g.initialize();
     l.initialize();
-    ASSERT_EQ(g.particles.size(), l.particles.size());
-    for (std::size_t i = 0; i < g.particles.size(); ++i)
-      {
-        EXPECT_EQ(g.particles.position[i], l.particles.position[i]) << i;
-        EXPECT_EQ(g.particles.velocity[i], l.particles.velocity[i]) << i;
-        // bit for bit: evaluating the forces again in the same configuration leaves the
-        // bond histories as they are (rotate_into_plane, rotate_bond_history)
-        EXPECT_EQ(g.particles.force[i], l.particles.force[i]) << i;
-        EXPECT_EQ(g.particles.torque[i], l.particles.torque[i]) << i;
-        EXPECT_EQ(g.particles.angular_velocity[i], l.particles.angular_velocity[i]) << i;
-        if (::testing::Test::HasFailure())
-          break;
-      }
-    EXPECT_EQ(g.time_step(), l.time_step());
+    // bit for bit: evaluating the forces again in the same configuration leaves the
+    // bond histories as they are (rotate_into_plane, rotate_bond_history)
+    expect_same_particles(g, l);
   }
   // and the same test result
   BrazilianParameters generated = pp.shared;
@@ -255,6 +265,229 @@ TEST(PackingScene, StatisticsOfAFilePackingAreItsOwn)
   EXPECT_DOUBLE_EQ(p.porosity, 0.38);
   EXPECT_DOUBLE_EQ(p.isotropic_stress, 0.25e6);
   EXPECT_EQ(p.seed, entries.seed);
+}
+
+namespace
+{
+  /** Radius factor of the overlapped copy of a genesis packing: a touching pair
+   *  overlaps by (f - 1)(R_a + R_b), 0.6-0.8 % of the smaller radius for
+   *  R_max/R_min = 1.66, the overlaps of a packing from another DEM program. */
+  constexpr double overlap_radius_factor = 1.003;
+
+  /** Standard deviation over mean of the small disk's Brazilian peak load over
+   *  packing seeds 1-8 (measured: 4942 +- 1651 N). */
+  constexpr double peak_seed_scatter = 0.33;
+
+  SpecimenParameters
+  disk_specimen()
+  {
+    SpecimenParameters disk;
+    disk.shape = SpecimenParameters::Shape::disk;
+    return disk;
+  }
+
+  /** A genesis disk packing saved as HDF5 (DIR/packing.h5) and, radii times
+   *  overlap_radius_factor, as text (DIR/overlapped.txt); the parameters of
+   *  the genesis reading the one or the other (@p source: hdf5 or text). */
+  BrazilianParameters
+  overlapped_packing(const std::string &dir, const BrazilianParameters::PackingSource source)
+  {
+    BrazilianParameters p = small_material(dir);
+    p.save_packing_file   = dir + "/packing.h5";
+    DEM::BondedAssembly<2> g(assembly_settings<2>(p), {p.material});
+    make_specimen<2>(p, disk_specimen(), g);
+    DEM::ParticleStore<2> enlarged = g.particles;
+    for (auto &r : enlarged.radius)
+      r *= overlap_radius_factor;
+    DEM::export_packing_text<2>(dir + "/overlapped.txt", enlarged);
+    p.packing_file      = source == BrazilianParameters::PackingSource::hdf5 ? p.save_packing_file :
+                                                                                dir + "/overlapped.txt";
+    p.packing_source    = source;
+    p.save_packing_file = "";
+    return p;
+  }
+
+  /** Overlaps delta/min(R_a, R_b) > 0 of every pair of @p P, by brute force over all pairs. */
+  std::vector<double>
+  all_overlaps(const DEM::ParticleStore<2> &P)
+  {
+    std::vector<double> o;
+    for (std::size_t i = 0; i < P.size(); ++i)
+      for (std::size_t j = i + 1; j < P.size(); ++j)
+        {
+          const double d = std::hypot(P.position[j][0] - P.position[i][0], P.position[j][1] - P.position[i][1]);
+          const double delta = P.radius[i] + P.radius[j] - d;
+          if (delta > 0.)
+            o.push_back(delta / std::min(P.radius[i], P.radius[j]));
+        }
+    return o;
+  }
+} // namespace
+
+// A packing made by another program overlaps a little (here a genesis packing
+// with its radii enlarged by 0.3 %): with Imported overlaps = keep the
+// overlaps are locked-in contact forces that break the bonds, and the packing
+// is refused naming the entry; with stress free it starts unstressed and
+// breaks no bond.  The reported statistics are those computed here from the
+// positions and radii by brute force.
+TEST(PackingScene, ImportedOverlapsAreRefusedOrStartStressFree)
+{
+  const Testing::TemporaryDirectory scratch;
+  BrazilianParameters      p    = overlapped_packing(scratch.path().string(), BrazilianParameters::PackingSource::text);
+  const SpecimenParameters disk = disk_specimen();
+
+  // the statistics, computed independently
+  DEM::ParticleStore<2> text;
+  DEM::import_packing_text<2>(p.packing_file, p.material.density, p.thickness, text);
+  std::vector<double> o = all_overlaps(text);
+  ASSERT_GT(o.size(), text.size()); // dense: more than one overlapping pair per particle
+  const double max_overlap = *std::max_element(o.begin(), o.end());
+  std::nth_element(o.begin(), o.begin() + o.size() / 2, o.end());
+  double median = o[o.size() / 2];
+  if (o.size() % 2 == 0)
+    median = 0.5 * (median + *std::max_element(o.begin(), o.begin() + o.size() / 2));
+  std::nth_element(o.begin(), o.begin() + (std::ceil(0.95 * o.size()) - 1), o.end());
+  const double p95 = o[std::ceil(0.95 * o.size()) - 1];
+  // the overlaps of a packing from another program: 0.1-1 % of the radius
+  EXPECT_GT(median, 1e-3);
+  EXPECT_LT(max_overlap, 2e-2);
+
+  // keep: refused, naming the entry, the source, the broken bonds and the fix
+  {
+    DEM::BondedAssembly<2> a(assembly_settings<2>(p), {p.material});
+    try
+      {
+        make_specimen<2>(p, disk, a);
+        FAIL() << "an overlapped text packing with Imported overlaps = keep was accepted";
+      }
+    catch (const dealii::ExceptionBase &e)
+      {
+        const std::string what = readable_message(e.what());
+        for (const char *s : {"Packing/Imported overlaps = keep", "Packing/Source = text", "bonds", "stress free"})
+          EXPECT_NE(what.find(s), std::string::npos) << s << " not in: " << what;
+      }
+  }
+  // what keep locks in, for the scale of the checks below
+  DEM::BondedAssembly<2> kept(assembly_settings<2>(p), {p.material});
+  DEM::import_packing_text<2>(p.packing_file, p.material.density, p.thickness, kept.particles);
+  kept.install_bonds(p.packing.bond_gap_tolerance);
+  const auto locked = DEM::check_imported_packing<2>(kept);
+  EXPECT_GT(locked.broken_fraction, DEM::max_genesis_broken_fraction);
+  // K_n delta over the contact area 2 R t: about E_c times the overlap strain, tens of MPa
+  EXPECT_GT(locked.mean_stress, 0.1 * p.material.contact.contact_modulus * median);
+  double max_kept_force = 0.;
+  for (const auto &f : kept.particles.force)
+    max_kept_force = std::max(max_kept_force, f.norm());
+
+  // stress free: accepted, no force, no stress, no broken bond
+  p.imported_overlaps = BrazilianParameters::ImportedOverlaps::stress_free;
+  DEM::BondedAssembly<2> a(assembly_settings<2>(p), {p.material});
+  const auto             report = make_specimen<2>(p, disk, a);
+  const auto &           s      = report.imported;
+  ASSERT_TRUE(s.checked);
+  EXPECT_EQ(s.n_overlapping_pairs, o.size());
+  EXPECT_NEAR(s.median_overlap, median, 1e-12 * median);
+  EXPECT_NEAR(s.p95_overlap, p95, 1e-12 * p95);
+  EXPECT_NEAR(s.max_overlap, max_overlap, 1e-12 * max_overlap);
+  EXPECT_EQ(s.n_bonds, report.n_bonds);
+  EXPECT_EQ(s.n_broken, 0u);
+  EXPECT_EQ(s.broken_fraction, 0.);
+  // zero force at the reference: every contact force vanishes, the bonds carry none yet
+  double max_force = 0.;
+  for (const auto &f : a.particles.force)
+    max_force = std::max(max_force, f.norm());
+  EXPECT_GT(max_kept_force, 0.);
+  EXPECT_LE(max_force, 1e-12 * max_kept_force);
+  EXPECT_LE(std::abs(s.mean_stress), 1e-12 * locked.mean_stress);
+  EXPECT_EQ(a.contact_reference_overlaps().size(), a.contact_pairs().size());
+  // the steps of keep's check relaxation, with the scene's damping: keep breaks the bonds, stress free none
+  for (std::uint64_t k = 0; k < locked.relaxation_steps; ++k)
+    {
+      a.step();
+      kept.step();
+    }
+  EXPECT_EQ(a.bond_counts().broken, 0u);
+  EXPECT_GT(kept.bond_counts().broken, DEM::max_genesis_broken_fraction * kept.bonds.size());
+
+  // the summary entries (null where undefined)
+  nlohmann::ordered_json j;
+  add_imported_overlap_summary(j, s);
+  EXPECT_EQ(j["imported_overlapping_pairs"].get<std::size_t>(), o.size());
+  EXPECT_EQ(j["imported_max_overlap"].get<double>(), s.max_overlap);
+  DEM::ImportedOverlapStatistics none;
+  none.checked = true;
+  nlohmann::ordered_json k;
+  add_imported_overlap_summary(k, none);
+  EXPECT_NE(k.dump().find("\"imported_median_overlap\":null"), std::string::npos) << k.dump();
+  nlohmann::ordered_json generated;
+  add_imported_overlap_summary(generated, DEM::ImportedOverlapStatistics());
+  EXPECT_TRUE(generated.empty());
+}
+
+// A genuine genesis packing read back from HDF5 passes the check, which runs
+// on a copy: the specimen is the packing as saved, bit for bit.
+TEST(PackingScene, GenesisPackingPassesTheImportCheckUnchanged)
+{
+  const Testing::TemporaryDirectory scratch;
+  const BrazilianParameters p = overlapped_packing(scratch.path().string(), BrazilianParameters::PackingSource::hdf5);
+  DEM::BondedAssembly<2>    checked(assembly_settings<2>(p), {p.material});
+  const auto                report = make_specimen<2>(p, disk_specimen(), checked);
+  EXPECT_TRUE(report.imported.checked);
+  EXPECT_LE(report.imported.broken_fraction, DEM::max_genesis_broken_fraction);
+  EXPECT_GT(report.imported.n_overlapping_pairs, 0u); // the genesis's 0.1 MPa leaves small overlaps
+  EXPECT_TRUE(checked.contact_reference_overlaps().empty());
+  // the same packing loaded without any check
+  DEM::BondedAssembly<2> plain(assembly_settings<2>(p), {p.material});
+  DEM::PackingInfo       info;
+  DEM::load_packing<2>(p.packing_file, plain.particles, plain.bonds, info);
+  plain.initialize();
+  expect_same_particles(checked, plain);
+  ASSERT_EQ(checked.bonds.size(), plain.bonds.size());
+  for (std::size_t k = 0; k < plain.bonds.size(); ++k)
+    {
+      EXPECT_EQ(checked.bonds[k].state.shear_force, plain.bonds[k].state.shear_force) << k;
+      EXPECT_EQ(checked.bonds[k].state.moment, plain.bonds[k].state.moment) << k;
+      EXPECT_EQ(checked.bonds[k].state.status, plain.bonds[k].state.status) << k;
+      if (::testing::Test::HasFailure())
+        break;
+    }
+}
+
+// Brazilian test on the stress-free overlapped packing: the peak load of the
+// packing it was made from, and a run stopped by the step limit
+// and resumed from its checkpoint gives the uninterrupted run bit for bit
+// (the reference overlaps are state kept in the checkpoint).
+TEST(PackingScene, StressFreeImportedPackingBreaksLikeItsOriginalAndResumesExactly)
+{
+  const Testing::TemporaryDirectory scratch;
+  const std::string                 dir = scratch.path().string();
+  BrazilianParameters original      = overlapped_packing(dir, BrazilianParameters::PackingSource::hdf5);
+  original.output_directory         = dir + "/original";
+  BrazilianParameters imported      = overlapped_packing(dir, BrazilianParameters::PackingSource::text);
+  imported.imported_overlaps        = BrazilianParameters::ImportedOverlaps::stress_free;
+  imported.output_directory         = dir + "/imported";
+  const auto ro = BrazilianTest<2>(original).run();
+  const auto ri = BrazilianTest<2>(imported).run();
+  EXPECT_TRUE(ro.failed);
+  EXPECT_TRUE(ri.failed);
+  EXPECT_EQ(ri.packing.imported.n_broken, 0u);
+  // the same packing, its radii 0.3 % larger and force free: within the scatter of the
+  // peak over packings, measured over seeds 1-8 of this disk (294 particles): 4942 N mean,
+  // standard deviation 1651 N (0.33 of the mean; seed 3, this packing: 7478 N).  Measured
+  // 0.995.  With the overlaps kept, the specimen broke before loading (a few newtons).
+  EXPECT_NEAR(ri.peak_load / ro.peak_load, 1., peak_seed_scatter);
+
+  BrazilianParameters cut = imported;
+  cut.output_directory    = dir + "/cut";
+  cut.max_steps           = ri.steps / 2;
+  const auto first        = BrazilianTest<2>(cut).run();
+  ASSERT_EQ(first.steps, cut.max_steps);
+  cut.max_steps          = imported.max_steps;
+  const auto resumed     = BrazilianTest<2>(cut).run(dir + "/cut/checkpoint.h5");
+  EXPECT_EQ(resumed.steps, ri.steps);
+  EXPECT_EQ(resumed.peak_load, ri.peak_load);
+  EXPECT_EQ(resumed.displacement_at_peak, ri.displacement_at_peak);
+  EXPECT_EQ(resumed.broken_at_end, ri.broken_at_end);
 }
 
 TEST(UniaxialCompression2D, StrengthElasticConstantsAndEnergy)
@@ -397,3 +630,4 @@ TEST(ElasticVerification, DemDiskAgainstHondros)
   EXPECT_NEAR(c.sigma_xx / c.hondros_avg_xx, 1., 0.2);
   EXPECT_NEAR(c.sigma_yy / c.hondros_avg_yy, 1., 0.2);
 }
+
