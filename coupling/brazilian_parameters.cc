@@ -120,7 +120,7 @@ namespace Coupling
     prm.declare_entry("Imported overlaps", "keep", Selection("keep|stress free"),
                       "Source = hdf5 or text: what the overlaps of the packing read mean. keep: contact forces "
                       "K_n delta locked in (a packing made by another program typically overlaps by 0.1-1 % of "
-                      "the radius: tens of MPa); the packing is relaxed on a copy as the genesis does after "
+                      "the radius: tens to hundreds of MPa); the packing is relaxed on a copy as the genesis does after "
                       "bonding and refused if more than 5 % of its bonds break. stress free: each initial "
                       "overlap delta_0 is the contact's reference, normal force K_n max(0, delta - delta_0), "
                       "remembered while the pair touches and forgotten when it separates (PFC's linear contact "

@@ -286,25 +286,35 @@ namespace
     return disk;
   }
 
-  /** A genesis disk packing saved as HDF5 (DIR/packing.h5) and, radii times
-   *  overlap_radius_factor, as text (DIR/overlapped.txt); the parameters of
-   *  the genesis reading the one or the other (@p source: hdf5 or text). */
+  /** The genesis disk packing of @p genesis saved as HDF5 (DIR/packing.h5)
+   *  and, radii times overlap_radius_factor, as text (DIR/overlapped.txt);
+   *  the parameters of the genesis reading the one or the other (@p source:
+   *  hdf5 or text). */
+  template <int dim>
   BrazilianParameters
-  overlapped_packing(const std::string &dir, const BrazilianParameters::PackingSource source)
+  overlapped_packing(const std::string &dir, const BrazilianParameters::PackingSource source,
+                     const BrazilianParameters &genesis)
   {
-    BrazilianParameters p = small_material(dir);
+    BrazilianParameters p = genesis;
     p.save_packing_file   = dir + "/packing.h5";
-    DEM::BondedAssembly<2> g(assembly_settings<2>(p), {p.material});
-    make_specimen<2>(p, disk_specimen(), g);
-    DEM::ParticleStore<2> enlarged = g.particles;
+    DEM::BondedAssembly<dim> g(assembly_settings<dim>(p), {p.material});
+    make_specimen<dim>(p, disk_specimen(), g);
+    DEM::ParticleStore<dim> enlarged = g.particles;
     for (auto &r : enlarged.radius)
       r *= overlap_radius_factor;
-    DEM::export_packing_text<2>(dir + "/overlapped.txt", enlarged);
+    DEM::export_packing_text<dim>(dir + "/overlapped.txt", enlarged);
     p.packing_file      = source == BrazilianParameters::PackingSource::hdf5 ? p.save_packing_file :
                                                                                 dir + "/overlapped.txt";
     p.packing_source    = source;
     p.save_packing_file = "";
     return p;
+  }
+
+  /** overlapped_packing() of the 2D small_material() disk. */
+  BrazilianParameters
+  overlapped_packing(const std::string &dir, const BrazilianParameters::PackingSource source)
+  {
+    return overlapped_packing<2>(dir, source, small_material(dir));
   }
 
   /** Overlaps delta/min(R_a, R_b) > 0 of every pair of @p P, by brute force over all pairs. */
@@ -422,6 +432,35 @@ TEST(PackingScene, ImportedOverlapsAreRefusedOrStartStressFree)
   nlohmann::ordered_json generated;
   add_imported_overlap_summary(generated, DEM::ImportedOverlapStatistics());
   EXPECT_TRUE(generated.empty());
+}
+
+// 3D: the overlapped packing (radii x 1.003) imported stress free starts
+// without force (the bond moments and twists of 3D start at zero too) and
+// breaks no bond in the check's relaxation.
+TEST(PackingScene, StressFreeImported3DPackingStartsWithoutForce)
+{
+  const Testing::TemporaryDirectory scratch;
+  BrazilianParameters genesis = small_material(scratch.path().string());
+  genesis.dimension           = 3;
+  genesis.diameter            = 0.012;
+  genesis.thickness           = 0.006;
+  genesis.packing.min_radius  = 0.5e-3;
+  genesis.packing.porosity    = 0.4;
+  BrazilianParameters p =
+    overlapped_packing<3>(scratch.path().string(), BrazilianParameters::PackingSource::text, genesis);
+  p.imported_overlaps = BrazilianParameters::ImportedOverlaps::stress_free;
+  DEM::BondedAssembly<3> a(assembly_settings<3>(p), {p.material});
+  const auto             report = make_specimen<3>(p, disk_specimen(), a);
+  EXPECT_GT(report.imported.n_overlapping_pairs, a.particles.size()); // dense
+  EXPECT_GT(report.imported.median_overlap, 1e-3);
+  EXPECT_EQ(report.imported.n_broken, 0u);
+  for (std::size_t i = 0; i < a.particles.size(); ++i)
+    {
+      EXPECT_EQ(a.particles.force[i].norm(), 0.) << i;
+      EXPECT_EQ(a.particles.torque[i].norm(), 0.) << i;
+      if (::testing::Test::HasFailure())
+        break;
+    }
 }
 
 // A genuine genesis packing read back from HDF5 passes the check, which runs
