@@ -964,6 +964,11 @@ namespace Coupling
       s.add("first_centre_break_time_over_peak_time", verdict.first_centre_break_time_over_peak_time);
       s.add("crack_spans_disk_before_peak", verdict.crack_spans_disk_before_peak);
       s.add("crack_front_direction", verdict.front_direction);
+      {
+        nlohmann::ordered_json imported = nlohmann::ordered_json::object();
+        add_imported_overlap_summary(imported, result.packing.imported); // nothing for a generated packing
+        s.merge(imported);
+      }
       add_fe_platen_summary(s, result.peak_contact_load);
       if (hybrid_)
         hybrid_->add_summary(s);

@@ -1,4 +1,5 @@
 #include <coupling/calibration_tests.h>
+#include <coupling/packing_scene.h>
 #include <coupling/scene_output.h>
 
 #include <deal.II/base/exceptions.h>
@@ -623,6 +624,11 @@ namespace Coupling
         j.add("uts_over_affine_estimate",
               result.affine_tensile_estimate > 0. ? result.peak_stress / result.affine_tensile_estimate : 0.);
       }
+    {
+      nlohmann::ordered_json imported = nlohmann::ordered_json::object();
+      add_imported_overlap_summary(imported, result.packing.imported); // nothing for a generated packing
+      j.merge(imported);
+    }
     j.add("broken_bonds_at_peak", result.broken_at_peak);
     j.add("broken_bonds_at_end", result.broken_at_end);
     j.add("failed", result.failed);

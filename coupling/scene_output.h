@@ -82,6 +82,13 @@ namespace Coupling
     /** Any JSON value (an object, an array of objects, ...); non-finite numbers in it become null. */
     void
     add(const std::string &key, const Json &value);
+    /** Every entry of the JSON object @p object (non-finite numbers become null). */
+    void
+    merge(const Json &object)
+    {
+      for (auto it = object.begin(); it != object.end(); ++it)
+        add(it.key(), it.value());
+    }
     /** The sizes every summary carries: n_particles, n_bonds, n_fe_dofs. */
     void
     add_model_size(const std::size_t n_particles, const std::size_t n_bonds, const std::size_t n_fe_dofs)
