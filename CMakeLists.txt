@@ -131,34 +131,44 @@ add_test(NAME module_boundaries
           -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_includes.cmake)
 
 # Interrupt (SIGINT) and --resume give the same results as an uninterrupted run.
+# resume_test.sh CARNEIRO PRM WORKDIR [STEP|- [CONDITION ...]]: the CONDITIONs state what the
+# stop step was placed after (tests/resume_precondition.py) and are checked on the interrupted
+# run's output, so that a model change moving the event past the stop fails the test.
 if(TARGET carneiro)
-  add_test(NAME resume_after_interrupt
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/resume_test.sh $<TARGET_FILE:carneiro>
-            ${CMAKE_CURRENT_SOURCE_DIR}/tests/resume_small.prm ${CMAKE_CURRENT_BINARY_DIR}/resume_test)
-  set_tests_properties(resume_after_interrupt PROPERTIES TIMEOUT 600)
+  function(carneiro_resume_test name prm)
+    add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/resume_test.sh $<TARGET_FILE:carneiro>
+      ${CMAKE_CURRENT_SOURCE_DIR}/tests/${prm} ${CMAKE_CURRENT_BINARY_DIR}/${name} ${ARGN})
+    set_tests_properties(${name} PROPERTIES TIMEOUT 600)
+  endfunction()
+  # SIGINT after the first event (the test checks the interrupted run logged one)
+  carneiro_resume_test(resume_after_interrupt resume_small.prm)
   # the same for a calibration scene (direct tension: grips, gauge and time series in the checkpoint);
   # stopped by the step limit at step 33000 (after the peak near step 31000 and nine softening
   # onsets): its loading takes about 1 s, too short for a SIGINT sent after the first event
   # to land reliably (on CI the run once finished before the signal came)
-  add_test(NAME resume_after_interrupt_direct_tension
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/resume_test.sh $<TARGET_FILE:carneiro>
-            ${CMAKE_CURRENT_SOURCE_DIR}/tests/resume_tension_small.prm ${CMAKE_CURRENT_BINARY_DIR}/resume_tension_test 33000)
-  set_tests_properties(resume_after_interrupt_direct_tension PROPERTIES TIMEOUT 600)
+  carneiro_resume_test(resume_after_interrupt_direct_tension resume_tension_small.prm 33000 peak soft_onset>=9)
   # the same with elastic FE platens and with a hybrid far field (FE state, contacts, bridging zone)
   # (hybrid: stopped at step 34000 by the step limit, after the first break in the overlap at step 31447;
   # hybrid_fe_platens, both together: at step 42330, after that break at step 42316)
-  foreach(_variant fe_platens hybrid hybrid_fe_platens)
-    set(_stop_step "")
-    if(_variant STREQUAL "hybrid")
-      set(_stop_step 34000)
-    elseif(_variant STREQUAL "hybrid_fe_platens")
-      set(_stop_step 42330)
-    endif()
-    add_test(NAME resume_after_interrupt_${_variant} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/resume_test.sh
-      $<TARGET_FILE:carneiro> ${CMAKE_CURRENT_SOURCE_DIR}/tests/resume_${_variant}_small.prm
-      ${CMAKE_CURRENT_BINARY_DIR}/resume_${_variant}_test ${_stop_step})
-    set_tests_properties(resume_after_interrupt_${_variant} PROPERTIES TIMEOUT 600)
-  endforeach()
+  carneiro_resume_test(resume_after_interrupt_fe_platens resume_fe_platens_small.prm)
+  carneiro_resume_test(resume_after_interrupt_hybrid resume_hybrid_small.prm 34000
+    breaks>=1 summary:hybrid_overlap_damage_events>=1)
+  carneiro_resume_test(resume_after_interrupt_hybrid_fe_platens resume_hybrid_fe_platens_small.prm 42330
+    breaks>=1 summary:hybrid_overlap_damage_events>=1)
+  # every other checkpointing scene, stopped by the step limit after a break (and the peak where
+  # it comes early enough), resumed and compared with the uninterrupted run (a few seconds each)
+  carneiro_resume_test(resume_after_interrupt_isrm resume_isrm_small.prm 43000 peak breaks>=3)
+  carneiro_resume_test(resume_after_interrupt_uniaxial resume_uniaxial_small.prm 33500 peak breaks>=1)
+  carneiro_resume_test(resume_after_interrupt_3d resume_3d_small.prm 41000 peak breaks>=5)
+  # 3D hybrid: every damage event of this small cylinder falls in the overlap (logged, not stopped)
+  carneiro_resume_test(resume_after_interrupt_hybrid_3d resume_hybrid_3d_small.prm 16000
+    peak breaks>=5 summary:hybrid_overlap_damage_events>=1)
+  # elastic FE platens at this speed: the wave a break sends into the platens drops the back-face
+  # load below the stop fraction a few dozen steps after the first break, which is also the peak
+  # (there is no statistics row between it and a stop soon after: breaks only)
+  carneiro_resume_test(resume_after_interrupt_fe_jaw resume_fe_jaw_small.prm 15160 breaks>=1)
+  carneiro_resume_test(resume_after_interrupt_mesh_platens resume_mesh_small.prm 21830 breaks>=1
+    "set:Platens/FE/Mesh file=${CMAKE_CURRENT_SOURCE_DIR}/meshes/flat_platen_2d.msh")
   # carneiro sweep: --jobs, collection into sweep.csv, restart, validation, a failing variant.
   add_test(NAME sweep_example
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/sweep_test.sh $<TARGET_FILE:carneiro>

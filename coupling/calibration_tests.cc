@@ -311,11 +311,15 @@ namespace Coupling
         event_annotation = x.at("event_annotation");
         frames           = x.at("frames");
         append_rows(series, x.at("statistics"));
+        // the time step at the start of the loading (the automatic one follows the bonds since;
+        // a checkpoint from before this entry gives the one at the checkpoint)
+        result.time_step = x.count("time_step_at_start") > 0 && !x.at("time_step_at_start").empty()
+                             ? x.at("time_step_at_start")[0]
+                             : a.time_step();
         AssertThrow(crack_type.size() == a.bonds.size() && event_annotation.size() == 2 * n_events_done &&
                       gauge.x0.size() == gauge.particles.size(),
                     dealii::ExcMessage("The checkpoint '" + resume_from + "' is inconsistent."));
       }
-    result.time_step           = a.time_step();
     const double stress_radius = 0.4 * result.width;
 
     std::vector<double> xs, us;
@@ -369,6 +373,7 @@ namespace Coupling
     EtaEstimate eta(sp.max_platen_strain * result.gauge_length);
     const auto  checkpoint = [&]() {
       std::map<std::string, std::vector<double>> x;
+      x["time_step_at_start"] = {result.time_step};
       x["calibration"] = {static_cast<double>(prm_.test), peak, strain_at_peak, static_cast<double>(peak_step),
                           static_cast<double>(broken_now), static_cast<double>(n_events_done),
                           static_cast<double>(result.broken_at_peak), result.failed ? 1. : 0., displacement,

@@ -4,21 +4,33 @@
 # and the checkpoint is refused by another scene.  With STEP the first run is
 # stopped by the step limit (Loading/Maximum steps = STEP, which writes a
 # checkpoint too) instead of SIGINT: a chosen moment, e.g. after an event whose
-# record must come back from the checkpoint.
-# usage: resume_test.sh CARNEIRO PRM WORKDIR [STEP]
+# record must come back from the checkpoint.  The CONDITIONs state what the
+# stop step was placed after and are checked on the interrupted run's output as
+# the interruption left it (tests/resume_precondition.py: breaks>=N, events>=N,
+# soft_onset>=N, summary:KEY>=N, peak), so that a changed model that moves the
+# event past the stop fails instead of testing less; STEP "-" (or empty) is the
+# SIGINT variant; a CONDITION set:KEY=VALUE is a --set for the first runs (the
+# resume reads it back from DIR/parameters.prm).  The SIGINT variant always checks that the interrupted run
+# logged at least one event and stopped before the full run's last step.
+# usage: resume_test.sh CARNEIRO PRM WORKDIR [STEP|- [CONDITION ...]]
 set -euo pipefail
 carneiro=$1 prm=$2 work=$3 stop_step=${4:-}
-json=$(cd "$(dirname "$0")" && pwd)/json_value.py
+shift $(( $# < 4 ? $# : 4 ))
+conditions=() extra=()
+for c in "$@"; do  # set:KEY=VALUE: a parameter for the first runs (e.g. an absolute file path)
+  if [ "${c#set:}" != "$c" ]; then extra+=(--set "${c#set:}"); else conditions+=("$c"); fi
+done
+[ "$stop_step" != "-" ] || stop_step=
+here=$(cd "$(dirname "$0")" && pwd)
+json=$here/json_value.py
 rm -rf "$work" && mkdir -p "$work"
-common=(--threads 1 --set "Output/Write VTU=false" --set "Output/Quiet=true" --set "Output/Plots=false" --set "Packing/Save to=")
+common=(--threads 1 --set "Output/Write VTU=false" --set "Output/Quiet=true" --set "Output/Plots=false" --set "Packing/Save to=" ${extra[@]+"${extra[@]}"})
 "$carneiro" "$prm" --output "$work/full" "${common[@]}" > "$work/full.log"
 if [ -n "$stop_step" ]; then
   "$carneiro" "$prm" --output "$work/cut" "${common[@]}" --set "Loading/Maximum steps=$stop_step" > "$work/cut.log" 2>&1 ||
     { echo "the run to step $stop_step failed"; cat "$work/cut.log"; exit 1; }
   [ "$(python3 "$json" "$work/cut/summary.json" steps)" = "$stop_step" ] || { echo "the run did not stop at step $stop_step"; exit 1; }
   echo "interrupted at step $stop_step (step limit)" >> "$work/cut.log"
-  cp "$work/cut/summary.json" "$work/summary_at_step_$stop_step.json"
-  grep -h damage_events "$work/summary_at_step_$stop_step.json" || true
   resume_set=(--set "Loading/Maximum steps=10000000") # the default (the scenes of this test set none)
 else
   "$carneiro" "$prm" --output "$work/cut" "${common[@]}" > "$work/cut.log" 2>&1 &
@@ -36,11 +48,30 @@ else
   resume_set=()
 fi
 test -f "$work/cut/checkpoint.h5" || { echo "no checkpoint written"; exit 1; }
+# the output as the interruption left it (the resume appends to it)
+mkdir -p "$work/at_stop"
+for f in summary.json events.csv statistics.csv; do
+  test -f "$work/cut/$f" || { echo "the interrupted run wrote no $f"; exit 1; }
+  cp "$work/cut/$f" "$work/at_stop/"
+done
+at=$(python3 "$json" "$work/at_stop/summary.json" steps) || exit 1
+if [ -z "$stop_step" ]; then
+  # SIGINT: the run got past an event, and was interrupted before its end
+  conditions+=("events>=1")
+  full_steps=$(python3 "$json" "$work/full/summary.json" steps) || exit 1
+  [ "$at" -lt "$full_steps" ] || { echo "interrupted at step $at, not before the full run's $full_steps steps"; exit 1; }
+fi
+if [ ${#conditions[@]} -gt 0 ]; then
+  python3 "$here/resume_precondition.py" "$work/full" "$work/at_stop" "$at" "${conditions[@]}" ||
+    { echo "the stop at step $at does not come after the events this test needs"; exit 1; }
+fi
 "$carneiro" --resume "$work/cut" --threads 1 "${resume_set[@]}" > "$work/resume.log"
 # the resumed run says where it continued: the checkpoint's step, after the start
 resumed=$(python3 "$json" "$work/cut/summary.json" resumed_from_step) || exit 1
 [ "$resumed" -gt 0 ] || { echo "resumed_from_step = $resumed: the run restarted from the beginning"; exit 1; }
+[ "$resumed" = "$at" ] || { echo "resumed from step $resumed, not $at (where the interrupted run stopped)"; exit 1; }
 [ -z "$stop_step" ] || [ "$resumed" = "$stop_step" ] || { echo "resumed from step $resumed, not $stop_step"; exit 1; }
+[ "$resumed" -lt "$(python3 "$json" "$work/full/summary.json" steps)" ] || { echo "resumed from step $resumed, not before the end"; exit 1; }
 grep -q "resuming from step $resumed" "$work/resume.log" || { echo "the resumed run does not say its step"; exit 1; }
 [ "$(python3 "$json" "$work/full/summary.json" resumed_from_step)" = 0 ] || { echo "a fresh run claims a resume"; exit 1; }
 python3 "$json" --same "$work/full/summary.json" "$work/cut/summary.json" --ignore resumed_from_step ||
