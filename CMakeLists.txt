@@ -163,12 +163,15 @@ if(TARGET carneiro)
   # 3D hybrid: every damage event of this small cylinder falls in the overlap (logged, not stopped)
   carneiro_resume_test(resume_after_interrupt_hybrid_3d resume_hybrid_3d_small.prm 16000
     peak breaks>=5 summary:hybrid_overlap_damage_events>=1)
-  # elastic FE platens at this speed: the wave a break sends into the platens drops the back-face
-  # load below the stop fraction a few dozen steps after the first break, which is also the peak
-  # (there is no statistics row between it and a stop soon after: breaks only)
-  carneiro_resume_test(resume_after_interrupt_fe_jaw resume_fe_jaw_small.prm 15160 breaks>=1)
+  carneiro_resume_test(resume_after_interrupt_fe_jaw resume_fe_jaw_small.prm 52000 peak breaks>=20)
   carneiro_resume_test(resume_after_interrupt_mesh_platens resume_mesh_small.prm 21830 breaks>=1
     "set:Platens/FE/Mesh file=${CMAKE_CURRENT_SOURCE_DIR}/meshes/flat_platen_2d.msh")
+  # Platens/Type = mesh and FE jaw to failure against independent runs: the gmsh flat block against
+  # the built-in FE flat one of the same size (load at the first break within 1 %), the FE jaw
+  # against the rigid jaw (peak within 5 %); four small 2D runs, about 17 s of CPU.
+  add_test(NAME fe_platen_types_to_failure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/fe_platen_types_test.sh
+    $<TARGET_FILE:carneiro> ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fe_platen_types_test)
+  set_tests_properties(fe_platen_types_to_failure PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 600)
   # carneiro sweep: --jobs, collection into sweep.csv, restart, validation, a failing variant.
   add_test(NAME sweep_example
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/sweep_test.sh $<TARGET_FILE:carneiro>

@@ -614,6 +614,7 @@ namespace Coupling
         const double disp = pl[0] + pl[1];
         // annotate new events with the current load and displacement
         const auto &ev = a.events();
+        const bool  new_events = n_events_done < ev.size();
         for (; n_events_done < ev.size(); ++n_events_done)
           {
             const auto &e = ev[n_events_done];
@@ -628,9 +629,13 @@ namespace Coupling
             event_annotation.push_back(disp);
             event_annotation.push_back(load);
           }
+        if (new_events)
+          events.flush(); // a bond event shows in events.csv as it happens (a few hundred in a run)
+        // elastic platens: the load on the disk (contact forces), beside the back-face reaction
+        const double contact_load =
+          platens_ ? 0.5 * (platens_->contact_load(true) + platens_->contact_load(false)) : load;
         if (platens_)
-          result.peak_contact_load = std::max(
-            result.peak_contact_load, 0.5 * (platens_->contact_load(true) + platens_->contact_load(false)));
+          result.peak_contact_load = std::max(result.peak_contact_load, contact_load);
         if (load > global_peak)
           {
             global_peak         = load;
@@ -672,8 +677,12 @@ namespace Coupling
             failure_declared = true;
             failure_step     = static_cast<std::int64_t>(a.step_number());
           }
-        const bool dropped = peak > 0. && load < prm_.stop_load_fraction * peak && broken_now > 0 &&
-                             a.step_number() > peak_step;
+        // the load has fallen when the disk carries less too: the back face of an undamped elastic
+        // platen rings after a break under it (a stress wave through the steel, a few dozen steps,
+        // the reaction even pulling) while the contacts still carry the load; stopping on that
+        // ended FE platen runs at their first break (issue 12)
+        const bool dropped = peak > 0. && std::max(load, contact_load) < prm_.stop_load_fraction * peak &&
+                             broken_now > 0 && a.step_number() > peak_step;
         const bool reloaded = failure_declared && load > peak; // the split halves carry more than P_f
         if (dropped || reloaded)
           {

@@ -35,12 +35,13 @@ if [ -n "$stop_step" ]; then
 else
   "$carneiro" "$prm" --output "$work/cut" "${common[@]}" > "$work/cut.log" 2>&1 &
   pid=$!
-  # interrupt during the loading stage (after genesis: the checkpoint needs a loop state)
-  for i in $(seq 1 200); do
+  # interrupt during the loading stage, after the first bond event (events.csv holds a row
+  # beyond its header; the header alone came at genesis, and a signal then tested no event)
+  for i in $(seq 1 1200); do
     sleep 0.1
-    if [ -s "$work/cut/events.csv" ] || [ $i -eq 200 ]; then break; fi
+    if [ -f "$work/cut/events.csv" ] && [ "$(wc -l < "$work/cut/events.csv")" -ge 2 ] || [ $i -eq 1200 ]; then break; fi
   done
-  sleep 1
+  sleep 0.2
   kill -INT $pid
   rc=0; wait $pid || rc=$?
   if [ $rc -ne 2 ]; then echo "interrupted run exited with $rc, expected 2"; cat "$work/cut.log"; exit 1; fi
@@ -50,11 +51,20 @@ fi
 test -f "$work/cut/checkpoint.h5" || { echo "no checkpoint written"; exit 1; }
 # the output as the interruption left it (the resume appends to it)
 mkdir -p "$work/at_stop"
-for f in summary.json events.csv statistics.csv; do
-  test -f "$work/cut/$f" || { echo "the interrupted run wrote no $f"; exit 1; }
-  cp "$work/cut/$f" "$work/at_stop/"
-done
-at=$(python3 "$json" "$work/at_stop/summary.json" steps) || exit 1
+test -f "$work/cut/events.csv" || { echo "the interrupted run wrote no events.csv"; exit 1; }
+cp "$work/cut/events.csv" "$work/at_stop/"
+if [ -n "$stop_step" ]; then
+  # a run stopped by the step limit finishes its output (a SIGINT leaves events.csv only)
+  for f in summary.json statistics.csv; do
+    test -f "$work/cut/$f" || { echo "the run stopped at step $stop_step wrote no $f"; exit 1; }
+    cp "$work/cut/$f" "$work/at_stop/"
+  done
+  at=$(python3 "$json" "$work/at_stop/summary.json" steps) || exit 1
+else
+  # a run stopped by SIGINT writes no summary.json (the Brazilian scene); its message names the step
+  at=$(sed -n 's/.*interrupted at step \([0-9][0-9]*\).*/\1/p' "$work/cut.log" | head -1)
+  [ -n "$at" ] || { echo "no step in the interruption message"; cat "$work/cut.log"; exit 1; }
+fi
 if [ -z "$stop_step" ]; then
   # SIGINT: the run got past an event, and was interrupted before its end
   conditions+=("events>=1")
