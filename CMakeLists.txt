@@ -156,7 +156,8 @@ if(TARGET carneiro)
   carneiro_resume_test(resume_after_interrupt_hybrid_fe_platens resume_hybrid_fe_platens_small.prm 42330
     breaks>=1 summary:hybrid_overlap_damage_events>=1)
   # every other checkpointing scene, stopped by the step limit after a break (and the peak where
-  # it comes early enough), resumed and compared with the uninterrupted run (a few seconds each)
+  # it comes early enough), resumed and compared with the uninterrupted run (CPU, user + sys:
+  # ISRM 12 s, uniaxial 11 s, 3D 32 s and 3D hybrid 28 s (3D genesis dominates), FE jaw 16 s, mesh 16 s)
   carneiro_resume_test(resume_after_interrupt_isrm resume_isrm_small.prm 43000 peak breaks>=3)
   carneiro_resume_test(resume_after_interrupt_uniaxial resume_uniaxial_small.prm 33500 peak breaks>=1)
   carneiro_resume_test(resume_after_interrupt_3d resume_3d_small.prm 41000 peak breaks>=5)
@@ -168,7 +169,7 @@ if(TARGET carneiro)
     "set:Platens/FE/Mesh file=${CMAKE_CURRENT_SOURCE_DIR}/meshes/flat_platen_2d.msh")
   # Platens/Type = mesh and FE jaw to failure against independent runs: the gmsh flat block against
   # the built-in FE flat one of the same size (load at the first break within 1 %), the FE jaw
-  # against the rigid jaw (peak within 5 %); four small 2D runs, about 17 s of CPU.
+  # against the rigid jaw (peak within 5 %); four small 2D runs, about 23 s of CPU.
   add_test(NAME fe_platen_types_to_failure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/fe_platen_types_test.sh
     $<TARGET_FILE:carneiro> ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fe_platen_types_test)
   set_tests_properties(fe_platen_types_to_failure PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 600)
