@@ -6,9 +6,9 @@
 #    contact face, 3676 dofs) against the built-in FE flat platen of the same
 #    block (Platens/FE/Width = 2.5 D, Height = 0.5 D, 648 dofs): the same
 #    geometry from another mesh source gives the same load at the first break
-#    (events.csv) within 1 %.  Measured: 2046.25 N against 2044.82 N (0.07 %),
+#    (events.csv) within 1 %.  Measured: 2041.43 N against 2041.48 N (0.002 %),
 #    while the platens' compliance differs by the mesh (displacement at that
-#    load 28.89 um against 28.13 um, 2.7 %): the load at a break is set by the
+#    load 28.82 um against 28.08 um, 2.6 %): the load at a break is set by the
 #    disk, the platen only shifts when it comes; a contact face or a back face
 #    read from the wrong physical group, or a mirrored mesh, carries no load.
 #    Not the peak: at this size the largest back-face load is the ringing of
@@ -17,7 +17,7 @@
 #  * FE jaw against the rigid jaw (both R_j = 1.5 R, 200 GPa steel on 50 GPa
 #    bonds): peak within 5 %.  Measured 7559.4 N against 7531.1 N (0.38 %;
 #    with Platens/FE/Local damping = 0.7: 7447.9 N, 1.1 %).  The steel jaw's
-#    compliance adds 8 % to the displacement at the peak (95.8 um against
+#    compliance adds 8 % to the displacement at the peak (96.1 um against
 #    88.8 um) and moves the break sequence (50 breaks against 49); the peak of
 #    this 286-particle disk follows that sequence, so 5 % is four times the
 #    largest measured difference, while a jaw that does not carry the load, or
