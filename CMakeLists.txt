@@ -218,6 +218,24 @@ if(TARGET carneiro)
   set_tests_properties(bad_input_refused PROPERTIES TIMEOUT 1200)
 endif()
 
+# Parameters at their extremes, the CI subset (tests/benchmarks/extremes.sh --ci): one ctest per
+# case of tests/extremes_ci.txt, each checking the class it expects (clean with finite summary
+# numbers, refused naming the entry, stopped by a watch)
+set(_extremes_list ${CMAKE_CURRENT_SOURCE_DIR}/tests/extremes_ci.txt)
+if(TARGET carneiro AND EXISTS ${_extremes_list})
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_extremes_list})
+  file(STRINGS ${_extremes_list} _extremes_lines REGEX "^[A-Za-z0-9]")
+  foreach(_line IN LISTS _extremes_lines)
+    string(REGEX MATCH "^[^ \t]+" _label "${_line}")
+    add_test(NAME extremes_ci.${_label}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/benchmarks/extremes.sh --ci ${_extremes_list}
+              $<TARGET_FILE:carneiro> ${CMAKE_CURRENT_SOURCE_DIR}/apps ${CMAKE_CURRENT_BINARY_DIR}/extremes_ci/${_label}
+              "^${_label}$")
+    set_tests_properties(extremes_ci.${_label} PROPERTIES LABELS extremes TIMEOUT 240
+      ENVIRONMENT "EXTREMES_TIMEOUT=180")
+  endforeach()
+endif()
+
 # --- benchmarks (not run by ctest) ----------------------------------------------
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/benchmarks/dem_*.cc)
 if(BENCH_SOURCES)

@@ -11,14 +11,41 @@
 #   nan        NaN/Inf in summary.json or statistics.csv
 #   suspicious exit 0 but the numbers make no sense (zero peak load, energy
 #              balance error of O(1) without a warning, failure at step 1, ...)
-# Not a ctest (minutes of runs): a tool to look for crashes, hangs and garbage.
+# All of it is not a ctest (minutes of runs): a tool to look for crashes, hangs
+# and garbage. A CI-sized subset is (--ci, the ctests extremes_ci.*).
 #
 # Environment: EXTREMES_TIMEOUT (s, default 120), EXTREMES_MEMORY_GB (default 6).
-# usage: extremes.sh CARNEIRO APPS_DIR WORK_DIR [FILTER]
+# usage: extremes.sh [--ci LIST] CARNEIRO APPS_DIR WORK_DIR [FILTER]
 #   FILTER: only the cases whose label matches this extended regex
+#   --ci LIST: only the cases listed in LIST (tests/extremes_ci.txt), each
+#     checked against the class the list expects; exit 1 if one differs.
+#     Refused (exit 1) and watch (exit 2) cases must print the list's text and
+#     write no summary.json; clean cases need a summary.json that python3's json
+#     module reads, without null, NaN or inf anywhere, with the scene's main keys
+#     and the list's bounds (key<=value ...).
 # Output: WORK_DIR/extremes.tsv (one row per case) and WORK_DIR/<label>/ with
 # the run's output and run.log.
 set -uo pipefail
+ci_list=""
+if [ "${1:-}" = "--ci" ]; then
+  ci_list=$(readlink -f "$2")
+  shift 2
+fi
+declare -A ci_class ci_check
+ci_failures=0 ci_ran=0
+if [ -n "$ci_list" ]; then
+  # LIST lines: label class [text | bounds]; '#' starts a comment
+  while read -r label class rest; do
+    [ -z "$label" ] || [ "${label:0:1}" = "#" ] && continue
+    case $class in
+      clean) ;;
+      refused | watch) [ -n "$rest" ] || { echo "$ci_list: $label: $class needs the text the message must contain"; exit 1; } ;;
+      *) echo "$ci_list: $label: class '$class' is not clean, refused or watch"; exit 1 ;;
+    esac
+    ci_class[$label]=$class
+    ci_check[$label]=$rest
+  done < "$ci_list"
+fi
 carneiro=$(readlink -f "$1")
 apps=$(readlink -f "$2")
 work=$3
@@ -30,6 +57,7 @@ timeout_s=${EXTREMES_TIMEOUT:-120}
 # instead of pushing the machine into the OOM killer)
 memory_gb=${EXTREMES_MEMORY_GB:-6}
 table="$work/extremes.tsv"
+[ -z "$ci_list" ] || rm -f "$table"
 [ -f "$table" ] || printf 'label\tscene\tsettings\toutcome\texit\tseconds\tdetail\n' > "$table"
 
 # small and short versions of the example scenes (a few seconds each)
@@ -52,10 +80,68 @@ json_number() { # file key
   sed -n "s/^ *\"$2\": *\([^,]*\),*$/\1/p" "$1" | head -1
 }
 
+# clean_summary SUMMARY "key<=bound ...": a summary.json that a JSON reader takes
+# (no NaN/inf/null anywhere), with the main keys of its scene, within the bounds
+clean_summary() {
+  python3 - "$1" "$2" <<'PY'
+import json, math, operator, re, sys
+path, bounds = sys.argv[1], sys.argv[2].split()
+def refuse(constant):
+    raise ValueError(constant + " in the file")
+try:
+    with open(path) as f:
+        summary = json.load(f, parse_constant=refuse)
+except (OSError, ValueError) as e:
+    sys.exit("summary.json unreadable: %s" % e)
+problems = []
+def walk(value, where):
+    if value is None:
+        problems.append(where + " = null")
+    elif isinstance(value, float) and not math.isfinite(value):  # 1e999 reads as inf
+        problems.append("%s = %r" % (where, value))
+    elif isinstance(value, dict):
+        for k, v in value.items():
+            walk(v, where + "/" + k)
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            walk(v, "%s[%d]" % (where, i))
+walk(summary, "")
+main_keys = {
+    "brazilian": ["n_particles", "n_bonds", "steps", "time_step_s", "peak_load_N", "nominal_strength_Pa",
+                  "platen_displacement_at_peak_m", "broken_bonds_at_end", "energy_balance_error"],
+    "packing": ["n_particles", "n_bonds", "porosity", "mean_coordination", "isotropic_stress_Pa",
+                "genesis_steps", "time_step_s"],
+}
+scene = summary.get("scene") if isinstance(summary, dict) else None
+if scene not in main_keys:
+    problems.append("scene %r: no list of main keys in extremes.sh" % scene)
+for k in main_keys.get(scene, []):
+    if k not in summary:
+        problems.append(k + " missing")
+    elif isinstance(summary[k], bool) or not isinstance(summary[k], (int, float)):
+        problems.append("%s = %r is not a number" % (k, summary[k]))
+ops = {"<=": operator.le, ">=": operator.ge, "<": operator.lt, ">": operator.gt, "==": operator.eq}
+for b in bounds:
+    m = re.fullmatch(r"(\w+)(<=|>=|==|<|>)(\S+)", b)
+    if not m:
+        problems.append("bound %r not understood" % b)
+        continue
+    k, op, limit = m.group(1), m.group(2), float(m.group(3))
+    v = summary.get(k)
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        problems.append("%s = %r, expected %s%s" % (k, v, op, m.group(3)))
+    elif not ops[op](v, limit):
+        problems.append("%s = %r, expected %s%s" % (k, v, op, m.group(3)))
+if problems:
+    sys.exit("; ".join(problems))
+PY
+}
+
 # run_case LABEL SCENE "Entry=value;Entry=value"
 run_case() {
   local label=$1 scene=$2 settings=$3
   [[ "$label" =~ $filter ]] || return 0
+  [ -z "$ci_list" ] || [ -n "${ci_class[$label]:-}" ] || return 0
   local out="$work/$label"
   rm -rf "$out"
   mkdir -p "$out"
@@ -143,6 +229,39 @@ run_case() {
       detail="exit $rc; $last"
       ;;
   esac
+  if [ -n "$ci_list" ]; then
+    # the class the list expects; "named" is the list's text (the entry at fault
+    # need not be the one the case sets)
+    local expected=${ci_class[$label]} check=${ci_check[$label]} why=""
+    case $outcome in
+      clean)
+        if [ "$expected" = clean ] && ! why=$(clean_summary "$summary" "$check" 2>&1); then
+          outcome=suspicious
+        fi
+        ;;
+      refused | "refused?" | watch)
+        if [ -f "$summary" ]; then
+          why="a summary.json was written"
+        elif [ "$expected" != clean ]; then
+          if grep -qF -- "$check" "$out/run.log"; then
+            [ "$outcome" = watch ] || outcome=refused
+          else
+            why="the message does not contain '$check'"
+            [ "$outcome" = watch ] || outcome="refused?"
+          fi
+        fi
+        ;;
+    esac
+    ci_ran=$((ci_ran + 1))
+    if [ "$outcome" = "$expected" ] && [ -z "$why" ]; then
+      outcome="ok:$outcome"
+    else
+      ci_failures=$((ci_failures + 1))
+      detail="expected $expected${check:+ ($check)}${why:+; $why}; $detail"
+      outcome="FAIL:$outcome"
+      sed 's/^/    | /' "$out/run.log" | tail -20
+    fi
+  fi
   printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$label" "$scene" "$settings" "$outcome" "$rc" "$secs" "$detail" >> "$table"
   printf '%-44s %-10s %5ss  %s\n' "$label" "$outcome" "$secs" "$(echo "$detail" | cut -c1-150)"
 }
@@ -381,6 +500,15 @@ run_case pack-porosity-0.6 $P "Packing/Porosity=0.6"
 run_case pack-box $P "Specimen/Shape=box"
 run_case pack-box-thin $P "Specimen/Shape=box;Specimen/Width=1e-3"
 run_case pack-floaterfrac-0 $P "Packing/Maximum floater fraction=0"
+run_case pack-stress-0 $P "Packing/Isotropic stress=0"
 run_case pack-3d-cyl $P "Dimension=3;Specimen/Shape=cylinder;Specimen/Width=0.008;Specimen/Height=0.008;Packing/Porosity=0.4"
 
 echo "table: $table"
+if [ -n "$ci_list" ]; then
+  if [ "$ci_ran" -eq 0 ]; then
+    echo "FAIL: no case of $ci_list matches '$filter'"
+    exit 1
+  fi
+  [ "$ci_failures" -eq 0 ] || { echo "FAIL: $ci_failures of $ci_ran cases not as $ci_list expects"; exit 1; }
+  echo "ok: $ci_ran cases as $ci_list expects"
+fi
