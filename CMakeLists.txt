@@ -54,6 +54,17 @@ target_compile_options(project_options INTERFACE -Wall -Wextra
 target_compile_definitions(project_options INTERFACE $<$<CONFIG:Release>:NDEBUG>)
 target_include_directories(project_options INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
+# AddressSanitizer + UndefinedBehaviorSanitizer on our own code (tests/run_sanitizers.sh, TESTING.md
+# "Sanitizers"): UB aborts (no recovery) so it fails the test; -O1 -g1 after the build type's -O3 /
+# deal.II's -O2 (later flags win): fast enough to run the unit tests, line numbers in the reports.
+# deal.II, PETSc and OpenMPI stay uninstrumented (Debian's libraries).
+option(CARNEIRO_SANITIZE "build with -fsanitize=address,undefined (see tests/run_sanitizers.sh)" OFF)
+if(CARNEIRO_SANITIZE)
+  set(_sanitize_flags -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_compile_options(project_options INTERFACE ${_sanitize_flags} -O1 -g1)
+  target_link_options(project_options INTERFACE ${_sanitize_flags})
+endif()
+
 # --- libraries: one per module (sources picked up by folder) --------------------
 file(GLOB DEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dem/*.cc)
 add_library(carneiro_dem STATIC ${DEM_SOURCES})
@@ -62,7 +73,7 @@ target_link_libraries(carneiro_dem PUBLIC dealii_config project_options OpenMP::
 # in their own files (one per law) but must inline into the force loops.
 include(CheckIPOSupported)
 check_ipo_supported(RESULT CARNEIRO_IPO OUTPUT _ipo_msg LANGUAGES CXX)
-if(CARNEIRO_IPO AND CMAKE_BUILD_TYPE STREQUAL "Release")
+if(CARNEIRO_IPO AND CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT CARNEIRO_SANITIZE)
   set_property(TARGET carneiro_dem PROPERTY INTERPROCEDURAL_OPTIMIZATION TRUE)
 endif()
 
@@ -111,13 +122,22 @@ endif()
 foreach(module dem fem coupling)
   file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/unit/${module}/*_test.cc)
   if(_tests)
+    # each module's tests link its own library only (they include nothing else: STYLE.md section 1),
+    # so dem_tests and fem_tests build and run without the coupling library
     add_executable(${module}_tests ${_tests} tests/unit/main.cc)
-    target_link_libraries(${module}_tests PRIVATE carneiro_coupling GTest::gtest)
+    target_link_libraries(${module}_tests PRIVATE carneiro_${module} GTest::gtest)
     target_compile_definitions(${module}_tests PRIVATE
       CARNEIRO_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    # (sanitized build: the tests are listed when ctest runs, not by running each instrumented
+    # binary after it is linked)
+    if(CARNEIRO_SANITIZE)
+      set(_discovery PRE_TEST)
+    else()
+      set(_discovery POST_BUILD)
+    endif()
     gtest_discover_tests(${module}_tests
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-      DISCOVERY_TIMEOUT 120
+      DISCOVERY_TIMEOUT 120 DISCOVERY_MODE ${_discovery}
       # one variable per property: gtest_discover_tests splits a list value
       # ("A;B" made OMP_WAIT_POLICY a property name, and two-thread tests spun
       # against the other ctest job: 85 s instead of 7 s)
