@@ -129,7 +129,8 @@ namespace
     EXPECT_EQ(n_bytes, bytes.size() - sizeof(n_bytes)) << name << ": header and data length differ";
     EXPECT_EQ(n_bytes % sizeof(T), 0u) << name;
     std::vector<T> values(n_bytes / sizeof(T));
-    std::memcpy(values.data(), bytes.data() + sizeof(n_bytes), values.size() * sizeof(T));
+    if (!values.empty()) // memcpy from or to the null data() of an empty vector is undefined (UBSan)
+      std::memcpy(values.data(), bytes.data() + sizeof(n_bytes), values.size() * sizeof(T));
     return values;
   }
 
