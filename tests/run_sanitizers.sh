@@ -59,7 +59,9 @@ for t in dem_tests fem_tests coupling_tests; do
   else
     echo "ok   $t: ${passed:-0} tests passed, no sanitizer report ($((s1 - s0)) s)"
   fi
-  grep -E '^ *[0-9]+ +[0-9]+ leak:' "$log" | sed 's/^/     suppressed (count bytes template): /'
+  # LSan's table of what the suppressions matched (count, bytes, pattern)
+  awk '/^Suppressions used:/ { on = 1; next } on && /^ +[0-9]+ +[0-9]+ +[^ ]+$/ { print } /^-+$/ { on = 0 }' "$log" |
+    sed 's/^ */     suppressed leaks (count bytes pattern): /'
 done
 t2=$(date +%s)
 echo "commit $(git -C "$src" rev-parse --short HEAD)$(git -C "$src" diff --quiet HEAD || echo '+changes'), build $((t1 - t0)) s, tests $((t2 - t1)) s"
