@@ -11,6 +11,7 @@
 #include <coupling/calibration_tests.h>
 #include <coupling/elastic_verification.h>
 #include <coupling/packing_scene.h>
+#include <coupling/build_info.h>
 #include <coupling/scene_output.h>
 #include <dem/particle_io.h>
 
@@ -104,9 +105,20 @@ TEST(SceneOutput, JsonAndEta)
   j.add("value", 1.5);
   j.add("none", std::numeric_limits<double>::infinity());
   j.add("list", std::vector<double>{1., 2.});
+  j.add("nan_in_list", std::vector<double>{std::nan(""), 3.});
   j.write(dir + "/s.json");
-  EXPECT_EQ(read(dir + "/s.json"),
-            "{\n  \"scene\": \"a \\\"quoted\\\" name\",\n  \"value\": 1.5,\n  \"none\": null,\n  \"list\": [1, 2]\n}\n");
+  // read back by a JSON parser: the quoted string survives, a non-finite number is null
+  // (never a number), the entries keep their order, and the provenance is this build's
+  const auto r = read_json_file(dir + "/s.json");
+  EXPECT_EQ(r.at("scene").get<std::string>(), "a \"quoted\" name");
+  EXPECT_EQ(r.at("value").get<double>(), 1.5);
+  EXPECT_TRUE(r.at("none").is_null());
+  EXPECT_EQ(r.at("list"), nlohmann::ordered_json::parse("[1.0, 2.0]"));
+  EXPECT_TRUE(r.at("nan_in_list")[0].is_null());
+  EXPECT_EQ(r.begin().key(), "scene");
+  EXPECT_EQ(r.at("provenance").at("commit").get<std::string>(), build_info().commit);
+  EXPECT_EQ(r.at("provenance").at("threads").get<int>(), thread_count());
+  EXPECT_NE(read(dir + "/s.json").find("\"none\": null"), std::string::npos);
 
   // before the peak: linear extrapolation to the displacement limit
   EtaEstimate eta(10.);
