@@ -211,6 +211,14 @@ if(TARGET carneiro)
   set_tests_properties(command_line PROPERTIES TIMEOUT 300)
 endif()
 
+# Every bounded entry refuses a value just above its upper bound (about 15 s).
+if(TARGET carneiro)
+  add_test(NAME entry_upper_bounds
+    COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/entry_bounds_test.py $<TARGET_FILE:carneiro>
+            ${CMAKE_CURRENT_SOURCE_DIR}/apps/brazilian_2d.prm)
+  set_tests_properties(entry_upper_bounds PROPERTIES TIMEOUT 300)
+endif()
+
 # The failure load is the maximum before the splitting crack spans the disk (about 55 s).
 if(TARGET carneiro)
   add_test(NAME failure_load_before_the_split
