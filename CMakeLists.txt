@@ -88,38 +88,41 @@ else()
 endif()
 
 file(GLOB COUPLING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/coupling/*.cc)
-if(COUPLING_SOURCES)
-  add_library(carneiro_coupling STATIC ${COUPLING_SOURCES})
-  target_link_libraries(carneiro_coupling PUBLIC carneiro_dem carneiro_fem nlohmann_json::nlohmann_json
-                        PRIVATE Eigen3::Eigen)
-  # provenance (coupling/build_info.h): the commit, regenerated at every build
-  add_custom_target(carneiro_commit_header
-    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
-            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/carneiro_commit.h -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_info.cmake
-    BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/carneiro_commit.h)
-  add_dependencies(carneiro_coupling carneiro_commit_header)
-  # only this file sees the generated folder and the definitions: the other units' command lines
-  # (and so their ccache entries) stay as they were
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/coupling/build_info.cc PROPERTIES
-    INCLUDE_DIRECTORIES ${CMAKE_CURRENT_BINARY_DIR}/generated COMPILE_DEFINITIONS
-    "CARNEIRO_VERSION=\"${PROJECT_VERSION}\";CARNEIRO_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";CARNEIRO_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\"")
-else()
-  add_library(carneiro_coupling INTERFACE)
-  target_link_libraries(carneiro_coupling INTERFACE carneiro_dem carneiro_fem)
-endif()
+add_library(carneiro_coupling STATIC ${COUPLING_SOURCES})
+target_link_libraries(carneiro_coupling PUBLIC carneiro_dem carneiro_fem nlohmann_json::nlohmann_json
+                      PRIVATE Eigen3::Eigen)
+
+# The scenes (apps/scenes/: one file per scene) and what they write (apps/scenes/output/: JSON,
+# CSV and HDF5 tables, VTU frames, the failure classifier, provenance): a library of its own, which
+# the program and the scene tests link; it may use coupling/, dem/ and fem/, never the other way.
+file(GLOB SCENE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/scenes/*.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/apps/scenes/output/*.cc)
+add_library(carneiro_scenes STATIC ${SCENE_SOURCES})
+target_link_libraries(carneiro_scenes PUBLIC carneiro_coupling nlohmann_json::nlohmann_json)
+# provenance (apps/scenes/output/build_info.h): the commit, regenerated at every build
+add_custom_target(carneiro_commit_header
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/carneiro_commit.h -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/carneiro_commit.h)
+add_dependencies(carneiro_scenes carneiro_commit_header)
+# only this file sees the generated folder and the definitions: the other units' command lines
+# (and so their ccache entries) stay as they were
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/apps/scenes/output/build_info.cc PROPERTIES
+  INCLUDE_DIRECTORIES ${CMAKE_CURRENT_BINARY_DIR}/generated COMPILE_DEFINITIONS
+  "CARNEIRO_VERSION=\"${PROJECT_VERSION}\";CARNEIRO_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";CARNEIRO_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\"")
 
 # --- the program --------------------------------------------------------------
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cc)
 if(APP_SOURCES)
   add_executable(carneiro ${APP_SOURCES})
-  target_link_libraries(carneiro PRIVATE carneiro_coupling)
+  target_link_libraries(carneiro PRIVATE carneiro_scenes)
   target_compile_definitions(carneiro PRIVATE
     CARNEIRO_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/apps/plot_results.py"
     CARNEIRO_SWEEP_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/apps/plot_sweep.py")
 endif()
 
 # --- tests ----------------------------------------------------------------------
-foreach(module dem fem coupling)
+foreach(module dem fem coupling scenes)
   file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/unit/${module}/*_test.cc)
   if(_tests)
     # each module's tests link its own library only (they include nothing else: STYLE.md section 1),
@@ -145,10 +148,16 @@ foreach(module dem fem coupling)
   endif()
 endforeach()
 
-# Module boundaries (STYLE.md §1): dem/ may use deal.II base headers only.
+# Module boundaries (README.md "Layout", tests/check_includes.cmake): apps -> apps/scenes ->
+# coupling -> dem, fem; dem/ may use deal.II base headers only.  The second test runs the check
+# on a fixture that breaks each rule once, so a check that stopped looking fails.
 add_test(NAME module_boundaries
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_includes.cmake)
+add_test(NAME module_boundaries_refuse_bad_layout
+  COMMAND ${CMAKE_COMMAND} -DFIXTURE=${CMAKE_CURRENT_SOURCE_DIR}/tests/fixtures/bad_layout
+          -DCHECK=${CMAKE_CURRENT_SOURCE_DIR}/tests/check_includes.cmake
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_includes_test.cmake)
 
 # Interrupt (SIGINT) and --resume give the same results as an uninterrupted run.
 # resume_test.sh CARNEIRO PRM WORKDIR [STEP|- [CONDITION ...]]: the CONDITIONs state what the
@@ -240,7 +249,7 @@ if(TARGET carneiro)
   set_tests_properties(hybrid_fe_platens PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 600)
 endif()
 
-# Under mpirun (fem/elastic_solid.h "MPI", coupling/mpi_ranks.h): the distributed
+# Under mpirun (fem/elastic_solid.h "MPI", dem/mpi_ranks.h): the distributed
 # ElasticSolid against a serial one in the same process, and two example scenes
 # on 1 and 2 ranks with the same numbers.
 if(DEAL_II_MPIEXEC)

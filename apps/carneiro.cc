@@ -9,13 +9,13 @@
  * Exit codes: 0 success; 1 bad input (nothing run); 2 the run failed, or was
  * interrupted by SIGINT/SIGTERM (checkpoint written; --resume DIR continues it).
  */
-#include "scenes.h"
+#include "scene_dispatch.h"
 #include "sweep.h"
 
-#include <coupling/brazilian_test.h>
-#include <coupling/build_info.h>
-#include <coupling/scene_output.h>
-#include <coupling/mpi_ranks.h>
+#include <apps/scenes/brazilian_scene.h>
+#include <apps/scenes/output/build_info.h>
+#include <apps/scenes/output/scene_output.h>
+#include <dem/mpi_ranks.h>
 
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/mpi.h>
@@ -29,7 +29,6 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,7 +63,7 @@ namespace
   int
   run_brazilian(const Coupling::BrazilianParameters &p, const std::string &resume_from)
   {
-    Coupling::BrazilianTest<dim> scene(p);
+    Coupling::BrazilianScene<dim> scene(p);
     scene.set_interrupt_check([]() { return stop_requested != 0; });
     const auto r = scene.run(resume_from);
     std::cout << "Brazilian test (" << dim << "D): " << r.n_particles << " particles, " << r.n_bonds << " bonds\n"
@@ -91,9 +90,190 @@ namespace
       std::cout << "    " << std::left << std::setw(38) << t.first << std::right << std::setw(10)
                 << std::setprecision(3) << std::fixed << t.second << " s\n"
                 << std::defaultfloat;
-    if (p.plots && Coupling::is_output_rank())
+    if (p.plots && DEM::is_output_rank())
       Apps::make_plots(p.output_directory);
     return 0;
+  }
+} // namespace
+
+namespace
+{
+  /** What the command line asks for (after `carneiro`, `sweep` aside). */
+  struct CommandLine
+  {
+    std::string              file, output, resume;
+    std::vector<std::string> sets;
+    int                      threads = 0;
+    bool                     print   = false;
+  };
+
+  /** Parse the options into @p c. @return an exit code if the program ends here (help,
+   *  version, a refused option), -1 to go on. */
+  int
+  parse_command_line(const int argc, char **argv, CommandLine &c)
+  {
+    for (int i = 1; i < argc; ++i)
+      {
+        const std::string a    = argv[i];
+        auto              next = [&]() -> std::string {
+          if (i + 1 >= argc)
+            {
+              std::cerr << "carneiro: option " << a << " needs a value\n" << usage;
+              std::exit(1);
+            }
+          return argv[++i];
+        };
+        if (a == "--help" || a == "-h")
+          {
+            std::cout << usage;
+            return 0;
+          }
+        else if (a == "--version")
+          {
+            const auto &b = Coupling::build_info();
+            std::cout << "carneiro " << b.version << "\ncommit " << b.commit << "\nbuild type " << b.build_type
+                      << "\ncompiler " << b.compiler << "\nthreads " << Coupling::thread_count()
+                      << " (OpenMP; --threads N or OMP_NUM_THREADS sets it)\n";
+            return 0;
+          }
+        else if (a == "--print-parameters")
+          c.print = true;
+        else if (a == "--output")
+          c.output = next();
+        else if (a == "--resume")
+          c.resume = next();
+        else if (a == "--set")
+          c.sets.push_back(next());
+        else if (a == "--threads")
+          {
+            const std::string v = next();
+            c.threads           = Sweep::positive_integer(v);
+            if (c.threads < 1)
+              {
+                std::cerr << "carneiro: --threads " << v << ": expected a positive integer\n";
+                return 1;
+              }
+          }
+        else if (!a.empty() && a[0] == '-')
+          {
+            std::cerr << "carneiro: unknown option " << a << "\n" << usage;
+            return 1;
+          }
+        else if (c.file.empty())
+          c.file = a;
+        else
+          {
+            std::cerr << "carneiro: more than one parameter file given (" << c.file << ", " << a << ")\n";
+            return 1;
+          }
+      }
+    return -1;
+  }
+
+  /** --resume DIR: the parameter file and output directory are DIR's. @return an exit code
+   *  if refused, -1 to go on. */
+  int
+  resolve_input(CommandLine &c)
+  {
+    if (!c.resume.empty())
+      {
+        if (!c.file.empty() || !c.output.empty())
+          {
+            std::cerr << "carneiro: --resume DIR takes the parameters and the output directory from DIR; "
+                         "give no parameter file and no --output\n";
+            return 1;
+          }
+        if (!std::filesystem::is_directory(c.resume))
+          {
+            std::cerr << "carneiro: --resume " << c.resume
+                      << ": no such directory (give the output directory of the interrupted run)\n";
+            return 1;
+          }
+        c.file   = c.resume + "/parameters.prm";
+        c.output = c.resume;
+      }
+    if (c.file.empty())
+      {
+        std::cerr << "carneiro: no parameter file given\n" << usage;
+        return 1;
+      }
+    return -1;
+  }
+
+  /** Read the parameter file and the --set entries, and choose the scene: the Brazilian
+   *  parameters in @p p, or another scene in @p other_scene. @return an exit code if the
+   *  input is refused, -1 to go on. */
+  int
+  read_parameters(const CommandLine &c, dealii::ParameterHandler &prm, Coupling::BrazilianParameters &p,
+                  std::unique_ptr<Apps::Scene> &other_scene)
+  {
+    try
+      {
+        std::ifstream in(c.file);
+        AssertThrow(in.good(), dealii::ExcMessage("Cannot open the parameter file '" + c.file + "'."));
+        prm.parse_input(in, c.file);
+        // every malformed --set is reported, not just the first
+        std::vector<std::string> refused;
+        for (const auto &s : c.sets)
+          try
+            {
+              Coupling::set_parameter(prm, s);
+            }
+          catch (const std::exception &e)
+            {
+              refused.push_back(DEM::readable_message(e.what()));
+            }
+        if (!refused.empty())
+          {
+            for (const auto &r : refused)
+              std::cerr << "carneiro: bad input: " << r << std::endl;
+            return 1;
+          }
+        if (!c.output.empty())
+          {
+            prm.enter_subsection("Output");
+            prm.set("Directory", c.output);
+            prm.leave_subsection();
+          }
+        const std::string scene = prm.get("Scene");
+        if (scene == "brazilian")
+          p.parse(prm);
+        else
+          {
+            other_scene = Apps::make_scene(prm, scene);
+            AssertThrow(c.resume.empty() || other_scene->resumable(),
+                        dealii::ExcMessage("--resume: Scene = " + scene +
+                                           " writes no checkpoints (a short relaxation or generation); run it "
+                                           "again instead."));
+            p.output_directory = other_scene->output_directory();
+          }
+      }
+    catch (const std::exception &e)
+      {
+        std::cerr << "carneiro: bad input: " << DEM::readable_message(e.what()) << std::endl;
+        return 1;
+      }
+    return -1;
+  }
+
+  /** Rank 0: the output directory and the values used (defaults included) in its
+   *  parameters.prm. @return false if the directory is not writable (said). */
+  bool
+  write_used_parameters(const dealii::ParameterHandler &prm, const std::string &dir)
+  {
+    if (!DEM::is_output_rank())
+      return true;
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    std::ofstream used(dir + "/parameters.prm");
+    if (!used.good())
+      {
+        std::cerr << "carneiro: bad input: Output/Directory = '" << dir
+                  << "' is not writable; choose a writable directory." << std::endl;
+        return false;
+      }
+    prm.print_parameters(used, dealii::ParameterHandler::PRM);
+    return true;
   }
 } // namespace
 
@@ -104,192 +284,57 @@ main(int argc, char **argv)
   dealii::deal_II_exceptions::suppress_stacktrace_in_exceptions();
   if (argc > 1 && std::string(argv[1]) == "sweep")
     return Sweep::main(argc, argv);
-  // MPI starts after the command line and the parameters are read: a refusal
-  // of bad input then costs no MPI start-up (about 1 s of a singleton
-  // launch), and it needs no communication (every rank parses the same file)
-  std::optional<dealii::Utilities::MPI::MPI_InitFinalize> mpi;
-  std::string              file, output, resume;
-  std::vector<std::string> sets;
-  int                      threads = 0;
-  bool                     print   = false;
-  for (int i = 1; i < argc; ++i)
-    {
-      const std::string a = argv[i];
-      auto              next = [&]() -> std::string {
-        if (i + 1 >= argc)
-          {
-            std::cerr << "carneiro: option " << a << " needs a value\n" << usage;
-            std::exit(1);
-          }
-        return argv[++i];
-      };
-      if (a == "--help" || a == "-h")
-        {
-          std::cout << usage;
-          return 0;
-        }
-      else if (a == "--version")
-        {
-          const auto &b = Coupling::build_info();
-          std::cout << "carneiro " << b.version << "\ncommit " << b.commit << "\nbuild type " << b.build_type
-                    << "\ncompiler " << b.compiler << "\nthreads " << Coupling::thread_count()
-                    << " (OpenMP; --threads N or OMP_NUM_THREADS sets it)\n";
-          return 0;
-        }
-      else if (a == "--print-parameters")
-        print = true;
-      else if (a == "--output")
-        output = next();
-      else if (a == "--resume")
-        resume = next();
-      else if (a == "--set")
-        sets.push_back(next());
-      else if (a == "--threads")
-        {
-          const std::string v = next();
-          threads             = Sweep::positive_integer(v);
-          if (threads < 1)
-            {
-              std::cerr << "carneiro: --threads " << v << ": expected a positive integer\n";
-              return 1;
-            }
-        }
-      else if (!a.empty() && a[0] == '-')
-        {
-          std::cerr << "carneiro: unknown option " << a << "\n" << usage;
-          return 1;
-        }
-      else if (file.empty())
-        file = a;
-      else
-        {
-          std::cerr << "carneiro: more than one parameter file given (" << file << ", " << a << ")\n";
-          return 1;
-        }
-    }
-
+  CommandLine c;
+  if (const int code = parse_command_line(argc, argv, c); code >= 0)
+    return code;
   dealii::ParameterHandler prm;
   Coupling::declare_scene_parameters(prm);
-  if (print)
+  if (c.print)
     {
       prm.print_parameters(std::cout, dealii::ParameterHandler::OutputStyle(dealii::ParameterHandler::Description |
                                                                                dealii::ParameterHandler::KeepDeclarationOrder));
       return 0;
     }
-  if (!resume.empty())
-    {
-      if (!file.empty() || !output.empty())
-        {
-          std::cerr << "carneiro: --resume DIR takes the parameters and the output directory from DIR; "
-                       "give no parameter file and no --output\n";
-          return 1;
-        }
-      if (!std::filesystem::is_directory(resume))
-        {
-          std::cerr << "carneiro: --resume " << resume
-                    << ": no such directory (give the output directory of the interrupted run)\n";
-          return 1;
-        }
-      file   = resume + "/parameters.prm";
-      output = resume;
-    }
-  if (file.empty())
-    {
-      std::cerr << "carneiro: no parameter file given\n" << usage;
-      return 1;
-    }
-
+  if (const int code = resolve_input(c); code >= 0)
+    return code;
+  // MPI starts after the command line and the parameters are read: a refusal
+  // of bad input then costs no MPI start-up (about 1 s of a singleton
+  // launch), and it needs no communication (every rank parses the same file)
   Coupling::BrazilianParameters p;
-  std::unique_ptr<Apps::Scene>  other_scene; // every scene but brazilian (apps/scenes.h)
-  try
-    {
-      std::ifstream in(file);
-      AssertThrow(in.good(), dealii::ExcMessage("Cannot open the parameter file '" + file + "'."));
-      prm.parse_input(in, file);
-      // every malformed --set is reported, not just the first
-      std::vector<std::string> refused;
-      for (const auto &s : sets)
-        try
-          {
-            Coupling::set_parameter(prm, s);
-          }
-        catch (const std::exception &e)
-          {
-            refused.push_back(Coupling::readable_message(e.what()));
-          }
-      if (!refused.empty())
-        {
-          for (const auto &r : refused)
-            std::cerr << "carneiro: bad input: " << r << std::endl;
-          return 1;
-        }
-      if (!output.empty())
-        {
-          prm.enter_subsection("Output");
-          prm.set("Directory", output);
-          prm.leave_subsection();
-        }
-      const std::string scene = prm.get("Scene");
-      if (scene == "brazilian")
-        p.parse(prm);
-      else
-        {
-          other_scene = Apps::make_scene(prm, scene);
-          AssertThrow(resume.empty() || other_scene->resumable(),
-                      dealii::ExcMessage("--resume: Scene = " + scene +
-                                         " writes no checkpoints (a short relaxation or generation); run it again "
-                                         "instead."));
-          p.output_directory = other_scene->output_directory();
-        }
-    }
-  catch (const std::exception &e)
-    {
-      std::cerr << "carneiro: bad input: " << Coupling::readable_message(e.what()) << std::endl;
-      return 1;
-    }
+  std::unique_ptr<Apps::Scene>  other_scene; // every scene but brazilian (apps/scene_dispatch.h)
+  if (const int code = read_parameters(c, prm, p, other_scene); code >= 0)
+    return code;
   // MPI for every FE part (FEM::ElasticSolid's distributed mesh); under mpirun
-  // only rank 0 prints (the DEM is replicated, coupling/mpi_ranks.h)
-  mpi.emplace(argc, argv, 1);
-  if (!Coupling::is_output_rank())
+  // only rank 0 prints (the DEM is replicated, dem/mpi_ranks.h)
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  if (!DEM::is_output_rank())
     std::cout.rdbuf(nullptr);
-  if (threads > 0)
-    omp_set_num_threads(threads);
-
+  if (c.threads > 0)
+    omp_set_num_threads(c.threads);
   try
     {
-      if (Coupling::is_output_rank())
+      if (!write_used_parameters(prm, p.output_directory))
         {
-          std::error_code ec;
-          std::filesystem::create_directories(p.output_directory, ec);
-          std::ofstream used(p.output_directory + "/parameters.prm");
-          if (!used.good())
-            {
-              std::cerr << "carneiro: bad input: Output/Directory = '" << p.output_directory
-                        << "' is not writable; choose a writable directory." << std::endl;
-              if (Coupling::n_mpi_ranks() > 1) // the other ranks would wait for rank 0
-                MPI_Abort(MPI_COMM_WORLD, 1);
-              return 1;
-            }
-          // the values used, defaults included
-          prm.print_parameters(used, dealii::ParameterHandler::PRM);
-          used.close();
+          if (DEM::n_mpi_ranks() > 1) // the other ranks would wait for rank 0
+            MPI_Abort(MPI_COMM_WORLD, 1);
+          return 1;
         }
       std::signal(SIGINT, on_stop_signal);
       std::signal(SIGTERM, on_stop_signal);
-      const std::string checkpoint = resume.empty() ? std::string() : Coupling::checkpoint_file(resume);
+      const std::string checkpoint = c.resume.empty() ? std::string() : Coupling::checkpoint_file(c.resume);
       if (other_scene)
         return other_scene->run([]() { return stop_requested != 0; }, checkpoint);
       return p.dimension == 2 ? run_brazilian<2>(p, checkpoint) : run_brazilian<3>(p, checkpoint);
     }
   catch (const Coupling::RunFailed &e)
     {
-      std::cerr << "carneiro: the run failed: " << Coupling::readable_message(e.what()) << std::endl;
+      std::cerr << "carneiro: the run failed: " << DEM::readable_message(e.what()) << std::endl;
       return 2;
     }
   catch (const std::exception &e)
     {
       // problems found while setting up (files, packing, ranges): nothing was run
-      std::cerr << "carneiro: bad input: " << Coupling::readable_message(e.what()) << std::endl;
+      std::cerr << "carneiro: bad input: " << DEM::readable_message(e.what()) << std::endl;
       return 1;
     }
 }

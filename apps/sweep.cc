@@ -4,8 +4,8 @@
  */
 #include "sweep.h"
 
-#include <coupling/brazilian_test.h>
-#include <coupling/scene_output.h>
+#include <apps/scenes/brazilian_scene.h>
+#include <apps/scenes/output/scene_output.h>
 
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/parameter_handler.h>
@@ -152,7 +152,7 @@ namespace Sweep
         }
       catch (const std::exception &e)
         {
-          throw BadSweep(Coupling::readable_message(e.what()));
+          throw BadSweep(DEM::readable_message(e.what()));
         }
 
       SweepSpec         s;
@@ -278,7 +278,7 @@ namespace Sweep
       catch (const std::exception &e)
         {
           throw BadSweep("the base scene " + s.base_scene + " with the Fixed overrides: " +
-                         Coupling::readable_message(e.what()));
+                         DEM::readable_message(e.what()));
         }
       for (const auto &v : s.variables)
         for (const auto &value : v.values)
@@ -291,7 +291,7 @@ namespace Sweep
           catch (const std::exception &e)
             {
               throw BadSweep(v.name + " = " + v.path + ": value '" + value +
-                             "' is not allowed: " + Coupling::readable_message(e.what()));
+                             "' is not allowed: " + DEM::readable_message(e.what()));
             }
       for (const auto &variant : s.variants)
         try
@@ -304,7 +304,7 @@ namespace Sweep
             for (std::size_t k = 0; k < s.variables.size(); ++k)
               which += (k ? ", " : "") + s.variables[k].path + "=" + variant.values[k];
             throw BadSweep(variant.name + " (" + which + ") is not a valid scene: " +
-                           Coupling::readable_message(e.what()));
+                           DEM::readable_message(e.what()));
           }
     }
 
@@ -572,24 +572,22 @@ namespace Sweep
     void
     write_csv(const SweepSpec &s, const std::string &file)
     {
-      std::ofstream out(file);
-      out << "variant";
+      std::vector<std::string> columns{"variant"};
       for (const auto &v : s.variables)
-        out << ',' << csv_field(v.path);
-      out << ",status,skipped,exit_code,problem";
+        columns.push_back(csv_field(v.path));
+      columns.insert(columns.end(), {"status", "skipped", "exit_code", "problem"});
       for (const auto &k : summary_keys)
-        out << ',' << k.first;
-      out << '\n';
+        columns.push_back(k.first);
+      Coupling::CsvWriter out(file, columns);
       for (const auto &v : s.variants)
         {
           out << v.name;
           for (const auto &value : v.values)
-            out << ',' << csv_field(value);
-          out << ',' << v.status << ',' << (v.skipped ? "yes" : "no") << ',' << v.exit_code << ','
-              << csv_field(v.problem);
+            out << csv_field(value);
+          out << v.status << (v.skipped ? "yes" : "no") << v.exit_code << csv_field(v.problem);
           for (std::size_t k = 0; k < summary_keys.size(); ++k)
-            out << ',' << (k < v.summary.size() ? csv_field(v.summary[k]) : std::string());
-          out << '\n';
+            out << (k < v.summary.size() ? csv_field(v.summary[k]) : std::string());
+          out.end_row();
         }
     }
 

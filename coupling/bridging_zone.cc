@@ -639,7 +639,7 @@ namespace Coupling
 
   template <int dim>
   void
-  BridgingZone<dim>::save_state(StateArrays &state, const std::string &prefix) const
+  BridgingZone<dim>::save_state(DEM::StateArrays &state, const std::string &prefix) const
   {
     // per damage event: time, position, broke
     std::vector<double> &d = state[prefix + "damage"];
@@ -647,17 +647,17 @@ namespace Coupling
     for (const auto &e : impl->damage)
       {
         d.push_back(e.time);
-        append<dim>(d, e.position);
+        DEM::append<dim>(d, e.position);
         d.push_back(e.broke ? 1. : 0.);
       }
   }
 
   template <int dim>
   void
-  BridgingZone<dim>::load_state(const StateArrays &state, const std::string &prefix)
+  BridgingZone<dim>::load_state(const DEM::StateArrays &state, const std::string &prefix)
   {
     AssertThrow(impl->initialized, dealii::ExcMessage("BridgingZone::load_state(): call initialize() first."));
-    const auto &d = state_array(state, prefix + "damage");
+    const auto &d = DEM::state_array(state, prefix + "damage");
     AssertThrow(d.size() % (dim + 2) == 0,
                 dealii::ExcMessage("The checkpoint's array '" + prefix + "damage' is damaged."));
     impl->damage.clear();
@@ -665,7 +665,7 @@ namespace Coupling
       {
         DamageEvent e;
         e.time = *q++;
-        take<dim>(q, e.position);
+        DEM::take<dim>(q, e.position);
         e.broke = *q++ != 0.;
         impl->damage.push_back(e);
       }

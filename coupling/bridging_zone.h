@@ -7,7 +7,7 @@
  */
 #pragma once
 
-#include <coupling/state_arrays.h>
+#include <dem/state_arrays.h>
 #include <dem/assembly.h>
 #include <fem/elastic_solid.h>
 
@@ -198,10 +198,10 @@ namespace Coupling
      *  The constraint system is not written: a resumed run rebuilds it with
      *  initialize() on the reference configuration. */
     void
-    save_state(StateArrays &state, const std::string &prefix) const;
+    save_state(DEM::StateArrays &state, const std::string &prefix) const;
     /** Restore what save_state() wrote under @p prefix (after initialize()). */
     void
-    load_state(const StateArrays &state, const std::string &prefix);
+    load_state(const DEM::StateArrays &state, const std::string &prefix);
 
   private:
     class Implementation;

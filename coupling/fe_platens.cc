@@ -1,5 +1,5 @@
 #include <coupling/fe_platens.h>
-#include <coupling/mpi_ranks.h>
+#include <dem/mpi_ranks.h>
 #include <fem/platen_meshes.h>
 
 #include <deal.II/base/exceptions.h>
@@ -104,7 +104,7 @@ namespace Coupling
   FePlatens<dim>::FePlatens(const FePlatenParameters &parameters,
                             const FePlatenScene &      scene,
                             DEM::BondedAssembly<dim> & a,
-                            const StateArrays &        checkpoint)
+                            const DEM::StateArrays &        checkpoint)
     : prm_(parameters)
     , scene_(scene)
   {
@@ -113,10 +113,10 @@ namespace Coupling
 
   template <int dim>
   void
-  FePlatens<dim>::build(DEM::BondedAssembly<dim> &a, const StateArrays *checkpoint)
+  FePlatens<dim>::build(DEM::BondedAssembly<dim> &a, const DEM::StateArrays *checkpoint)
   {
     // placement (offset top, bottom), time-step cap, VTU frames of the run that wrote the checkpoint
-    const std::vector<double> *placement = checkpoint ? &state_array(*checkpoint, "fe_platen_placement", 4) : nullptr;
+    const std::vector<double> *placement = checkpoint ? &DEM::state_array(*checkpoint, "fe_platen_placement", 4) : nullptr;
     const FePlatenScene &      scene     = scene_;
     const auto &P = a.particles;
     AssertThrow(P.size() > 0, dealii::ExcMessage("FE platens: the specimen has no particles."));
@@ -125,7 +125,7 @@ namespace Coupling
     // that; a resume rebuilds the same mesh from the stored value)
     double mean_d = 0.;
     if (checkpoint && checkpoint->count("fe_platen_mean_diameter") > 0)
-      mean_d = state_array(*checkpoint, "fe_platen_mean_diameter", 1)[0];
+      mean_d = DEM::state_array(*checkpoint, "fe_platen_mean_diameter", 1)[0];
     else
       for (const double r : P.radius)
         mean_d += 2. * r / P.size();
@@ -253,7 +253,7 @@ namespace Coupling
     t0 = std::chrono::steady_clock::now();
     a.end_step();
     if (a.step_number() % 100 == 0)
-      check_replicated_particles(a); // under mpirun (nothing on one rank)
+      DEM::check_replicated_particles(a); // under mpirun (nothing on one rank)
     time_dem_ += seconds(t0);
   }
 
@@ -356,7 +356,7 @@ namespace Coupling
     for (unsigned int s = 0; s < 2; ++s)
       {
         const std::string name = s == 0 ? "platen_top" : "platen_bottom";
-        if (!pvd_[s] && is_output_rank()) // the .pvd on rank 0, the pieces on every rank
+        if (!pvd_[s] && DEM::is_output_rank()) // the .pvd on rank 0, the pieces on every rank
           pvd_[s] = std::make_unique<DEM::PvdCollection>(directory + "/" + name + ".pvd");
         const std::string record = solids_[s]->write_vtu(directory + "/vtu", name, n_frames_);
         if (pvd_[s])
@@ -367,7 +367,7 @@ namespace Coupling
 
   template <int dim>
   void
-  FePlatens<dim>::save_state(StateArrays &state) const
+  FePlatens<dim>::save_state(DEM::StateArrays &state) const
   {
     state["fe_platen_placement"]     = {offset_[0], offset_[1], limit_, static_cast<double>(n_frames_)};
     state["fe_platen_mean_diameter"] = {mean_diameter_};
@@ -383,7 +383,7 @@ namespace Coupling
   void
   FePlatens<dim>::add_existing_frames(const std::string &directory, const std::vector<double> &times)
   {
-    if (!is_output_rank())
+    if (!DEM::is_output_rank())
       return;
     for (unsigned int s = 0; s < 2; ++s)
       {

@@ -14,7 +14,7 @@
 #pragma once
 
 #include <coupling/platen_contact.h>
-#include <coupling/state_arrays.h>
+#include <dem/state_arrays.h>
 #include <dem/assembly.h>
 #include <dem/vtu_writer.h>
 #include <fem/elastic_solid.h>
@@ -97,13 +97,13 @@ namespace Coupling
      *         checkpoint holds no FE platens or platens of other parameters.
      */
     FePlatens(const FePlatenParameters &parameters, const FePlatenScene &scene, DEM::BondedAssembly<dim> &assembly,
-              const StateArrays &checkpoint);
+              const DEM::StateArrays &checkpoint);
 
     /** Checkpoint: add the placement, the time-step cap, the frame counter and
      *  both platens' FE (FEM::ElasticSolid::save_state()) and contact states
      *  (arrays "fe_platen_..."). */
     void
-    save_state(StateArrays &state) const;
+    save_state(DEM::StateArrays &state) const;
 
     /** After a resume: list the VTU frames written before it (their times) in
      *  platen_{top,bottom}.pvd again, without writing them. */
@@ -179,7 +179,7 @@ namespace Coupling
   private:
     /** Build both platens; with @p checkpoint placed as it says, else touching the particles. */
     void
-    build(DEM::BondedAssembly<dim> &assembly, const StateArrays *checkpoint);
+    build(DEM::BondedAssembly<dim> &assembly, const DEM::StateArrays *checkpoint);
 
     FePlatenParameters                                     prm_;
     FePlatenScene                                          scene_;

@@ -1,6 +1,7 @@
 #include <coupling/hybrid_disk.h>
-#include <coupling/scene_output.h>
 #include <coupling/hybrid_setup.h>
+
+#include <nlohmann/json.hpp>
 
 #include <dem/vtu_writer.h>
 #include <fem/meshes.h>
@@ -81,7 +82,7 @@ namespace Coupling
   template <int dim>
   HybridDisk<dim>::HybridDisk(const HybridParameters &parameters, DEM::BondedAssembly<dim> &a,
                               const double diameter, const double thickness, const double porosity,
-                              const double local_damping, const StateArrays &checkpoint)
+                              const double local_damping, const DEM::StateArrays &checkpoint)
     : dem_(a)
     , prm_(parameters)
   {
@@ -139,7 +140,7 @@ namespace Coupling
   template <int dim>
   void
   HybridDisk<dim>::build(const double diameter, const double thickness, const double porosity,
-                         const double local_damping, const StateArrays *checkpoint,
+                         const double local_damping, const DEM::StateArrays *checkpoint,
                          const DEM::BondedAssembly<dim> *calibration_specimen)
   {
     auto &a = dem_;
@@ -161,19 +162,19 @@ namespace Coupling
     if (checkpoint)
       {
         // the configuration the far field and the multipliers were built on
-        reference_ = state_array(*checkpoint, "hybrid_reference", reference_size<dim>() * P.size());
+        reference_ = DEM::state_array(*checkpoint, "hybrid_reference", reference_size<dim>() * P.size());
         const double *q = reference_.data();
         for (std::size_t i = 0; i < P.size(); ++i)
           {
-            take<dim>(q, P.position[i]);
+            DEM::take<dim>(q, P.position[i]);
             P.mass[i]    = *q++;
             P.inertia[i] = *q++;
           }
-        const auto &setup             = state_array(*checkpoint, "hybrid_setup", 6);
+        const auto &setup             = DEM::state_array(*checkpoint, "hybrid_setup", 6);
         record.n_particles_all        = static_cast<std::size_t>(setup[0]);
         record.mean_particle_diameter = setup[1];
         record.calibration_particles  = static_cast<std::size_t>(setup[5]);
-        record.measured = unflatten(state_array(*checkpoint, "hybrid_measured", elastic_constants_size));
+        record.measured = unflatten(DEM::state_array(*checkpoint, "hybrid_measured", elastic_constants_size));
       }
     else
       {
@@ -196,7 +197,7 @@ namespace Coupling
             while (j < all_ids.size() && all_ids[j] != P.id[i])
               ++j;
             AssertThrow(j < all_ids.size(), dealii::ExcInternalError());
-            append<dim>(reference_, P.position[i]);
+            DEM::append<dim>(reference_, P.position[i]);
             reference_.push_back(all_mass[j]);
             reference_.push_back(all_inertia[j]);
           }
@@ -225,7 +226,7 @@ namespace Coupling
 
   template <int dim>
   void
-  HybridDisk<dim>::save_state(StateArrays &state) const
+  HybridDisk<dim>::save_state(DEM::StateArrays &state) const
   {
     state["hybrid_setup"]     = {static_cast<double>(n_all_), mean_diameter_,           initial_energy_,
                              initial_wall_work_,           static_cast<double>(n_frames_),
@@ -238,9 +239,9 @@ namespace Coupling
 
   template <int dim>
   void
-  HybridDisk<dim>::load_state(const StateArrays &checkpoint)
+  HybridDisk<dim>::load_state(const DEM::StateArrays &checkpoint)
   {
-    const auto &setup  = state_array(checkpoint, "hybrid_setup", 6);
+    const auto &setup  = DEM::state_array(checkpoint, "hybrid_setup", 6);
     initial_energy_    = setup[2];
     initial_wall_work_ = setup[3];
     n_frames_          = static_cast<unsigned int>(setup[4]);
@@ -304,23 +305,25 @@ namespace Coupling
   }
 
   template <int dim>
-  void
-  HybridDisk<dim>::add_summary(JsonSummary &s) const
+  nlohmann::ordered_json
+  HybridDisk<dim>::summary() const
   {
-    s.add("hybrid", true);
-    s.add("hybrid_particles_of_the_whole_disk", n_all_);
-    s.add("hybrid_overlap_particles", zone_->n_overlap_particles());
-    s.add("hybrid_multipliers", zone_->n_multipliers());
-    s.add("hybrid_redundant_multipliers_dropped", zone_->n_redundant_multipliers());
-    s.add("hybrid_overlap_damage_events", zone_->damage_events().size());
-    s.add("far_field_youngs_modulus_Pa", E_);
-    s.add("far_field_poisson_ratio", nu_);
-    s.add("measured_youngs_modulus_Pa", measured_.youngs_modulus);
-    s.add("measured_poisson_ratio", measured_.poisson_ratio);
-    s.add("measured_tension_compression_ratio", measured_.tension_compression_ratio);
-    s.add("calibration_particles", n_calibration_);
-    s.add("far_field_warning", warning_);
-    s.add("hybrid_setup_wall_time_s", setup_seconds_);
+    nlohmann::ordered_json s = nlohmann::ordered_json::object();
+    s["hybrid"] = true;
+    s["hybrid_particles_of_the_whole_disk"] = n_all_;
+    s["hybrid_overlap_particles"] = zone_->n_overlap_particles();
+    s["hybrid_multipliers"] = zone_->n_multipliers();
+    s["hybrid_redundant_multipliers_dropped"] = zone_->n_redundant_multipliers();
+    s["hybrid_overlap_damage_events"] = zone_->damage_events().size();
+    s["far_field_youngs_modulus_Pa"] = E_;
+    s["far_field_poisson_ratio"] = nu_;
+    s["measured_youngs_modulus_Pa"] = measured_.youngs_modulus;
+    s["measured_poisson_ratio"] = measured_.poisson_ratio;
+    s["measured_tension_compression_ratio"] = measured_.tension_compression_ratio;
+    s["calibration_particles"] = n_calibration_;
+    s["far_field_warning"] = warning_;
+    s["hybrid_setup_wall_time_s"] = setup_seconds_;
+    return s;
   }
 
   template <int dim>

@@ -19,7 +19,9 @@
 #include <coupling/bridging_zone.h>
 #include <coupling/dem_region.h>
 #include <coupling/elastic_calibration.h>
-#include <coupling/state_arrays.h>
+#include <dem/state_arrays.h>
+
+#include <nlohmann/json_fwd.hpp>
 
 #include <dem/assembly.h>
 
@@ -34,8 +36,6 @@ namespace DEM
 
 namespace Coupling
 {
-  class JsonSummary;
-
   /** DEM region and Far field subsections of a Brazilian scene. */
   struct HybridParameters
   {
@@ -93,7 +93,7 @@ namespace Coupling
      */
     HybridDisk(const HybridParameters &parameters, DEM::BondedAssembly<dim> &assembly, const double diameter,
                const double thickness, const double porosity, const double local_damping,
-               const StateArrays &checkpoint);
+               const DEM::StateArrays &checkpoint);
     ~HybridDisk();
 
     /** Checkpoint: add the setup record (measured constants, sizes, the
@@ -101,12 +101,12 @@ namespace Coupling
      *  far field's state (FEM::ElasticSolid::save_state()) and the bridging
      *  zone's (arrays "hybrid_...", "far_field.", "bridging."). */
     void
-    save_state(StateArrays &state) const;
+    save_state(DEM::StateArrays &state) const;
     /** Continue from a checkpoint, second part (after the assembly was read
      *  again): restore the far field, the bridging zone and the energy
      *  accounting. */
     void
-    load_state(const StateArrays &checkpoint);
+    load_state(const DEM::StateArrays &checkpoint);
     /** After a resume: list the VTU frames written before it (their times)
      *  in far_field.pvd again, without writing them. */
     void
@@ -164,9 +164,10 @@ namespace Coupling
     {
       return warning_;
     }
-    /** Its entries of summary.json. */
-    void
-    add_summary(JsonSummary &summary) const;
+    /** Its entries of summary.json, in order (the scene merges them; non-finite numbers
+     *  become null there). */
+    nlohmann::ordered_json
+    summary() const;
     /** Wall time of the coupled steps: DEM, FE far field, constraints, s. */
     std::array<double, 3>
     timings() const;
@@ -181,7 +182,7 @@ namespace Coupling
     /** The constructors' work; @p checkpoint: a resumed run. */
     void
     build(const double diameter, const double thickness, const double porosity, const double local_damping,
-          const StateArrays *checkpoint, const DEM::BondedAssembly<dim> *calibration_specimen = nullptr);
+          const DEM::StateArrays *checkpoint, const DEM::BondedAssembly<dim> *calibration_specimen = nullptr);
 
     DEM::BondedAssembly<dim> &               dem_;
     HybridParameters                          prm_;

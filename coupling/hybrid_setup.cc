@@ -1,4 +1,4 @@
-#include <coupling/brazilian_test.h> // readable_message
+#include <dem/parameters.h> // DEM::readable_message
 #include <coupling/hybrid_setup.h>
 
 #include <deal.II/base/exceptions.h>
@@ -142,7 +142,7 @@ namespace Coupling
     catch (const std::exception &e)
       {
         // a coarse mesh is a polygon inside the rim: particles near the rim lie outside it
-        const std::string what = readable_message(e.what()), tail = "outside the finite-element mesh.";
+        const std::string what = DEM::readable_message(e.what()), tail = "outside the finite-element mesh.";
         const auto        end = what.find(tail), begin = what.rfind("ElasticSolid:", end);
         if (end == std::string::npos || begin == std::string::npos)
           throw;

@@ -2,7 +2,7 @@
  * @file hybrid_setup.h
  * The recipe that turns a whole bonded disk into a hybrid one (DESIGN.md §4),
  * shared by the hybrid Brazilian disk (coupling/hybrid_disk.h) and the hybrid
- * elastic verification (coupling/elastic_verification.h):
+ * elastic verification (apps/scenes/elastic_verification_scene.h):
  *
  *  1. measure E and nu on the whole packing (coupling/elastic_calibration.h),
  *     or take the given ones with a warning when they differ by > 5 %;

@@ -466,7 +466,7 @@ namespace Coupling
       std::vector<double> out;
       out.reserve(dim * points.size());
       for (const auto &x : points)
-        append<dim>(out, x);
+        DEM::append<dim>(out, x);
       return out;
     }
 
@@ -479,7 +479,7 @@ namespace Coupling
       for (auto &x : points)
         {
           dealii::Tensor<1, dim> v;
-          take<dim>(q, v);
+          DEM::take<dim>(q, v);
           x = P(v);
         }
     }
@@ -487,7 +487,7 @@ namespace Coupling
 
   template <int dim>
   void
-  PlatenContact<dim>::save_state(StateArrays &state, const std::string &prefix) const
+  PlatenContact<dim>::save_state(DEM::StateArrays &state, const std::string &prefix) const
   {
     state[prefix + "scalars"] = {built_ ? 1. : 0.,
                                  static_cast<double>(n_rebuilds_),
@@ -502,9 +502,9 @@ namespace Coupling
     p.reserve(contact_state_size<dim>() * state_.size());
     for (const State &st : state_)
       {
-        append<dim>(p, st.history.shear_force);
-        append<dim>(p, st.force_on_particle);
-        append(p, st.torque_on_particle);
+        DEM::append<dim>(p, st.history.shear_force);
+        DEM::append<dim>(p, st.force_on_particle);
+        DEM::append(p, st.torque_on_particle);
         p.push_back(st.active ? 1. : 0.);
         p.push_back(static_cast<double>(st.stamp));
       }
@@ -519,9 +519,9 @@ namespace Coupling
 
   template <int dim>
   void
-  PlatenContact<dim>::load_state(const StateArrays &state, const std::string &prefix)
+  PlatenContact<dim>::load_state(const DEM::StateArrays &state, const std::string &prefix)
   {
-    const auto &       scalars = state_array(state, prefix + "scalars", 8);
+    const auto &       scalars = DEM::state_array(state, prefix + "scalars", 8);
     const std::size_t  n       = static_cast<std::size_t>(scalars[6]);
     const std::size_t  n_nodes = static_cast<std::size_t>(scalars[7]);
     AssertThrow(n_nodes == surface_.n_nodes(),
@@ -529,27 +529,27 @@ namespace Coupling
                                    " surface nodes, the platen rebuilt from the parameters " +
                                    std::to_string(surface_.n_nodes()) +
                                    "; resume with the parameters of the run or rerun the scene from the start."));
-    const auto &p = state_array(state, prefix + "particles", contact_state_size<dim>() * n);
+    const auto &p = DEM::state_array(state, prefix + "particles", contact_state_size<dim>() * n);
     state_.assign(n, State());
     const double *q = p.data();
     for (State &st : state_)
       {
-        take<dim>(q, st.history.shear_force);
-        take<dim>(q, st.force_on_particle);
-        take(q, st.torque_on_particle);
+        DEM::take<dim>(q, st.history.shear_force);
+        DEM::take<dim>(q, st.force_on_particle);
+        DEM::take(q, st.torque_on_particle);
         st.active = *q++ != 0.;
         st.stamp  = static_cast<std::uint64_t>(*q++);
       }
-    from_doubles(state_array(state, prefix + "active"), active_);
-    unflatten_points<dim>(state_array(state, prefix + "node_force", dim * n_nodes), node_force_);
-    from_doubles(state_array(state, prefix + "candidate_particles"), candidate_particles_);
+    from_doubles(DEM::state_array(state, prefix + "active"), active_);
+    unflatten_points<dim>(DEM::state_array(state, prefix + "node_force", dim * n_nodes), node_force_);
+    from_doubles(DEM::state_array(state, prefix + "candidate_particles"), candidate_particles_);
     const bool built = scalars[0] != 0.; // before the first add_forces() there is no candidate list
-    from_doubles(state_array(state, prefix + "candidate_offsets", built ? candidate_particles_.size() + 1 : 0),
+    from_doubles(DEM::state_array(state, prefix + "candidate_offsets", built ? candidate_particles_.size() + 1 : 0),
                  candidate_offsets_);
-    from_doubles(state_array(state, prefix + "candidate_facets", built ? candidate_offsets_.back() : 0),
+    from_doubles(DEM::state_array(state, prefix + "candidate_facets", built ? candidate_offsets_.back() : 0),
                  candidate_facets_);
-    unflatten_points<dim>(state_array(state, prefix + "particle_reference"), particle_reference_);
-    unflatten_points<dim>(state_array(state, prefix + "node_reference"), node_reference_);
+    unflatten_points<dim>(DEM::state_array(state, prefix + "particle_reference"), particle_reference_);
+    unflatten_points<dim>(DEM::state_array(state, prefix + "node_reference"), node_reference_);
     for (const std::uint32_t i : active_)
       AssertThrow(i < n, dealii::ExcMessage("The checkpoint's platen contact '" + prefix + "' is damaged."));
     for (const std::uint32_t f : candidate_facets_)

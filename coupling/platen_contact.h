@@ -40,7 +40,7 @@
 
 #include <dem/assembly.h>
 #include <dem/contact_law.h>
-#include <coupling/state_arrays.h>
+#include <dem/state_arrays.h>
 
 #include <fem/elastic_solid.h>
 
@@ -187,12 +187,12 @@ namespace Coupling
      * positions, the energy accumulators) as arrays @p prefix + "...".
      */
     void
-    save_state(StateArrays &state, const std::string &prefix) const;
+    save_state(DEM::StateArrays &state, const std::string &prefix) const;
     /** Restore what save_state() wrote under @p prefix (same platen mesh and
      *  particle set). @throws dealii::ExceptionBase naming the array if one
      *  is missing or does not fit. */
     void
-    load_state(const StateArrays &state, const std::string &prefix);
+    load_state(const DEM::StateArrays &state, const std::string &prefix);
 
   private:
     struct State

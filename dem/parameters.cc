@@ -196,4 +196,35 @@ namespace DEM
 
   template BondedAssembly<2>::Settings parse_dem_settings<2>(dealii::ParameterHandler &, double);
   template BondedAssembly<3>::Settings parse_dem_settings<3>(dealii::ParameterHandler &, double);
+
+  std::string
+  readable_message(const std::string &what)
+  {
+    // deal.II frames its messages with file/line/condition; keep the innermost
+    // "Additional information" text, which names the entry, value and pattern
+    const std::string key = "Additional information:";
+    const auto        pos = what.rfind(key);
+    if (pos == std::string::npos)
+      return what;
+    std::string body = what.substr(pos + key.size());
+    const auto  end  = body.find("------");
+    if (end != std::string::npos)
+      body = body.substr(0, end);
+    std::string out;
+    bool        space = false;
+    for (const char ch : body)
+      {
+        const bool ws = ch == ' ' || ch == '\n' || ch == '\t';
+        if (ws)
+          space = !out.empty();
+        else
+          {
+            if (space)
+              out += ' ';
+            out += ch;
+            space = false;
+          }
+      }
+    return out;
+  }
 } // namespace DEM

@@ -43,4 +43,8 @@ namespace DEM
   /** Parse "Packing" (size, shape and thickness are set by the caller). */
   PackingParameters
   parse_packing_parameters(dealii::ParameterHandler &prm);
+  /** The essential text of an exception message: deal.II's framing (file, line, condition)
+   *  removed, the innermost "Additional information" kept (it names the entry, value and fix). */
+  std::string
+  readable_message(const std::string &what);
 } // namespace DEM

@@ -26,7 +26,7 @@ for s in "$a"/apps/examples/*/summary.json; do
   name=$(basename "$(dirname "$s")")
   t="$b/apps/examples/$name/summary.json"
   if [ ! -f "$t" ]; then echo "$name: no summary in $b"; fail=1; continue; fi
-  python3 "$here/json_value.py" --same "$s" "$t" --ignore provenance || fail=1
+  python3 "$here/json_value.py" --same "$s" "$t" --ignore provenance,packing_file || fail=1  # (packing_file: a path in the build)
   for f in statistics.csv events.csv; do
     if [ -f "$(dirname "$s")/$f" ] && ! cmp -s "$(dirname "$s")/$f" "$(dirname "$t")/$f"; then
       echo "$name: $f differs"; fail=1

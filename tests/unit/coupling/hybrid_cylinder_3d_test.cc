@@ -101,7 +101,7 @@ namespace
     c.porosity = genesis().porosity;
     // conservation and the null space of the constraints do not depend on the
     // far field's constants: skip the calibration (too thin a cylinder for it
-    // anyway; the scene measures on a thicker one, BrazilianTest) and use
+    // anyway; the scene measures on a thicker one, BrazilianScene) and use
     // round values of the order of those measured on such packings
     HybridSetupRecord given;
     given.measured.youngs_modulus = 10e9;

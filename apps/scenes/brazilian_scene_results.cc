@@ -1,0 +1,306 @@
+/**
+ * @file brazilian_scene_results.cc
+ * What a Brazilian run reports, after its time loop (BrazilianScene::finish(),
+ * write_results()): the timings, the failure load P_f and how it was found,
+ * the platen imbalance and loading rate, the validity verdict, the failure
+ * scenario (output/failure_classifier.h), and the files statistics.csv,
+ * results.h5 and summary.json (last: its presence means the run finished).
+ * Calls the scene output (output/scene_output.h) and the classifier; the loop's
+ * state comes from brazilian_loop.h.
+ */
+#include <apps/scenes/brazilian_loop.h>
+#include <apps/scenes/output/failure_classifier.h>
+#include <apps/scenes/packing_scene.h> // add_imported_overlap_summary
+#include <apps/scenes/output/scene_output.h>
+#include <dem/hdf5_file.h>
+#include <dem/mpi_ranks.h>
+
+#include <deal.II/base/exceptions.h>
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+namespace Coupling
+{
+  template <int dim>
+  void
+  BrazilianScene<dim>::finish(Loop &loop)
+  {
+    const auto  &a      = assembly_;
+    auto        &result = loop.result;
+    const double D = prm_.diameter, t = prm_.thickness;
+    const auto pl_end = platen_state();
+    loop.disp_end     = pl_end[0] + pl_end[1];
+    add_record(loop, pl_end);
+    write_frame(loop);
+    result.wall_time            = loop.wall_time_before + seconds_since(loop.t_run);
+    result.timings = {{"genesis (this process)", result.genesis_wall_time},
+                      {"time steps", loop.time_stepping},
+                      {"statistics rows", loop.time_statistics},
+                      {"VTU frames", loop.time_vtu},
+                      {"checkpoints", loop.time_checkpoint},
+                      {"loading stage, total (this process)", seconds_since(loop.t_run)}};
+    for (std::size_t k = 0; k < loop.rim_speed.size() && k < result.records.size(); ++k)
+      if (result.records[k].step <= loop.peak_step)
+        result.max_rigid_rim_speed = std::max(result.max_rigid_rim_speed, loop.rim_speed[k]);
+    result.steps                = a.step_number();
+    result.peak_load            = loop.peak;
+    result.global_peak_load            = loop.global_peak;
+    result.displacement_at_global_peak = loop.disp_at_global_peak;
+    result.crack_span_step             = loop.span_step;
+    result.failure_step                = loop.failure_step;
+    {
+      const std::string drop = std::to_string(static_cast<int>(std::lround(100. * prm_.failure_load_drop))) + " %";
+      if (loop.failure_declared)
+        result.failure_load_rule = "maximum before the splitting crack: a crack spanned the disk at step " +
+                                   std::to_string(loop.span_step) + " and the load then fell " + drop +
+                                   " below the maximum (step " + std::to_string(loop.failure_step) + ")";
+      else if (loop.span_step >= 0)
+        result.failure_load_rule = "global maximum: a crack spanned the disk at step " + std::to_string(loop.span_step) +
+                                   " but the load did not fall " + drop + " below the maximum after it";
+      else
+        result.failure_load_rule = "global maximum: no crack spanned the disk";
+    }
+    result.nominal_strength     = 2. * loop.peak / (M_PI * D * t);
+    result.displacement_at_peak = loop.disp_at_peak;
+    result.broken_at_end        = loop.broken_now;
+    result.energy_balance_error = balance_error();
+    if (hybrid_)
+      {
+        const auto parts = hybrid_->timings();
+        result.timings.insert(result.timings.begin() + 1, {"hybrid setup (calibration, mesh, multipliers)",
+                                                           hybrid_->setup_wall_time()});
+        result.timings.insert(result.timings.begin() + 3, {{"  of which DEM", parts[0]},
+                                                           {"  of which FE far field", parts[1]},
+                                                           {"  of which bridging constraints", parts[2]}});
+      }
+    if (platens_ && hybrid_) // under the time steps, after the far field's rows (which hold the DEM)
+      {
+        const auto parts = platens_->timings();
+        result.timings.insert(result.timings.begin() + 6,
+                              {{"  of which FE platens", parts[1]}, {"  of which platen contacts", parts[2]}});
+      }
+    else if (platens_)
+      {
+        const auto parts = platens_->timings();
+        result.timings.insert(result.timings.begin() + 2, {{"  of which DEM", parts[0]},
+                                                           {"  of which FE platens", parts[1]},
+                                                           {"  of which platen contacts", parts[2]}});
+      }
+    result.time_step            = a.time_step();
+    {
+      std::size_t n_pre = 0;
+      for (const auto &r : result.records)
+        if (r.step <= loop.peak_step && 0.5 * (r.load_top + r.load_bottom) > 0.5 * loop.peak)
+          {
+            const double imbalance = std::abs(r.load_top - r.load_bottom) / loop.peak;
+            result.max_platen_imbalance_before_peak = std::max(result.max_platen_imbalance_before_peak, imbalance);
+            result.mean_platen_imbalance_before_peak += imbalance;
+            ++n_pre;
+          }
+      if (n_pre > 0)
+        result.mean_platen_imbalance_before_peak /= n_pre;
+      const double wave_speed = std::sqrt(prm_.material.bond.modulus / prm_.material.density);
+      result.peak_time_over_transit_time = loop.peak_time / (D / wave_speed);
+    }
+
+    // Validity: a result that a study may use (BrazilianParameters::validity_*)
+    {
+      auto                      &why = result.validity_reasons;
+      const auto                 num = [](const double v) {
+        std::ostringstream o;
+        o << std::setprecision(3) << v;
+        return o.str();
+      };
+      if (!result.failed)
+        why.push_back("stopped (" + result.stop_reason + ") before the specimen failed");
+      if (!(result.mean_platen_imbalance_before_peak <= prm_.validity_max_platen_imbalance))
+        why.push_back("mean platen imbalance before the peak " + num(result.mean_platen_imbalance_before_peak) +
+                      " > Validity/Maximum platen imbalance = " + num(prm_.validity_max_platen_imbalance) +
+                      " (the load is not quasi-static: lower Platens/Speed)");
+      if (!(result.peak_time_over_transit_time >= prm_.validity_min_time_to_peak))
+        why.push_back("time to peak " + num(result.peak_time_over_transit_time) +
+                      " wave transit times < Validity/Minimum time to peak = " + num(prm_.validity_min_time_to_peak) +
+                      " (lower Platens/Speed)");
+      if (!(std::abs(result.energy_balance_error) <= prm_.validity_max_energy_error))
+        why.push_back("energy-balance error " + num(result.energy_balance_error) +
+                      " > Validity/Maximum energy error = " + num(prm_.validity_max_energy_error) +
+                      " (lower DEM/Time step safety factor)");
+      result.valid = why.empty();
+      if (!result.valid && DEM::is_output_rank())
+        for (const auto &w : why)
+          std::cerr << "Warning: this run is not valid: " << w << std::endl;
+    }
+
+    // failure scenario (PHYSICS.md 4.5) from the bond events
+    auto &verdict = loop.verdict;
+    {
+      FailureClassifierInput in;
+      in.radius = 0.5 * D;
+      double mean_r = 0.;
+      for (const double r : a.particles.radius)
+        mean_r += r;
+      in.d50       = 2. * mean_r / std::max<std::size_t>(1, a.particles.size());
+      in.peak_time = std::max(loop.peak_time, std::numeric_limits<double>::min());
+      for (const auto &e : a.events())
+        {
+          const double x = e.position[0], y = e.position[1];
+          if (x * x + y * y > 1.05 * 1.05 * in.radius * in.radius)
+            continue; // a fragment thrown out of the disk after failure
+          in.events.push_back({e.time, x, y, static_cast<int>(e.type)});
+        }
+      verdict = classify_failure(in);
+      result.failure_scenario = verdict.scenario;
+    }
+  }
+
+  template <int dim>
+  void
+  BrazilianScene<dim>::write_results(Loop &loop) const
+  {
+    const auto        &a       = assembly_;
+    const auto        &result  = loop.result;
+    const auto        &verdict = loop.verdict;
+    const double       disp_end = loop.disp_end;
+    const std::string &dir     = prm_.output_directory;
+    const double       D = prm_.diameter, t = prm_.thickness;
+    // statistics.csv
+    {
+      CsvWriter s(dir + "/statistics.csv",
+                  {"step", "time_s", "displacement_top_m", "displacement_bottom_m", "platen_displacement_m",
+                   "load_top_N", "load_bottom_N", "load_N", "nominal_stress_Pa", "bonds_intact", "bonds_softening",
+                   "bonds_broken", "kinetic_J", "stored_J", "boundary_work_J", "dissipated_J",
+                   "dissipated_local_damping_J", "dissipated_viscous_J", "dissipated_friction_J",
+                   "dissipated_bond_damage_J", "energy_balance_error"});
+      for (const auto &r : result.records)
+        {
+          const double load = 0.5 * (r.load_top + r.load_bottom);
+          s << r.step << r.time << r.displacement_top << r.displacement_bottom
+            << r.displacement_top + r.displacement_bottom << r.load_top << r.load_bottom << load
+            << 2. * load / (M_PI * D * t) << r.intact << r.softening << r.broken << r.kinetic << r.stored
+            << r.boundary_work << r.dissipated << r.local_damping << r.viscous << r.friction << r.bond_damage
+            << r.balance_error;
+          s.end_row();
+        }
+    }
+    // results.h5: the same time series as columns, and the event log
+    {
+      using namespace DEM::internal::hdf5;
+      SilenceHdf5Errors quiet;
+      Writer            out(dir + "/results.h5");
+      out.write_attribute<std::int32_t>(out.root(), "dimension", dim);
+      out.write_attribute(out.root(), "diameter_m", D);
+      out.write_attribute(out.root(), "thickness_m", t);
+      const hid_t s = out.create_group("statistics");
+      auto col = [&](const char *name, auto get) {
+        std::vector<double> v;
+        v.reserve(result.records.size());
+        for (const auto &r : result.records)
+          v.push_back(static_cast<double>(get(r)));
+        out.write_rows(s, name, v);
+      };
+      col("step", [](const BrazilianRecord &r) { return r.step; });
+      col("time_s", [](const BrazilianRecord &r) { return r.time; });
+      col("displacement_top_m", [](const BrazilianRecord &r) { return r.displacement_top; });
+      col("displacement_bottom_m", [](const BrazilianRecord &r) { return r.displacement_bottom; });
+      col("load_top_N", [](const BrazilianRecord &r) { return r.load_top; });
+      col("load_bottom_N", [](const BrazilianRecord &r) { return r.load_bottom; });
+      col("load_N", [](const BrazilianRecord &r) { return 0.5 * (r.load_top + r.load_bottom); });
+      col("bonds_intact", [](const BrazilianRecord &r) { return r.intact; });
+      col("bonds_softening", [](const BrazilianRecord &r) { return r.softening; });
+      col("bonds_broken", [](const BrazilianRecord &r) { return r.broken; });
+      col("kinetic_J", [](const BrazilianRecord &r) { return r.kinetic; });
+      col("stored_J", [](const BrazilianRecord &r) { return r.stored; });
+      col("boundary_work_J", [](const BrazilianRecord &r) { return r.boundary_work; });
+      col("dissipated_J", [](const BrazilianRecord &r) { return r.dissipated; });
+      col("energy_balance_error", [](const BrazilianRecord &r) { return r.balance_error; });
+      const hid_t              e = out.create_group("events");
+      std::vector<double>      time, radius;
+      std::vector<std::uint8_t> type;
+      std::vector<DEM::Vector<dim>> position, normal;
+      for (const auto &ev : a.events())
+        {
+          time.push_back(ev.time);
+          radius.push_back(ev.radius);
+          type.push_back(static_cast<std::uint8_t>(ev.type));
+          position.push_back(ev.position);
+          normal.push_back(ev.normal);
+        }
+      out.write_rows(e, "time_s", time);
+      out.write_rows(e, "type", type); // 0 soft_onset, 1 break_tensile, 2 break_shear
+      out.write_rows(e, "position_m", position);
+      out.write_rows(e, "normal", normal);
+      out.write_rows(e, "bond_radius_m", radius);
+      out.write_rows(e, "platen_displacement_and_load", loop.event_annotation);
+      H5Gclose(e); // an open group keeps the file open: a second run in this process could not rewrite it
+      H5Gclose(s);
+      out.close();
+    }
+
+    // summary.json (last: its presence means the run finished)
+    {
+      JsonSummary s;
+      s.add("scene", "brazilian");
+      s.add("dimension", dim);
+      s.add("contact_stiffness_convention", DEM::contact_stiffness_convention<dim>());
+      s.add("platens", platen_name());
+      s.add("diameter_m", D);
+      s.add("thickness_m", t);
+      s.add_model_size(result.n_particles, result.n_bonds,
+                       (platens_ ? platens_->n_dofs() : 0) + (hybrid_ ? hybrid_->n_dofs() : 0));
+      s.add("packing_porosity", result.packing.porosity);
+      s.add("packing_mean_coordination", result.packing.mean_coordination);
+      s.add("time_step_s", result.time_step);
+      s.add("steps", result.steps);
+      s.add("resumed_from_step", result.resumed_from_step);
+      s.add("wall_time_s", result.wall_time);
+      s.add("genesis_wall_time_s", result.genesis_wall_time);
+      s.add("peak_load_N", result.peak_load);
+      s.add("nominal_strength_Pa", result.nominal_strength);
+      s.add("platen_displacement_at_peak_m", result.displacement_at_peak);
+      s.add("failure_load_rule", result.failure_load_rule);
+      s.add("global_peak_load_N", result.global_peak_load);
+      s.add("platen_displacement_at_global_peak_m", result.displacement_at_global_peak);
+      s.add("crack_span_step", result.crack_span_step);
+      s.add("failure_step", result.failure_step);
+      s.add("reloaded_after_failure", result.reloaded_after_failure);
+      s.add("stop_reason", result.stop_reason);
+      s.add("platen_displacement_at_end_m", disp_end);
+      s.add("broken_bonds_at_peak", result.broken_at_peak);
+      s.add("broken_bonds_at_end", result.broken_at_end);
+      s.add("failed", result.failed);
+      s.add("valid", result.valid);
+      s.add("validity_reasons", result.validity_reasons);
+      s.add("mean_platen_imbalance_before_peak", result.mean_platen_imbalance_before_peak);
+      s.add("max_platen_imbalance_before_peak", result.max_platen_imbalance_before_peak);
+      s.add("peak_time_over_wave_transit_time", result.peak_time_over_transit_time);
+      s.add("max_rigid_rotation_rim_speed_m_s", result.max_rigid_rim_speed);
+      s.add("failure_scenario", verdict.scenario);
+      s.add("failure_reason", verdict.reason);
+      s.add("failure_nucleus_zone", verdict.nucleus_zone);
+      s.add("failure_nucleus_m", std::vector<double>{verdict.nucleus_x, verdict.nucleus_y});
+      s.add("prepeak_breaks", verdict.prepeak_breaks);
+      s.add("fraction_prepeak_breaks_near_platens", verdict.fraction_prepeak_breaks_near_platens);
+      s.add("first_centre_break_time_over_peak_time", verdict.first_centre_break_time_over_peak_time);
+      s.add("crack_spans_disk_before_peak", verdict.crack_spans_disk_before_peak);
+      s.add("crack_front_direction", verdict.front_direction);
+      {
+        nlohmann::ordered_json imported = nlohmann::ordered_json::object();
+        add_imported_overlap_summary(imported, result.packing.imported); // nothing for a generated packing
+        s.merge(imported);
+      }
+      add_fe_platen_summary(s, result.peak_contact_load);
+      if (hybrid_)
+        s.merge(hybrid_->summary());
+      s.add("energy_balance_error", result.energy_balance_error);
+      s.write(dir + "/summary.json");
+    }
+  }
+
+  template class BrazilianScene<2>;
+  template class BrazilianScene<3>;
+} // namespace Coupling

@@ -1,0 +1,20 @@
+#include <apps/scenes/output/build_info.h>
+
+#include <carneiro_commit.h> // generated at build time (cmake/build_info.cmake)
+#include <omp.h>
+
+namespace Coupling
+{
+  const BuildInfo &
+  build_info()
+  {
+    static const BuildInfo info{CARNEIRO_VERSION, CARNEIRO_COMMIT, CARNEIRO_BUILD_TYPE, CARNEIRO_COMPILER};
+    return info;
+  }
+
+  int
+  thread_count()
+  {
+    return omp_get_max_threads();
+  }
+} // namespace Coupling
