@@ -168,77 +168,45 @@ namespace Coupling
     const double       disp_end = loop.disp_end;
     const std::string &dir     = prm_.output_directory;
     const double       D = prm_.diameter, t = prm_.thickness;
-    // statistics.csv
+    // statistics.csv and results.h5: the time series (TimeSeries: the same columns in both), and
+    // the event log as a table of results.h5
     {
-      CsvWriter s(dir + "/statistics.csv",
-                  {"step", "time_s", "displacement_top_m", "displacement_bottom_m", "platen_displacement_m",
-                   "load_top_N", "load_bottom_N", "load_N", "nominal_stress_Pa", "bonds_intact", "bonds_softening",
-                   "bonds_broken", "kinetic_J", "stored_J", "boundary_work_J", "dissipated_J",
-                   "dissipated_local_damping_J", "dissipated_viscous_J", "dissipated_friction_J",
-                   "dissipated_bond_damage_J", "energy_balance_error"});
+      TimeSeries series({"step", "time_s", "displacement_top_m", "displacement_bottom_m", "platen_displacement_m",
+                         "load_top_N", "load_bottom_N", "load_N", "nominal_stress_Pa", "bonds_intact",
+                         "bonds_softening", "bonds_broken", "kinetic_J", "stored_J", "boundary_work_J",
+                         "dissipated_J", "dissipated_local_damping_J", "dissipated_viscous_J",
+                         "dissipated_friction_J", "dissipated_bond_damage_J", "energy_balance_error"});
       for (const auto &r : result.records)
         {
           const double load = 0.5 * (r.load_top + r.load_bottom);
-          s << r.step << r.time << r.displacement_top << r.displacement_bottom
-            << r.displacement_top + r.displacement_bottom << r.load_top << r.load_bottom << load
-            << 2. * load / (M_PI * D * t) << r.intact << r.softening << r.broken << r.kinetic << r.stored
-            << r.boundary_work << r.dissipated << r.local_damping << r.viscous << r.friction << r.bond_damage
-            << r.balance_error;
-          s.end_row();
+          series.add_row({static_cast<double>(r.step), r.time, r.displacement_top, r.displacement_bottom,
+                          r.displacement_top + r.displacement_bottom, r.load_top, r.load_bottom, load,
+                          2. * load / (M_PI * D * t), static_cast<double>(r.intact),
+                          static_cast<double>(r.softening), static_cast<double>(r.broken), r.kinetic, r.stored,
+                          r.boundary_work, r.dissipated, r.local_damping, r.viscous, r.friction, r.bond_damage,
+                          r.balance_error});
         }
-    }
-    // results.h5: the same time series as columns, and the event log
-    {
-      using namespace DEM::internal::hdf5;
-      SilenceHdf5Errors quiet;
-      Writer            out(dir + "/results.h5");
-      out.write_attribute<std::int32_t>(out.root(), "dimension", dim);
-      out.write_attribute(out.root(), "diameter_m", D);
-      out.write_attribute(out.root(), "thickness_m", t);
-      const hid_t s = out.create_group("statistics");
-      auto col = [&](const char *name, auto get) {
-        std::vector<double> v;
-        v.reserve(result.records.size());
-        for (const auto &r : result.records)
-          v.push_back(static_cast<double>(get(r)));
-        out.write_rows(s, name, v);
-      };
-      col("step", [](const BrazilianRecord &r) { return r.step; });
-      col("time_s", [](const BrazilianRecord &r) { return r.time; });
-      col("displacement_top_m", [](const BrazilianRecord &r) { return r.displacement_top; });
-      col("displacement_bottom_m", [](const BrazilianRecord &r) { return r.displacement_bottom; });
-      col("load_top_N", [](const BrazilianRecord &r) { return r.load_top; });
-      col("load_bottom_N", [](const BrazilianRecord &r) { return r.load_bottom; });
-      col("load_N", [](const BrazilianRecord &r) { return 0.5 * (r.load_top + r.load_bottom); });
-      col("bonds_intact", [](const BrazilianRecord &r) { return r.intact; });
-      col("bonds_softening", [](const BrazilianRecord &r) { return r.softening; });
-      col("bonds_broken", [](const BrazilianRecord &r) { return r.broken; });
-      col("kinetic_J", [](const BrazilianRecord &r) { return r.kinetic; });
-      col("stored_J", [](const BrazilianRecord &r) { return r.stored; });
-      col("boundary_work_J", [](const BrazilianRecord &r) { return r.boundary_work; });
-      col("dissipated_J", [](const BrazilianRecord &r) { return r.dissipated; });
-      col("energy_balance_error", [](const BrazilianRecord &r) { return r.balance_error; });
-      const hid_t              e = out.create_group("events");
-      std::vector<double>      time, radius;
-      std::vector<std::uint8_t> type;
-      std::vector<DEM::Vector<dim>> position, normal;
-      for (const auto &ev : a.events())
-        {
-          time.push_back(ev.time);
-          radius.push_back(ev.radius);
-          type.push_back(static_cast<std::uint8_t>(ev.type));
-          position.push_back(ev.position);
-          normal.push_back(ev.normal);
-        }
-      out.write_rows(e, "time_s", time);
-      out.write_rows(e, "type", type); // 0 soft_onset, 1 break_tensile, 2 break_shear
-      out.write_rows(e, "position_m", position);
-      out.write_rows(e, "normal", normal);
-      out.write_rows(e, "bond_radius_m", radius);
-      out.write_rows(e, "platen_displacement_and_load", loop.event_annotation);
-      H5Gclose(e); // an open group keeps the file open: a second run in this process could not rewrite it
-      H5Gclose(s);
-      out.close();
+      series.write(dir, dim, {{"diameter_m", D}, {"thickness_m", t}}, [&](DEM::internal::hdf5::Writer &out) {
+        const hid_t                   e = out.create_group("events");
+        std::vector<double>           time, radius;
+        std::vector<std::uint8_t>     type;
+        std::vector<DEM::Vector<dim>> position, normal;
+        for (const auto &ev : a.events())
+          {
+            time.push_back(ev.time);
+            radius.push_back(ev.radius);
+            type.push_back(static_cast<std::uint8_t>(ev.type));
+            position.push_back(ev.position);
+            normal.push_back(ev.normal);
+          }
+        out.write_rows(e, "time_s", time);
+        out.write_rows(e, "type", type); // 0 soft_onset, 1 break_tensile, 2 break_shear
+        out.write_rows(e, "position_m", position);
+        out.write_rows(e, "normal", normal);
+        out.write_rows(e, "bond_radius_m", radius);
+        out.write_rows(e, "platen_displacement_and_load", loop.event_annotation);
+        H5Gclose(e); // an open group keeps the file open: a second run in this process could not rewrite it
+      });
     }
 
     // summary.json (last: its presence means the run finished)

@@ -150,7 +150,8 @@ namespace Coupling
 
   void
   TimeSeries::write(const std::string &dir, const int dimension,
-                    const std::vector<std::pair<std::string, double>> &attributes) const
+                    const std::vector<std::pair<std::string, double>> &attributes,
+                    const std::function<void(DEM::internal::hdf5::Writer &)> &more) const
   {
     {
       CsvWriter s(dir + "/statistics.csv", names_);
@@ -171,6 +172,8 @@ namespace Coupling
     for (const auto &name : names_)
       out.write_rows(group, name, column(name));
     H5Gclose(group);
+    if (more)
+      more(out);
     out.close();
   }
 

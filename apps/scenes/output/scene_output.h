@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <functional>
 #include <cstdint>
 #include <fstream>
 #include <map>
@@ -20,6 +21,11 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+namespace DEM::internal::hdf5
+{
+  class Writer;
+}
 
 namespace Coupling
 {
@@ -200,10 +206,13 @@ namespace Coupling
     /** The values of column @p name. */
     std::vector<double>
     column(const std::string &name) const;
-    /** statistics.csv and results.h5 (attributes: dimension and @p attributes) into @p dir. */
+    /** statistics.csv and results.h5 (attributes: dimension and @p attributes; the columns in the
+     *  group /statistics) into @p dir; @p more adds the scene's other tables to results.h5
+     *  (e.g. the Brazilian scene's /events) before it is closed. */
     void
     write(const std::string &dir, const int dimension,
-          const std::vector<std::pair<std::string, double>> &attributes = {}) const;
+          const std::vector<std::pair<std::string, double>> &attributes = {},
+          const std::function<void(DEM::internal::hdf5::Writer &)> &more = {}) const;
 
   private:
     std::vector<std::string>         names_;
