@@ -61,9 +61,9 @@ namespace
 
   template <int dim>
   int
-  run_brazilian(const Coupling::BrazilianParameters &p, const std::string &resume_from)
+  run_brazilian(const Scenes::BrazilianParameters &p, const std::string &resume_from)
   {
-    Coupling::BrazilianScene<dim> scene(p);
+    Scenes::BrazilianScene<dim> scene(p);
     scene.set_interrupt_check([]() { return stop_requested != 0; });
     const auto r = scene.run(resume_from);
     std::cout << "Brazilian test (" << dim << "D): " << r.n_particles << " particles, " << r.n_bonds << " bonds\n"
@@ -130,9 +130,9 @@ namespace
           }
         else if (a == "--version")
           {
-            const auto &b = Coupling::build_info();
+            const auto &b = Scenes::build_info();
             std::cout << "carneiro " << b.version << "\ncommit " << b.commit << "\nbuild type " << b.build_type
-                      << "\ncompiler " << b.compiler << "\nthreads " << Coupling::thread_count()
+                      << "\ncompiler " << b.compiler << "\nthreads " << Scenes::thread_count()
                       << " (OpenMP; --threads N or OMP_NUM_THREADS sets it)\n";
             return 0;
           }
@@ -204,7 +204,7 @@ namespace
    *  parameters in @p p, or another scene in @p other_scene. @return an exit code if the
    *  input is refused, -1 to go on. */
   int
-  read_parameters(const CommandLine &c, dealii::ParameterHandler &prm, Coupling::BrazilianParameters &p,
+  read_parameters(const CommandLine &c, dealii::ParameterHandler &prm, Scenes::BrazilianParameters &p,
                   std::unique_ptr<Apps::Scene> &other_scene)
   {
     try
@@ -217,7 +217,7 @@ namespace
         for (const auto &s : c.sets)
           try
             {
-              Coupling::set_parameter(prm, s);
+              Scenes::set_parameter(prm, s);
             }
           catch (const std::exception &e)
             {
@@ -288,7 +288,7 @@ main(int argc, char **argv)
   if (const int code = parse_command_line(argc, argv, c); code >= 0)
     return code;
   dealii::ParameterHandler prm;
-  Coupling::declare_scene_parameters(prm);
+  Scenes::declare_scene_parameters(prm);
   if (c.print)
     {
       prm.print_parameters(std::cout, dealii::ParameterHandler::OutputStyle(dealii::ParameterHandler::Description |
@@ -300,7 +300,7 @@ main(int argc, char **argv)
   // MPI starts after the command line and the parameters are read: a refusal
   // of bad input then costs no MPI start-up (about 1 s of a singleton
   // launch), and it needs no communication (every rank parses the same file)
-  Coupling::BrazilianParameters p;
+  Scenes::BrazilianParameters p;
   std::unique_ptr<Apps::Scene>  other_scene; // every scene but brazilian (apps/scene_dispatch.h)
   if (const int code = read_parameters(c, prm, p, other_scene); code >= 0)
     return code;
@@ -321,12 +321,12 @@ main(int argc, char **argv)
         }
       std::signal(SIGINT, on_stop_signal);
       std::signal(SIGTERM, on_stop_signal);
-      const std::string checkpoint = c.resume.empty() ? std::string() : Coupling::checkpoint_file(c.resume);
+      const std::string checkpoint = c.resume.empty() ? std::string() : Scenes::checkpoint_file(c.resume);
       if (other_scene)
         return other_scene->run([]() { return stop_requested != 0; }, checkpoint);
       return p.dimension == 2 ? run_brazilian<2>(p, checkpoint) : run_brazilian<3>(p, checkpoint);
     }
-  catch (const Coupling::RunFailed &e)
+  catch (const Scenes::RunFailed &e)
     {
       std::cerr << "carneiro: the run failed: " << DEM::readable_message(e.what()) << std::endl;
       return 2;

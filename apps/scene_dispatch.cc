@@ -52,10 +52,10 @@ namespace Apps
       int
       run_dim(const std::function<bool()> &interrupted, const std::string &resume_from)
       {
-        Coupling::CalibrationTest<dim> test(p);
+        Scenes::CalibrationTest<dim> test(p);
         test.set_interrupt_check(interrupted);
         const auto r   = test.run(resume_from);
-        const bool ucs = p.test == Coupling::CalibrationParameters::Test::uniaxial_compression;
+        const bool ucs = p.test == Scenes::CalibrationParameters::Test::uniaxial_compression;
         std::cout << (ucs ? "Uniaxial compression" : "Direct tension") << " (" << dim << "D): " << r.n_particles
                   << " particles, " << r.n_bonds << " bonds, specimen " << r.width * 1e3 << " x "
                   << r.height * 1e3 << " mm\n"
@@ -75,7 +75,7 @@ namespace Apps
           make_plots(p.shared.output_directory);
         return 0;
       }
-      Coupling::CalibrationParameters p;
+      Scenes::CalibrationParameters p;
       std::string                     name_; ///< the Scene entry
     };
 
@@ -91,13 +91,13 @@ namespace Apps
       run(const std::function<bool()> &interrupted, const std::string &) override
       {
         // the FE solid lives on MPI_COMM_WORLD, initialised by main(); Model = FE runs on any number of ranks
-        Coupling::ElasticVerification scene(p);
+        Scenes::ElasticVerification scene(p);
         scene.set_interrupt_check(interrupted);
         const auto                    r = scene.run();
         std::cout << "Elastic verification (Hondros, alpha = " << p.half_angle << " rad, p = " << p.arc_pressure / 1e6
                   << " MPa), "
-                  << (p.model == Coupling::ElasticVerificationParameters::Model::fe     ? "FE" :
-                      p.model == Coupling::ElasticVerificationParameters::Model::hybrid ? "hybrid" :
+                  << (p.model == Scenes::ElasticVerificationParameters::Model::fe     ? "FE" :
+                      p.model == Scenes::ElasticVerificationParameters::Model::hybrid ? "hybrid" :
                                                                                           "DEM")
                   << ": " << r.n_fe_dofs << " FE DoFs, " << r.n_particles << " particles\n"
                   << "  max |error|/sigma0, rho <= 0.5: loaded diameter " << r.max_error_loaded
@@ -118,7 +118,7 @@ namespace Apps
       }
 
     private:
-      Coupling::ElasticVerificationParameters p;
+      Scenes::ElasticVerificationParameters p;
     };
 
     class PackingScene : public Scene
@@ -133,7 +133,7 @@ namespace Apps
       run(const std::function<bool()> &, const std::string &) override
       {
         DEM::require_one_rank("Scene = packing");
-        const auto r = p.shared.dimension == 2 ? Coupling::run_packing_scene<2>(p) : Coupling::run_packing_scene<3>(p);
+        const auto r = p.shared.dimension == 2 ? Scenes::run_packing_scene<2>(p) : Scenes::run_packing_scene<3>(p);
         std::cout << "Packing (" << p.shared.dimension << "D, " << p.specimen.shape_name() << "): " << r.n_particles
                   << " particles, " << r.n_bonds << " bonds, porosity " << r.porosity << ", mean coordination "
                   << r.mean_coordination << ", floaters " << r.floater_fraction << "\n"
@@ -143,7 +143,7 @@ namespace Apps
       }
 
     private:
-      Coupling::PackingSceneParameters p;
+      Scenes::PackingSceneParameters p;
     };
   } // namespace
 

@@ -257,12 +257,12 @@ namespace Sweep
     check_scene(const std::string &base, const std::vector<std::string> &sets)
     {
       dealii::ParameterHandler prm;
-      Coupling::declare_scene_parameters(prm);
+      Scenes::declare_scene_parameters(prm);
       std::ifstream in(base);
       prm.parse_input(in, base);
       for (const auto &a : sets)
-        Coupling::set_parameter(prm, a);
-      Coupling::BrazilianParameters p;
+        Scenes::set_parameter(prm, a);
+      Scenes::BrazilianParameters p;
       p.parse(prm);
     }
 
@@ -315,11 +315,11 @@ namespace Sweep
     resolved_parameters(const SweepSpec &s, const Variant &v)
     {
       dealii::ParameterHandler prm;
-      Coupling::declare_scene_parameters(prm);
+      Scenes::declare_scene_parameters(prm);
       std::ifstream in(s.base_scene);
       prm.parse_input(in, s.base_scene);
       for (const auto &a : overrides(s, v))
-        Coupling::set_parameter(prm, a);
+        Scenes::set_parameter(prm, a);
       prm.enter_subsection("Output");
       prm.set("Directory", s.output + "/" + v.name);
       prm.leave_subsection();
@@ -410,7 +410,7 @@ namespace Sweep
         return {Earlier::changed, changed_entries(text.str(), now)};
       if (fs::exists(dir + "/summary.json"))
         return {Earlier::finished, ""};
-      if (fs::exists(Coupling::checkpoint_file(dir)))
+      if (fs::exists(Scenes::checkpoint_file(dir)))
         return {Earlier::resumable, ""};
       return {};
     }
@@ -447,7 +447,7 @@ namespace Sweep
       else
         {
           // a fresh start: nothing of an earlier run may be taken for this one's
-          fs::remove(Coupling::checkpoint_file(dir), ec);
+          fs::remove(Scenes::checkpoint_file(dir), ec);
           fs::remove(dir + "/parameters.prm", ec);
           fs::create_directories(dir, ec);
           args = {exe, s.base_scene, "--output", dir, "--threads", "1"};
@@ -578,7 +578,7 @@ namespace Sweep
       columns.insert(columns.end(), {"status", "skipped", "exit_code", "problem"});
       for (const auto &k : summary_keys)
         columns.push_back(k.first);
-      Coupling::CsvWriter out(file, columns);
+      Scenes::CsvWriter out(file, columns);
       for (const auto &v : s.variants)
         {
           out << v.name;
@@ -796,7 +796,7 @@ namespace Sweep
         else if (passed_on)
           {
             v.status  = "interrupted";
-            v.problem = fs::exists(Coupling::checkpoint_file(dir)) ? "interrupted; checkpoint written" :
+            v.problem = fs::exists(Scenes::checkpoint_file(dir)) ? "interrupted; checkpoint written" :
                                                                       "interrupted before its first checkpoint";
             report(v, "interrupted, exit code " + std::to_string(v.exit_code) + " (" + time.str() +
                         "): " + v.problem);

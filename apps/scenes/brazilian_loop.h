@@ -25,7 +25,7 @@
 #include <memory>
 #include <vector>
 
-namespace Coupling
+namespace Scenes
 {
   /** The names of the scene's checkpointed numbers begin with this. */
   constexpr char brazilian_checkpoint_prefix[] = "brazilian.";
@@ -127,4 +127,4 @@ namespace Coupling
       f("contact_load_bottom", r.contact_load_bottom);
     }
   };
-} // namespace Coupling
+} // namespace Scenes

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace Coupling
+namespace Scenes
 {
   using dealii::Patterns::Bool;
   using dealii::Patterns::Double;
@@ -333,4 +333,4 @@ namespace Coupling
     prm.leave_subsection();
     AssertThrow(!output_directory.empty(), dealii::ExcMessage("Output/Directory is empty; name a directory."));
   }
-} // namespace Coupling
+} // namespace Scenes

@@ -23,7 +23,7 @@
 #include <limits>
 #include <sstream>
 
-namespace Coupling
+namespace Scenes
 {
   namespace
   {
@@ -738,4 +738,4 @@ namespace Coupling
 
   template class BrazilianScene<2>;
   template class BrazilianScene<3>;
-} // namespace Coupling
+} // namespace Scenes

@@ -38,8 +38,12 @@ namespace dealii
   class ParameterHandler;
 }
 
-namespace Coupling
+namespace Scenes
 {
+  // The scenes are built from the coupling's parts (FE platens, the hybrid disk) and name them
+  // as their own: namespace Scenes sees namespace Coupling (the layers: README.md "What is there").
+  using namespace Coupling;
+
   /** Thrown when a run fails after it started stepping (instability, solver
    *  failure); what it had was written first. */
   struct RunFailed : std::runtime_error
@@ -309,4 +313,4 @@ namespace Coupling
     std::unique_ptr<DEM::BondedAssembly<dim>>
     hybrid_calibration_cylinder(const DEM::BondedAssembly<dim> &whole, const DEM::PackingReport &report) const;
   };
-} // namespace Coupling
+} // namespace Scenes

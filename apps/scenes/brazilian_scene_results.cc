@@ -24,7 +24,7 @@
 #include <limits>
 #include <sstream>
 
-namespace Coupling
+namespace Scenes
 {
   template <int dim>
   void
@@ -271,4 +271,4 @@ namespace Coupling
 
   template class BrazilianScene<2>;
   template class BrazilianScene<3>;
-} // namespace Coupling
+} // namespace Scenes

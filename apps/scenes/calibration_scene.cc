@@ -14,7 +14,7 @@
 #include <iostream>
 #include <map>
 
-namespace Coupling
+namespace Scenes
 {
   void
   CalibrationParameters::parse(dealii::ParameterHandler &prm, const std::string &scene)
@@ -647,4 +647,4 @@ namespace Coupling
 
   template class CalibrationTest<2>;
   template class CalibrationTest<3>;
-} // namespace Coupling
+} // namespace Scenes

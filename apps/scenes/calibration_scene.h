@@ -34,7 +34,7 @@ namespace dealii
   class ParameterHandler;
 }
 
-namespace Coupling
+namespace Scenes
 {
   struct CalibrationParameters
   {
@@ -111,4 +111,4 @@ namespace Coupling
    */
   double
   least_squares_slope(const std::vector<double> &x, const std::vector<double> &y);
-} // namespace Coupling
+} // namespace Scenes

@@ -17,7 +17,7 @@
 #include <iomanip>
 #include <iostream>
 
-namespace Coupling
+namespace Scenes
 {
   void
   ElasticVerificationParameters::declare(dealii::ParameterHandler &prm)
@@ -852,4 +852,4 @@ namespace Coupling
       }
     return r;
   }
-} // namespace Coupling
+} // namespace Scenes

@@ -56,7 +56,7 @@ namespace dealii
   class ParameterHandler;
 }
 
-namespace Coupling
+namespace Scenes
 {
   struct ElasticVerificationParameters
   {
@@ -165,4 +165,4 @@ namespace Coupling
     ElasticVerificationParameters prm_;
     std::function<bool()>         interrupted_;
   };
-} // namespace Coupling
+} // namespace Scenes

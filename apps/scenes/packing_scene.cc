@@ -15,7 +15,7 @@
 #include <random>
 #include <sstream>
 
-namespace Coupling
+namespace Scenes
 {
   void
   SpecimenParameters::declare(dealii::ParameterHandler &prm)
@@ -368,4 +368,4 @@ namespace Coupling
   template DEM::BondedAssembly<3>::Settings assembly_settings<3>(const BrazilianParameters &);
   template DEM::PackingReport run_packing_scene<2>(const PackingSceneParameters &);
   template DEM::PackingReport run_packing_scene<3>(const PackingSceneParameters &);
-} // namespace Coupling
+} // namespace Scenes

@@ -3,7 +3,7 @@
 #include <carneiro_commit.h> // generated at build time (cmake/build_info.cmake)
 #include <omp.h>
 
-namespace Coupling
+namespace Scenes
 {
   const BuildInfo &
   build_info()
@@ -17,4 +17,4 @@ namespace Coupling
   {
     return omp_get_max_threads();
   }
-} // namespace Coupling
+} // namespace Scenes

@@ -9,7 +9,7 @@
 
 #include <string>
 
-namespace Coupling
+namespace Scenes
 {
   struct BuildInfo
   {
@@ -26,4 +26,4 @@ namespace Coupling
   /** Threads the particle loops use in this process (OpenMP). */
   int
   thread_count();
-} // namespace Coupling
+} // namespace Scenes

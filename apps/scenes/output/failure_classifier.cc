@@ -10,7 +10,7 @@
 #include <sstream>
 #include <unordered_map>
 
-namespace Coupling
+namespace Scenes
 {
   namespace
   {
@@ -548,4 +548,4 @@ namespace Coupling
       }
     return result;
   }
-} // namespace Coupling
+} // namespace Scenes

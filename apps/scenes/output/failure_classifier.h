@@ -34,7 +34,7 @@
 #include <string>
 #include <vector>
 
-namespace Coupling
+namespace Scenes
 {
   /**
    * One bond event in the plane of the disk (3D callers pass the projection
@@ -151,4 +151,4 @@ namespace Coupling
    */
   FailureClassification
   classify_failure(const FailureClassifierInput &input);
-} // namespace Coupling
+} // namespace Scenes

@@ -12,7 +12,7 @@
 #include <iomanip>
 #include <sstream>
 
-namespace Coupling
+namespace Scenes
 {
   void
   ensure_output_directory(const std::string &dir)
@@ -324,4 +324,4 @@ namespace Coupling
 
   template class VtuFrames<2>;
   template class VtuFrames<3>;
-} // namespace Coupling
+} // namespace Scenes

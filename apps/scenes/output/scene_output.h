@@ -27,7 +27,7 @@ namespace DEM::internal::hdf5
   class Writer;
 }
 
-namespace Coupling
+namespace Scenes
 {
   /**
    * Create @p dir (and its parents) and check that a file can be written in it.
@@ -321,4 +321,4 @@ namespace Coupling
   {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-} // namespace Coupling
+} // namespace Scenes

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <unistd.h> // getpid: scratch names unique per process (concurrent suites)
 
-using namespace Coupling;
+using namespace Scenes;
 
 namespace
 {

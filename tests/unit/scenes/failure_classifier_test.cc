@@ -17,7 +17,7 @@
 #include <numeric>
 #include <random>
 
-using namespace Coupling;
+using namespace Scenes;
 
 namespace
 {

@@ -18,7 +18,7 @@
 #include <iostream>
 #include <unistd.h> // getpid: scratch names unique per process (concurrent suites)
 
-using namespace Coupling;
+using namespace Scenes;
 
 // MPI once for the scenes_tests binary (FE platens and far fields build FEM::ElasticSolid objects)
 namespace

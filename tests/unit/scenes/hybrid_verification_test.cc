@@ -13,7 +13,7 @@
 #include <cmath>
 #include <filesystem>
 
-using namespace Coupling;
+using namespace Scenes;
 
 namespace
 {

@@ -14,7 +14,7 @@
 #include <limits>
 #include <sstream>
 
-using namespace Coupling;
+using namespace Scenes;
 
 namespace
 {

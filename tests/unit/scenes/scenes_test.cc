@@ -30,7 +30,7 @@
 #include <limits>
 #include <sstream>
 
-using namespace Coupling;
+using namespace Scenes;
 
 namespace
 {
