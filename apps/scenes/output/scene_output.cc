@@ -285,8 +285,11 @@ namespace Scenes
                                    "'; a run writes one every Output/Checkpoint interval steps, when it is "
                                    "interrupted and when it reaches Loading/Maximum steps."));
     auto x = assembly.load_state(file);
-    AssertThrow(x.count(key), dealii::ExcMessage("The checkpoint '" + file + "' holds no " + key +
-                                                 " state (it was written by another scene)."));
+    AssertThrow(x.count(key),
+                dealii::ExcMessage("The checkpoint '" + file + "' holds no '" + key +
+                                   "': it was written by another scene, or by a Carneiro older than the "
+                                   "checkpoints whose fields are saved by name (issue 13); it cannot be "
+                                   "continued: run the scene again."));
     return x;
   }
 
