@@ -52,7 +52,7 @@ namespace Apps
       int
       run_dim(const std::function<bool()> &interrupted, const std::string &resume_from)
       {
-        Scenes::CalibrationTest<dim> test(p);
+        Scenes::CalibrationScene<dim> test(p);
         test.set_interrupt_check(interrupted);
         const auto r   = test.run(resume_from);
         const bool ucs = p.test == Scenes::CalibrationParameters::Test::uniaxial_compression;

@@ -1,3 +1,8 @@
+// The Brazilian scene (brazilian_scene.h), first of its two units: construction, the
+// specimen and platens, and run(): set_up | restore, open_outputs, then the time loop
+// (advance, record, check_stop, write_checkpoint). What the run reports is in
+// brazilian_scene_results.cc; the loop's state in brazilian_loop.h. Calls coupling/ (FE
+// platens, hybrid disk), dem/ and the scene output (output/).
 #include <apps/scenes/brazilian_scene.h>
 #include <apps/scenes/brazilian_loop.h>
 #include <apps/scenes/output/failure_classifier.h>

@@ -1,3 +1,7 @@
+// Uniaxial compression and direct tension (calibration_scene.h): the specimen, platens or
+// grips and a strain gauge, then run(): set_up | restore, open_outputs, the time loop
+// (advance, record, check_stop, write_checkpoint), finish (strength, E and nu over 10-50 %
+// of the peak) and write_results. Calls dem/ and the scene output (output/).
 #include <apps/scenes/calibration_scene.h>
 #include <apps/scenes/packing_scene.h>
 #include <apps/scenes/output/scene_output.h>
@@ -104,45 +108,71 @@ namespace Scenes
   } // namespace
 
   template <int dim>
-  CalibrationTest<dim>::CalibrationTest(const CalibrationParameters &parameters)
+  CalibrationScene<dim>::CalibrationScene(const CalibrationParameters &parameters)
     : prm_(parameters)
     , assembly_(assembly_settings<dim>(parameters.shared), std::vector<DEM::Material>{parameters.shared.material})
   {
     AssertThrow(parameters.shared.dimension == dim,
-                dealii::ExcMessage("Internal: CalibrationTest<" + std::to_string(dim) + "> built for dimension " +
+                dealii::ExcMessage("Internal: CalibrationScene<" + std::to_string(dim) + "> built for dimension " +
                                    std::to_string(parameters.shared.dimension)));
   }
 
+  /** The time loop's state: the specimen's geometry, gauge and loading devices, the loop's
+   *  numbers (checkpointed by name: fields()) and what this process keeps on the side. */
   template <int dim>
-  CalibrationResult
-  CalibrationTest<dim>::run(const std::string &resume_from)
+  struct CalibrationScene<dim>::Loop
   {
+    explicit Loop(const CalibrationParameters &prm)
+      : tension(prm.test == CalibrationParameters::Test::direct_tension)
+      , sign(tension ? 1. : -1.)
+      , axis(prm.specimen.shape == SpecimenParameters::Shape::cylinder ? 2 : 1)
+      , test_of_checkpoint(static_cast<double>(prm.test))
+      , series({"step", "time_s", "platen_displacement_m", "axial_strain", "load_top_N", "load_bottom_N",
+                "axial_stress_Pa", "internal_axial_strain", "lateral_strain", "internal_axial_stress_Pa",
+                "bonds_intact", "bonds_softening", "bonds_broken", "kinetic_J", "stored_J", "boundary_work_J",
+                "dissipated_J", "energy_balance_error"})
+    {
+      gauge.axis = axis;
+    }
+
     CalibrationResult  result;
-    const auto &       sp      = prm_.shared;
-    const std::string &dir     = sp.output_directory;
-    const bool         tension = prm_.test == CalibrationParameters::Test::direct_tension;
-    const double       sign    = tension ? 1. : -1.; // loading sense of the axial strain and stress
-    const unsigned int axis    = prm_.specimen.shape == SpecimenParameters::Shape::cylinder ? 2 : 1;
-    ensure_output_directory(dir);
-    auto &a = assembly_;
-    auto &P = a.particles;
+    const bool         tension;
+    const double       sign; ///< loading sense of the axial strain and stress
+    const unsigned int axis;
 
     // the specimen, its geometry, gauge and loading devices (kept in checkpoints)
-    DEM::Vector<dim>              lo, hi, centre;
-    StrainGauge<dim>              gauge;
-    std::vector<std::uint32_t>    top_grip, bottom_grip;
+    DEM::Vector<dim>           lo, hi, centre;
+    StrainGauge<dim>           gauge;
+    std::vector<std::uint32_t> top_grip, bottom_grip;
     // the loop's own state, kept in checkpoints
-    double        peak = 0., strain_at_peak = 0., wall_time_before = 0.;
-    double        load_top = 0., load_bottom = 0., displacement = 0.;
-    std::uint64_t peak_step = 0, resumed_from_step = 0;
-    std::size_t   broken_now = 0, n_events_done = 0;
+    double              peak = 0., strain_at_peak = 0., wall_time_before = 0.;
+    double              load_top = 0., load_bottom = 0., displacement = 0.;
+    std::uint64_t       peak_step = 0, resumed_from_step = 0;
+    std::size_t         broken_now = 0, n_events_done = 0;
     std::vector<int>    crack_type;
     std::vector<double> event_annotation; // (strain, stress) per event
     std::vector<double> frames;           // (time, step) per VTU frame
-    // what a checkpoint holds of the loop's numbers, by name (DEM::save_fields(), load_fields()):
-    // one list for both directions; a checkpoint without one of them is refused naming it
-    double     test_of_checkpoint = static_cast<double>(prm_.test), bonds_of_checkpoint = 0.;
-    const auto fields = [&](auto &&f) {
+    double              test_of_checkpoint, bonds_of_checkpoint = 0.;
+    TimeSeries          series;
+
+    // this process only
+    std::vector<double>                   xs, us; // the gauge's scratch
+    double                                stress_radius = 0.;
+    std::unique_ptr<VtuFrames<dim>>       vtu;
+    CsvWriter                             events;
+    std::chrono::steady_clock::time_point t_run;
+    double                                last_print = 0.;
+    std::unique_ptr<EtaEstimate>          eta;
+    // this step (advance())
+    double load = 0., strain = 0.;
+    bool   dropped = false;
+
+    /** What a checkpoint holds of the loop's numbers, by name (DEM::save_fields(), load_fields()):
+     *  one list for both directions; a checkpoint without one of them is refused naming it. */
+    template <typename F>
+    void
+    fields(F &&f)
+    {
       f("test", test_of_checkpoint);
       f("peak", peak);
       f("strain_at_peak", strain_at_peak);
@@ -176,360 +206,442 @@ namespace Scenes
           f("specimen_centre_" + c, centre[d]);
         }
       f("bonds_in_assembly", bonds_of_checkpoint);
-    };
-    constexpr char prefix[] = "calibration.";
-    gauge.axis = axis;
-    TimeSeries series({"step", "time_s", "platen_displacement_m", "axial_strain", "load_top_N", "load_bottom_N",
-                       "axial_stress_Pa", "internal_axial_strain", "lateral_strain", "internal_axial_stress_Pa",
-                       "bonds_intact", "bonds_softening", "bonds_broken", "kinetic_J", "stored_J",
-                       "boundary_work_J", "dissipated_J", "energy_balance_error"});
-    if (resume_from.empty())
-      {
-        const auto t_genesis   = std::chrono::steady_clock::now();
-        result.packing         = make_specimen<dim>(sp, prm_.specimen, a);
-        result.genesis_wall_time = seconds_since(t_genesis);
-        result.n_particles     = P.size();
-        result.n_bonds         = a.bonds.size();
-        AssertThrow(P.size() > 0, dealii::ExcMessage("The specimen has no particles."));
+    }
+    static constexpr char prefix[] = "calibration.";
+  };
 
-        // geometry measured from the particles
+  // ---------------------------------------------------------------------------
+  // The run: a fresh or resumed specimen, the time loop until it fails or a
+  // limit is reached, then the elastic constants, the strength and the files.
+  // ---------------------------------------------------------------------------
+  template <int dim>
+  CalibrationResult
+  CalibrationScene<dim>::run(const std::string &resume_from)
+  {
+    ensure_output_directory(prm_.shared.output_directory);
+    Loop loop(prm_);
+    if (resume_from.empty())
+      set_up(loop);
+    else
+      restore(loop, resume_from);
+    open_outputs(loop);
+    try
+      {
+        do
+          {
+            advance(loop);
+            record(loop);
+          }
+        while (!check_stop(loop));
+      }
+    catch (const std::exception &e)
+      {
+        loop.events.flush();
+        if (dynamic_cast<const RunInterrupted *>(&e) != nullptr)
+          throw;
+        throw RunFailed(e.what()); // after the start: the run failed (exit code 2)
+      }
+    finish(loop);
+    write_results(loop);
+    return std::move(loop.result);
+  }
+
+  template <int dim>
+  void
+  CalibrationScene<dim>::set_up(Loop &L)
+  {
+    const auto &sp     = prm_.shared;
+    auto       &a      = assembly_;
+    auto       &P      = a.particles;
+    auto       &result = L.result;
+    auto       &lo = L.lo, &hi = L.hi, &centre = L.centre;
+    const auto  axis = L.axis;
+    const auto t_genesis     = std::chrono::steady_clock::now();
+    result.packing           = make_specimen<dim>(sp, prm_.specimen, a);
+    result.genesis_wall_time = seconds_since(t_genesis);
+    result.n_particles       = P.size();
+    result.n_bonds           = a.bonds.size();
+    AssertThrow(P.size() > 0, dealii::ExcMessage("The specimen has no particles."));
+
+    // geometry measured from the particles
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        lo[d] = 1e300;
+        hi[d] = -1e300;
+      }
+    double mean_radius = 0.;
+    for (std::size_t i = 0; i < P.size(); ++i)
+      {
         for (unsigned int d = 0; d < dim; ++d)
           {
-            lo[d] = 1e300;
-            hi[d] = -1e300;
+            lo[d] = std::min(lo[d], P.position[i][d] - P.radius[i]);
+            hi[d] = std::max(hi[d], P.position[i][d] + P.radius[i]);
           }
-        double mean_radius = 0.;
-        for (std::size_t i = 0; i < P.size(); ++i)
-          {
-            for (unsigned int d = 0; d < dim; ++d)
-              {
-                lo[d] = std::min(lo[d], P.position[i][d] - P.radius[i]);
-                hi[d] = std::max(hi[d], P.position[i][d] + P.radius[i]);
-              }
-            mean_radius += P.radius[i] / P.size();
-          }
-        centre        = 0.5 * (lo + hi);
-        result.width  = hi[0] - lo[0];
-        result.height = hi[axis] - lo[axis];
-        if (dim == 2)
-          result.area = result.width * sp.thickness;
-        else if (axis == 2)
-          result.area = 0.25 * M_PI * result.width * result.width;
-        else
-          result.area = result.width * (hi[2] - lo[2]);
+        mean_radius += P.radius[i] / P.size();
+      }
+    centre        = 0.5 * (lo + hi);
+    result.width  = hi[0] - lo[0];
+    result.height = hi[axis] - lo[axis];
+    if (dim == 2)
+      result.area = result.width * sp.thickness;
+    else if (axis == 2)
+      result.area = 0.25 * M_PI * result.width * result.width;
+    else
+      result.area = result.width * (hi[2] - lo[2]);
 
-        for (std::size_t i = 0; i < P.size(); ++i)
-          if (std::abs(P.position[i][axis] - centre[axis]) <= result.height / 6.)
-            {
-              gauge.particles.push_back(static_cast<std::uint32_t>(i));
-              gauge.x0.push_back(P.position[i]);
-            }
-
-        // loading devices: platens (compression) or grips (tension)
-        if (tension)
-          {
-            const double g = prm_.specimen.grip_thickness * 2. * mean_radius;
-            for (std::size_t i = 0; i < P.size(); ++i)
-              {
-                const double y = P.position[i][axis];
-                if (y + P.radius[i] > hi[axis] - g)
-                  top_grip.push_back(static_cast<std::uint32_t>(i));
-                else if (y - P.radius[i] < lo[axis] + g)
-                  bottom_grip.push_back(static_cast<std::uint32_t>(i));
-              }
-            for (const auto *grip : {&top_grip, &bottom_grip})
-              for (const auto i : *grip)
-                {
-                  P.fixed[i]            = 1;
-                  P.velocity[i]         = DEM::Vector<dim>();
-                  P.angular_velocity[i] = {};
-                }
-            result.n_grip_particles = top_grip.size() + bottom_grip.size();
-            result.gauge_length     = result.height - 2. * g;
-            a.walls.clear();
-          }
-        else
-          {
-            DEM::Wall<dim> top, bottom;
-            top.name = "top platen";
-            bottom.name = "bottom platen";
-            top.friction = bottom.friction = sp.platen_friction;
-            top.ramp_time = bottom.ramp_time = sp.ramp_time;
-            top.point[axis]       = hi[axis];
-            top.normal[axis]      = -1.;
-            top.velocity[axis]    = -sp.platen_speed;
-            bottom.point[axis]    = lo[axis];
-            bottom.normal[axis]   = 1.;
-            bottom.velocity[axis] = sp.platen_speed;
-            a.walls = {top, bottom};
-            result.gauge_length = result.height;
-          }
-        a.initialize();
-        if (sp.time_step > 0.)
-          a.set_time_step(sp.time_step);
-        a.reset_clock();
-        a.reset_energy_accounting();
-        result.time_step = a.time_step();
-
-        // affine (Voigt) estimate of the stress at the first bond break in tension
+    for (std::size_t i = 0; i < P.size(); ++i)
+      if (std::abs(P.position[i][axis] - centre[axis]) <= result.height / 6.)
         {
-          const auto & bm = a.materials()[0].bond;
-          double       sum = 0.;
-          for (const auto &b : a.bonds)
-            {
-              const DEM::Vector<dim> l  = P.position[b.b] - P.position[b.a];
-              const double           L  = l.norm();
-              const double           rb = bm.radius_multiplier * std::min(P.radius[b.a], P.radius[b.b]);
-              const double           A  = dim == 2 ? 2. * rb * sp.thickness : M_PI * rb * rb;
-              const double           n  = l[axis] / L;
-              sum += bm.tensile_strength * A * L * n * n * n * n;
-            }
-          result.affine_tensile_estimate = sum / (result.area * result.height);
+          L.gauge.particles.push_back(static_cast<std::uint32_t>(i));
+          L.gauge.x0.push_back(P.position[i]);
         }
-        crack_type.assign(a.bonds.size(), -1);
+
+    // loading devices: platens (compression) or grips (tension)
+    if (L.tension)
+      {
+        const double g = prm_.specimen.grip_thickness * 2. * mean_radius;
+        for (std::size_t i = 0; i < P.size(); ++i)
+          {
+            const double y = P.position[i][axis];
+            if (y + P.radius[i] > hi[axis] - g)
+              L.top_grip.push_back(static_cast<std::uint32_t>(i));
+            else if (y - P.radius[i] < lo[axis] + g)
+              L.bottom_grip.push_back(static_cast<std::uint32_t>(i));
+          }
+        for (const auto *grip : {&L.top_grip, &L.bottom_grip})
+          for (const auto i : *grip)
+            {
+              P.fixed[i]            = 1;
+              P.velocity[i]         = DEM::Vector<dim>();
+              P.angular_velocity[i] = {};
+            }
+        result.n_grip_particles = L.top_grip.size() + L.bottom_grip.size();
+        result.gauge_length     = result.height - 2. * g;
+        a.walls.clear();
       }
     else
       {
-        auto x = load_checkpoint(a, resume_from, "calibration.peak"); // apps/scenes/output/scene_output.h
-        resumed_from_step = a.step_number();
-        std::cout << "resuming from step " << resumed_from_step << " (" << resume_from << ")" << std::endl;
-        DEM::load_fields(x, prefix, fields);
-        AssertThrow(static_cast<int>(test_of_checkpoint) == static_cast<int>(prm_.test),
-                    dealii::ExcMessage("The checkpoint '" + resume_from + "' was written by the other calibration "
-                                       "test; resume it with its own Scene."));
-        AssertThrow(static_cast<std::size_t>(bonds_of_checkpoint) == a.bonds.size(),
-                    dealii::ExcMessage("The checkpoint '" + resume_from + "' is inconsistent."));
-        for (const double i : x.at("gauge_particles"))
-          gauge.particles.push_back(static_cast<std::uint32_t>(i));
-        const auto unflatten = [](const std::vector<double> &flat) {
-          std::vector<DEM::Vector<dim>> v(flat.size() / dim);
-          for (std::size_t i = 0; i < v.size(); ++i)
-            for (unsigned int d = 0; d < dim; ++d)
-              v[i][d] = flat[dim * i + d];
-          return v;
-        };
-        gauge.x0       = unflatten(x.at("gauge_x0"));
-        for (const double i : x.at("top_grip"))
-          top_grip.push_back(static_cast<std::uint32_t>(i));
-        for (const double i : x.at("bottom_grip"))
-          bottom_grip.push_back(static_cast<std::uint32_t>(i));
-        for (const double v : x.at("crack_type"))
-          crack_type.push_back(static_cast<int>(v));
-        event_annotation = x.at("event_annotation");
-        frames           = x.at("frames");
-        append_rows(series, x.at("statistics"));
-        // the time step at the start of the loading (the automatic one follows the bonds since;
-        // a checkpoint from before this entry gives the one at the checkpoint)
-        result.time_step = x.count("time_step_at_start") > 0 && !x.at("time_step_at_start").empty()
-                             ? x.at("time_step_at_start")[0]
-                             : a.time_step();
-        AssertThrow(crack_type.size() == a.bonds.size() && event_annotation.size() == 2 * n_events_done &&
-                      gauge.x0.size() == gauge.particles.size(),
-                    dealii::ExcMessage("The checkpoint '" + resume_from + "' is inconsistent."));
+        DEM::Wall<dim> top, bottom;
+        top.name              = "top platen";
+        bottom.name           = "bottom platen";
+        top.friction = bottom.friction = sp.platen_friction;
+        top.ramp_time = bottom.ramp_time = sp.ramp_time;
+        top.point[axis]       = hi[axis];
+        top.normal[axis]      = -1.;
+        top.velocity[axis]    = -sp.platen_speed;
+        bottom.point[axis]    = lo[axis];
+        bottom.normal[axis]   = 1.;
+        bottom.velocity[axis] = sp.platen_speed;
+        a.walls               = {top, bottom};
+        result.gauge_length   = result.height;
       }
-    const double stress_radius = 0.4 * result.width;
+    a.initialize();
+    if (sp.time_step > 0.)
+      a.set_time_step(sp.time_step);
+    a.reset_clock();
+    a.reset_energy_accounting();
+    result.time_step = a.time_step();
 
-    std::vector<double> xs, us;
-    xs.reserve(gauge.particles.size());
-    us.reserve(gauge.particles.size());
-    auto   record = [&]() {
-      const auto   e      = a.energy();
-      const auto   c      = a.bond_counts();
-      const auto   strain = gauge.measure(P, xs, us);
-      const double s_int  = sign * a.average_stress(centre, stress_radius)[axis][axis];
-      series.add_row({static_cast<double>(a.step_number()), a.time(), displacement,
-                      displacement / result.gauge_length, load_top, load_bottom,
-                      0.5 * (load_top + load_bottom) / result.area, sign * strain.first, strain.second, s_int,
-                      static_cast<double>(c.intact), static_cast<double>(c.softening), static_cast<double>(c.broken),
-                      e.kinetic, e.stored_contacts + e.stored_bonds, e.boundary_work, e.total_dissipated(),
-                      e.balance_error()});
+    // affine (Voigt) estimate of the stress at the first bond break in tension
+    {
+      const auto &bm  = a.materials()[0].bond;
+      double      sum = 0.;
+      for (const auto &b : a.bonds)
+        {
+          const DEM::Vector<dim> l  = P.position[b.b] - P.position[b.a];
+          const double           len = l.norm();
+          const double           rb = bm.radius_multiplier * std::min(P.radius[b.a], P.radius[b.b]);
+          const double           A  = dim == 2 ? 2. * rb * sp.thickness : M_PI * rb * rb;
+          const double           n  = l[axis] / len;
+          sum += bm.tensile_strength * A * len * n * n * n * n;
+        }
+      result.affine_tensile_estimate = sum / (result.area * result.height);
+    }
+    L.crack_type.assign(a.bonds.size(), -1);
+  }
+
+  template <int dim>
+  void
+  CalibrationScene<dim>::restore(Loop &L, const std::string &file)
+  {
+    auto &a = assembly_;
+    auto  x = load_checkpoint(a, file, std::string(Loop::prefix) + "peak"); // output/scene_output.h
+    L.resumed_from_step = a.step_number();
+    std::cout << "resuming from step " << L.resumed_from_step << " (" << file << ")" << std::endl;
+    DEM::load_fields(x, Loop::prefix, [&](auto &&f) { L.fields(f); });
+    AssertThrow(static_cast<int>(L.test_of_checkpoint) == static_cast<int>(prm_.test),
+                dealii::ExcMessage("The checkpoint '" + file + "' was written by the other calibration "
+                                   "test; resume it with its own Scene."));
+    AssertThrow(static_cast<std::size_t>(L.bonds_of_checkpoint) == a.bonds.size(),
+                dealii::ExcMessage("The checkpoint '" + file + "' is inconsistent."));
+    for (const double i : x.at("gauge_particles"))
+      L.gauge.particles.push_back(static_cast<std::uint32_t>(i));
+    const auto unflatten = [](const std::vector<double> &flat) {
+      std::vector<DEM::Vector<dim>> v(flat.size() / dim);
+      for (std::size_t i = 0; i < v.size(); ++i)
+        for (unsigned int d = 0; d < dim; ++d)
+          v[i][d] = flat[dim * i + d];
+      return v;
     };
+    L.gauge.x0 = unflatten(x.at("gauge_x0"));
+    for (const double i : x.at("top_grip"))
+      L.top_grip.push_back(static_cast<std::uint32_t>(i));
+    for (const double i : x.at("bottom_grip"))
+      L.bottom_grip.push_back(static_cast<std::uint32_t>(i));
+    for (const double v : x.at("crack_type"))
+      L.crack_type.push_back(static_cast<int>(v));
+    L.event_annotation = x.at("event_annotation");
+    L.frames           = x.at("frames");
+    append_rows(L.series, x.at("statistics"));
+    // the time step at the start of the loading (the automatic one follows the bonds since)
+    L.result.time_step = DEM::state_array(x, "time_step_at_start", 1)[0];
+    AssertThrow(L.crack_type.size() == a.bonds.size() && L.event_annotation.size() == 2 * L.n_events_done &&
+                  L.gauge.x0.size() == L.gauge.particles.size(),
+                dealii::ExcMessage("The checkpoint '" + file + "' is inconsistent."));
+  }
 
-    std::unique_ptr<VtuFrames<dim>> vtu;
+  template <int dim>
+  void
+  CalibrationScene<dim>::open_outputs(Loop &L)
+  {
+    const auto        &sp  = prm_.shared;
+    const std::string &dir = sp.output_directory;
+    auto              &a   = assembly_;
+    L.stress_radius        = 0.4 * L.result.width;
+    L.xs.reserve(L.gauge.particles.size());
+    L.us.reserve(L.gauge.particles.size());
     if (sp.write_vtu)
       {
-        vtu = std::make_unique<VtuFrames<dim>>(dir);
-        for (std::size_t k = 0; k + 1 < frames.size(); k += 2)
-          vtu->add_existing(frames[k], static_cast<std::uint64_t>(frames[k + 1]));
+        L.vtu = std::make_unique<VtuFrames<dim>>(dir);
+        for (std::size_t k = 0; k + 1 < L.frames.size(); k += 2)
+          L.vtu->add_existing(L.frames[k], static_cast<std::uint64_t>(L.frames[k + 1]));
       }
-    const auto frame = [&]() {
-      if (!vtu)
-        return;
-      frames.push_back(a.time());
-      frames.push_back(static_cast<double>(a.step_number()));
-      vtu->write(a, crack_type);
-    };
-    if (resume_from.empty())
-      frame();
+    if (L.resumed_from_step == 0)
+      write_frame(L);
     std::vector<std::string> event_columns{"step", "time_s", "type", "x_m", "y_m"};
     if (dim == 3)
       event_columns.push_back("z_m");
     event_columns.insert(event_columns.end(), {"bond_radius_m", "axial_strain", "axial_stress_Pa"});
-    CsvWriter  events(dir + "/events.csv", event_columns);
-    const auto write_event = [&](const DEM::BondEvent<dim> &e, const double strain, const double stress) {
-      events << e.step << e.time << DEM::to_string(e.type);
-      for (unsigned int d = 0; d < dim; ++d)
-        events << e.position[d];
-      events << e.radius << strain << stress;
-      events.end_row();
-    };
-    for (std::size_t k = 0; k < n_events_done; ++k)
-      write_event(a.events()[k], event_annotation[2 * k], event_annotation[2 * k + 1]);
-    events.flush();
+    L.events.open(dir + "/events.csv", event_columns);
+    for (std::size_t k = 0; k < L.n_events_done; ++k)
+      write_event(L, a.events()[k], L.event_annotation[2 * k], L.event_annotation[2 * k + 1]);
+    L.events.flush();
+    L.t_run = std::chrono::steady_clock::now();
+    L.eta   = std::make_unique<EtaEstimate>(sp.max_platen_strain * L.result.gauge_length);
+  }
 
-    const auto t_run      = std::chrono::steady_clock::now();
-    double     last_print = 0.;
-    EtaEstimate eta(sp.max_platen_strain * result.gauge_length);
-    const auto  checkpoint = [&]() {
-      std::map<std::string, std::vector<double>> x;
-      x["time_step_at_start"] = {result.time_step};
-      {
-        const double before = wall_time_before;
-        wall_time_before += seconds_since(t_run); // checkpointed: the wall time up to now
-        bonds_of_checkpoint = static_cast<double>(a.bonds.size());
-        DEM::save_fields(x, prefix, fields);
-        wall_time_before = before;
-      }
-      const auto flat = [](const std::vector<DEM::Vector<dim>> &v) {
-        std::vector<double> out;
-        for (const auto &p : v)
-          for (unsigned int d = 0; d < dim; ++d)
-            out.push_back(p[d]);
-        return out;
-      };
-      x["gauge_particles"].assign(gauge.particles.begin(), gauge.particles.end());
-      x["gauge_x0"]       = flat(gauge.x0);
-      x["top_grip"].assign(top_grip.begin(), top_grip.end());
-      x["bottom_grip"].assign(bottom_grip.begin(), bottom_grip.end());
-      x["crack_type"].assign(crack_type.begin(), crack_type.end());
-      x["event_annotation"] = event_annotation;
-      x["frames"]           = frames;
-      x["statistics"]       = flatten(series);
-      a.save_state(checkpoint_file(dir), x);
-      events.flush();
+  template <int dim>
+  void
+  CalibrationScene<dim>::write_event(Loop &L, const DEM::BondEvent<dim> &e, const double strain,
+                                    const double stress)
+  {
+    L.events << e.step << e.time << DEM::to_string(e.type);
+    for (unsigned int d = 0; d < dim; ++d)
+      L.events << e.position[d];
+    L.events << e.radius << strain << stress;
+    L.events.end_row();
+  }
+
+  template <int dim>
+  void
+  CalibrationScene<dim>::write_frame(Loop &L)
+  {
+    if (!L.vtu)
+      return;
+    L.frames.push_back(assembly_.time());
+    L.frames.push_back(static_cast<double>(assembly_.step_number()));
+    L.vtu->write(assembly_, L.crack_type);
+  }
+
+  template <int dim>
+  void
+  CalibrationScene<dim>::add_record(Loop &L)
+  {
+    auto        &a      = assembly_;
+    const auto   e      = a.energy();
+    const auto   c      = a.bond_counts();
+    const auto   strain = L.gauge.measure(a.particles, L.xs, L.us);
+    const double s_int  = L.sign * a.average_stress(L.centre, L.stress_radius)[L.axis][L.axis];
+    L.series.add_row({static_cast<double>(a.step_number()), a.time(), L.displacement,
+                      L.displacement / L.result.gauge_length, L.load_top, L.load_bottom,
+                      0.5 * (L.load_top + L.load_bottom) / L.result.area, L.sign * strain.first, strain.second,
+                      s_int, static_cast<double>(c.intact), static_cast<double>(c.softening),
+                      static_cast<double>(c.broken), e.kinetic, e.stored_contacts + e.stored_bonds, e.boundary_work,
+                      e.total_dissipated(), e.balance_error()});
+  }
+
+  template <int dim>
+  void
+  CalibrationScene<dim>::write_checkpoint(Loop &L)
+  {
+    auto          &a = assembly_;
+    DEM::StateArrays x;
+    x["time_step_at_start"] = {L.result.time_step};
+    {
+      const double before = L.wall_time_before;
+      L.wall_time_before += seconds_since(L.t_run); // checkpointed: the wall time up to now
+      L.bonds_of_checkpoint = static_cast<double>(a.bonds.size());
+      DEM::save_fields(x, Loop::prefix, [&](auto &&f) { L.fields(f); });
+      L.wall_time_before = before;
+    }
+    const auto flat = [](const std::vector<DEM::Vector<dim>> &v) {
+      std::vector<double> out;
+      for (const auto &p : v)
+        for (unsigned int d = 0; d < dim; ++d)
+          out.push_back(p[d]);
+      return out;
     };
-    const auto    ramp = [&](const double t) {
+    x["gauge_particles"].assign(L.gauge.particles.begin(), L.gauge.particles.end());
+    x["gauge_x0"] = flat(L.gauge.x0);
+    x["top_grip"].assign(L.top_grip.begin(), L.top_grip.end());
+    x["bottom_grip"].assign(L.bottom_grip.begin(), L.bottom_grip.end());
+    x["crack_type"].assign(L.crack_type.begin(), L.crack_type.end());
+    x["event_annotation"] = L.event_annotation;
+    x["frames"]           = L.frames;
+    x["statistics"]       = flatten(L.series);
+    a.save_state(checkpoint_file(prm_.shared.output_directory), x);
+    L.events.flush();
+  }
+
+  template <int dim>
+  void
+  CalibrationScene<dim>::advance(Loop &L)
+  {
+    const auto &sp   = prm_.shared;
+    auto       &a    = assembly_;
+    auto       &P    = a.particles;
+    const auto  axis = L.axis;
+    const auto  ramp = [&](const double t) {
       if (sp.ramp_time <= 0. || t >= sp.ramp_time)
         return 1.;
       const double x = t / sp.ramp_time;
       return x * x * (3. - 2. * x);
     };
-    try
+    const double dt = a.time_step();
+    double       v  = 0.;
+    if (L.tension)
       {
-        while (true)
+        // grips: prescribed velocity over this step (drift uses it; kicks skip fixed particles)
+        v                     = sp.platen_speed * ramp(a.time() + 0.5 * dt);
+        double kinetic_change = 0.;
+        for (const auto *grip : {&L.top_grip, &L.bottom_grip})
           {
-            const double dt = a.time_step();
-            double       v  = 0.;
-            if (tension)
+            const double vi = grip == &L.top_grip ? v : -v;
+            for (const auto i : *grip)
               {
-                // grips: prescribed velocity over this step (drift uses it; kicks skip fixed particles)
-                v                 = sp.platen_speed * ramp(a.time() + 0.5 * dt);
-                double kinetic_change = 0.;
-                std::size_t k = 0;
-                for (const auto *grip : {&top_grip, &bottom_grip})
-                  {
-                    const double vi = grip == &top_grip ? v : -v;
-                    for (const auto i : *grip)
-                      {
-                        kinetic_change += 0.5 * P.mass[i] * (vi * vi - P.velocity[i].norm_square());
-                        P.velocity[i]       = DEM::Vector<dim>();
-                        P.velocity[i][axis] = vi;
-                        ++k;
-                      }
-                  }
-                a.add_boundary_work(kinetic_change);
+                kinetic_change += 0.5 * P.mass[i] * (vi * vi - P.velocity[i].norm_square());
+                P.velocity[i]       = DEM::Vector<dim>();
+                P.velocity[i][axis] = vi;
               }
-            a.step();
-            if (tension)
-              {
-                // (the work of the grips' supports, -F.v over each step, is in the
-                // assembly's boundary work: the grip particles are prescribed)
-                double f_top = 0., f_bottom = 0.;
-                for (const auto *grip : {&top_grip, &bottom_grip})
-                  for (const auto i : *grip)
-                    (grip == &top_grip ? f_top : f_bottom) += P.force[i][axis];
-                load_top    = -f_top;
-                load_bottom = f_bottom;
-                displacement += 2. * v * dt;
-              }
-            else
-              {
-                load_top     = a.walls[0].force[axis];
-                load_bottom  = -a.walls[1].force[axis];
-                displacement = a.walls[1].displacement[axis] - a.walls[0].displacement[axis];
-              }
-            const double load   = 0.5 * (load_top + load_bottom);
-            const double strain = displacement / result.gauge_length;
-            const auto & ev     = a.events();
-            for (; n_events_done < ev.size(); ++n_events_done)
-              {
-                const auto &e = ev[n_events_done];
-                if (e.type != DEM::BondEventType::soft_onset)
-                  {
-                    ++broken_now;
-                    crack_type[e.bond] = static_cast<int>(e.type);
-                  }
-                write_event(e, strain, load / result.area);
-                event_annotation.push_back(strain);
-                event_annotation.push_back(load / result.area);
-              }
-            if (load > peak)
-              {
-                peak                  = load;
-                strain_at_peak        = strain;
-                peak_step             = a.step_number();
-                result.broken_at_peak = broken_now;
-              }
-            if (a.step_number() % sp.statistics_interval == 0)
-              record();
-            if (sp.vtu_interval > 0 && a.step_number() % sp.vtu_interval == 0)
-              frame();
-            if (!sp.quiet && seconds_since(t_run) - last_print > 2.)
-              {
-                last_print = seconds_since(t_run);
-                const double remaining =
-                  eta.update(wall_time_before + last_print, displacement, load, peak, sp.stop_load_fraction * peak);
-                std::cout << "  t = " << std::setprecision(4) << a.time() << " s, strain " << strain
-                          << ", stress " << load / result.area / 1e6 << " MPa (peak " << peak / result.area / 1e6
-                          << " MPa), broken bonds " << broken_now << ", wall " << std::setprecision(3) << last_print
-                          << " s, " << EtaEstimate::format(remaining) << std::endl;
-              }
-            const bool dropped = peak > 0. && load < sp.stop_load_fraction * peak && broken_now > 0 &&
-                                 a.step_number() > peak_step;
-            result.failed = result.failed || dropped;
-            if (sp.checkpoint_interval > 0 && a.step_number() % sp.checkpoint_interval == 0)
-              checkpoint();
-            if (interrupted_ && interrupted_())
-              {
-                checkpoint();
-                throw RunInterrupted(interruption_message(a.step_number(), dir));
-              }
-            if (!dropped && strain <= sp.max_platen_strain && a.step_number() >= sp.max_steps)
-              {
-                checkpoint(); // stopped by the step limit: can be continued
-                break;
-              }
-            if (dropped || strain > sp.max_platen_strain)
-              break;
           }
+        a.add_boundary_work(kinetic_change);
       }
-    catch (const std::exception &e)
+    a.step();
+    if (L.tension)
       {
-        events.flush();
-        if (dynamic_cast<const RunInterrupted *>(&e) != nullptr)
-          throw;
-        throw RunFailed(e.what()); // after the start: the run failed (exit code 2)
+        // (the work of the grips' supports, -F.v over each step, is in the
+        // assembly's boundary work: the grip particles are prescribed)
+        double f_top = 0., f_bottom = 0.;
+        for (const auto *grip : {&L.top_grip, &L.bottom_grip})
+          for (const auto i : *grip)
+            (grip == &L.top_grip ? f_top : f_bottom) += P.force[i][axis];
+        L.load_top    = -f_top;
+        L.load_bottom = f_bottom;
+        L.displacement += 2. * v * dt;
       }
-    record();
-    frame();
-    result.wall_time            = wall_time_before + seconds_since(t_run);
-    result.steps                = a.step_number();
-    result.peak_load            = peak;
-    result.peak_stress          = peak / result.area;
-    result.strain_at_peak       = strain_at_peak;
-    result.broken_at_end        = broken_now;
-    result.energy_balance_error = a.energy().balance_error();
+    else
+      {
+        L.load_top     = a.walls[0].force[axis];
+        L.load_bottom  = -a.walls[1].force[axis];
+        L.displacement = a.walls[1].displacement[axis] - a.walls[0].displacement[axis];
+      }
+    L.load      = 0.5 * (L.load_top + L.load_bottom);
+    L.strain    = L.displacement / L.result.gauge_length;
+    const auto &ev = a.events();
+    for (; L.n_events_done < ev.size(); ++L.n_events_done)
+      {
+        const auto &e = ev[L.n_events_done];
+        if (e.type != DEM::BondEventType::soft_onset)
+          {
+            ++L.broken_now;
+            L.crack_type[e.bond] = static_cast<int>(e.type);
+          }
+        write_event(L, e, L.strain, L.load / L.result.area);
+        L.event_annotation.push_back(L.strain);
+        L.event_annotation.push_back(L.load / L.result.area);
+      }
+    if (L.load > L.peak)
+      {
+        L.peak                  = L.load;
+        L.strain_at_peak        = L.strain;
+        L.peak_step             = a.step_number();
+        L.result.broken_at_peak = L.broken_now;
+      }
+  }
 
+  template <int dim>
+  void
+  CalibrationScene<dim>::record(Loop &L)
+  {
+    const auto &sp = prm_.shared;
+    const auto &a  = assembly_;
+    if (a.step_number() % sp.statistics_interval == 0)
+      add_record(L);
+    if (sp.vtu_interval > 0 && a.step_number() % sp.vtu_interval == 0)
+      write_frame(L);
+    if (!sp.quiet && seconds_since(L.t_run) - L.last_print > 2.)
+      {
+        L.last_print           = seconds_since(L.t_run);
+        const double remaining = L.eta->update(L.wall_time_before + L.last_print, L.displacement, L.load, L.peak,
+                                               sp.stop_load_fraction * L.peak);
+        std::cout << "  t = " << std::setprecision(4) << a.time() << " s, strain " << L.strain << ", stress "
+                  << L.load / L.result.area / 1e6 << " MPa (peak " << L.peak / L.result.area / 1e6
+                  << " MPa), broken bonds " << L.broken_now << ", wall " << std::setprecision(3) << L.last_print
+                  << " s, " << EtaEstimate::format(remaining) << std::endl;
+      }
+  }
+
+  template <int dim>
+  bool
+  CalibrationScene<dim>::check_stop(Loop &L)
+  {
+    const auto &sp = prm_.shared;
+    const auto &a  = assembly_;
+    L.dropped = L.peak > 0. && L.load < sp.stop_load_fraction * L.peak && L.broken_now > 0 &&
+                a.step_number() > L.peak_step;
+    L.result.failed = L.result.failed || L.dropped;
+    if (sp.checkpoint_interval > 0 && a.step_number() % sp.checkpoint_interval == 0)
+      write_checkpoint(L);
+    if (interrupted_ && interrupted_())
+      {
+        write_checkpoint(L);
+        throw RunInterrupted(interruption_message(a.step_number(), sp.output_directory));
+      }
+    if (!L.dropped && L.strain <= sp.max_platen_strain && a.step_number() >= sp.max_steps)
+      {
+        write_checkpoint(L); // stopped by the step limit: can be continued
+        return true;
+      }
+    return L.dropped || L.strain > sp.max_platen_strain;
+  }
+
+  template <int dim>
+  void
+  CalibrationScene<dim>::finish(Loop &L)
+  {
+    const auto &sp     = prm_.shared;
+    auto       &a      = assembly_;
+    auto       &result = L.result;
+    const auto &series = L.series;
+    add_record(L);
+    write_frame(L);
+    result.wall_time            = L.wall_time_before + seconds_since(L.t_run);
+    result.steps                = a.step_number();
+    result.peak_load            = L.peak;
+    result.peak_stress          = L.peak / result.area;
+    result.strain_at_peak       = L.strain_at_peak;
+    result.broken_at_end        = L.broken_now;
+    result.energy_balance_error = a.energy().balance_error();
     // elastic constants over 10-50 % of the peak, before the peak
     {
       const std::size_t   j_step = series.column_index("step"), j_s = series.column_index("axial_stress_Pa"),
@@ -542,7 +654,7 @@ namespace Scenes
       for (std::size_t r = 0; r < series.n_rows(); ++r)
         {
           const auto &row = series.row(r);
-          if (row[j_step] > peak_step)
+          if (row[j_step] > L.peak_step)
             break;
           if (!secant_done && row[j_s] >= 0.5 * result.peak_stress)
             {
@@ -565,14 +677,24 @@ namespace Scenes
       if (s.size() < 2)
         std::cerr << "Warning: " << s.size() << " statistics row(s) between 10 and 50 % of the peak stress: E and "
                   << "nu are not measured (reported as 0). Lower Output/Statistics interval (now "
-                  << sp.statistics_interval << " steps; the peak came at step " << peak_step
+                  << sp.statistics_interval << " steps; the peak came at step " << L.peak_step
                   << ") or Platens/Speed." << std::endl;
       result.youngs_modulus_tangent  = least_squares_slope(e, s);
       result.youngs_modulus_internal = least_squares_slope(ie, is);
       // lateral strain is tension positive, the internal axial strain positive in the loading sense
-      result.poisson_ratio = -sign * least_squares_slope(ie, lat);
+      result.poisson_ratio = -L.sign * least_squares_slope(ie, lat);
     }
 
+  }
+
+  template <int dim>
+  void
+  CalibrationScene<dim>::write_results(const Loop &L) const
+  {
+    const auto        &sp     = prm_.shared;
+    const std::string &dir    = sp.output_directory;
+    const auto        &result = L.result;
+    const auto        &series = L.series;
     series.write(dir, dim, {{"width_m", result.width}, {"height_m", result.height}, {"area_m2", result.area}});
     // validity (Validity/ entries, as for the Brazilian scene): a result a calibration may use
     std::vector<std::string> invalid;
@@ -593,7 +715,7 @@ namespace Scenes
       for (const auto &w : invalid)
         std::cerr << "Warning: this run is not valid: " << w << std::endl;
     }
-    const bool  ucs = !tension;
+    const bool  ucs = !L.tension;
     JsonSummary j;
     j.add("scene", ucs ? "uniaxial compression" : "direct tension");
     j.add("dimension", dim);
@@ -601,7 +723,7 @@ namespace Scenes
     j.add("specimen_shape", prm_.specimen.shape_name());
     j.add("width_m", result.width);
     j.add("height_m", result.height);
-    j.add("thickness_m", dim == 2 ? sp.thickness : hi[2] - lo[2]);
+    j.add("thickness_m", dim == 2 ? sp.thickness : L.hi[2] - L.lo[2]);
     j.add("area_m2", result.area);
     j.add("gauge_length_m", result.gauge_length);
     j.add_model_size(result.n_particles, result.n_bonds, 0);
@@ -612,7 +734,7 @@ namespace Scenes
     j.add("bond_tensile_strength_Pa", sp.material.bond.tensile_strength);
     j.add("time_step_s", result.time_step);
     j.add("steps", static_cast<std::size_t>(result.steps));
-    j.add("resumed_from_step", static_cast<std::size_t>(resumed_from_step));
+    j.add("resumed_from_step", static_cast<std::size_t>(L.resumed_from_step));
     j.add("wall_time_s", result.wall_time);
     j.add("genesis_wall_time_s", result.genesis_wall_time);
     j.add("peak_load_N", result.peak_load);
@@ -624,7 +746,7 @@ namespace Scenes
     j.add("youngs_modulus_secant_50_Pa", result.youngs_modulus_secant);
     j.add("youngs_modulus_internal_Pa", result.youngs_modulus_internal);
     j.add("poisson_ratio", result.poisson_ratio);
-    if (tension)
+    if (L.tension)
       {
         j.add("affine_tensile_estimate_Pa", result.affine_tensile_estimate);
         j.add("uts_over_affine_estimate",
@@ -642,9 +764,8 @@ namespace Scenes
     j.add("validity_reasons", invalid);
     j.add("energy_balance_error", result.energy_balance_error);
     j.write(dir + "/summary.json"); // last: its presence means the run finished
-    return result;
   }
 
-  template class CalibrationTest<2>;
-  template class CalibrationTest<3>;
+  template class CalibrationScene<2>;
+  template class CalibrationScene<3>;
 } // namespace Scenes

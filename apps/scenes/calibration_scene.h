@@ -81,10 +81,10 @@ namespace Scenes
 
   /** Uniaxial compression or direct tension of a bonded specimen. */
   template <int dim>
-  class CalibrationTest
+  class CalibrationScene
   {
   public:
-    explicit CalibrationTest(const CalibrationParameters &parameters);
+    explicit CalibrationScene(const CalibrationParameters &parameters);
     /** Build the specimen, load it to failure and write the output directory
      *  (statistics.csv, results.h5, events.csv, summary.json, vtu/).  A
      *  checkpoint (checkpoint_file()) is written every Output/Checkpoint
@@ -101,6 +101,38 @@ namespace Scenes
     }
 
   private:
+    /** The time loop's state (calibration_scene.cc): specimen geometry, gauge, grips, the
+     *  loop's numbers (checkpointed by name) and the outputs. */
+    struct Loop;
+    // the steps of run(), in order
+    void
+    set_up(Loop &loop);
+    void
+    restore(Loop &loop, const std::string &file);
+    void
+    open_outputs(Loop &loop);
+    void
+    advance(Loop &loop);
+    void
+    record(Loop &loop);
+    bool
+    check_stop(Loop &loop);
+    /** The last row and frame, the strength and the elastic constants over 10-50 % of the peak. */
+    void
+    finish(Loop &loop);
+    /** statistics.csv, results.h5, then summary.json. */
+    void
+    write_results(const Loop &loop) const;
+
+    void
+    add_record(Loop &loop);
+    void
+    write_frame(Loop &loop);
+    void
+    write_checkpoint(Loop &loop);
+    void
+    write_event(Loop &loop, const DEM::BondEvent<dim> &event, double strain, double stress);
+
     CalibrationParameters    prm_;
     std::function<bool()>    interrupted_;
     DEM::BondedAssembly<dim> assembly_;

@@ -549,7 +549,7 @@ TEST(UniaxialCompression2D, StrengthElasticConstantsAndEnergy)
   auto              c   = small_specimen(dir, CalibrationParameters::Test::uniaxial_compression);
   c.shared.write_vtu    = true;
   c.shared.platen_speed = 0.025; // peak (strain 3e-3) after ~250 wave transits of the height
-  CalibrationTest<2> test(c);
+  CalibrationScene<2> test(c);
   const auto         r = test.run();
   EXPECT_TRUE(r.failed);
   EXPECT_GT(r.peak_stress, 0.);
@@ -580,7 +580,7 @@ TEST(DirectTension2D, BrittleUtsAgainstAffineEstimateAndUcsOverUtsGrowsAsBetaDec
   const std::string dir = scratch.path().string();
   auto brittle = small_specimen(dir + "/brittle", CalibrationParameters::Test::direct_tension);
   brittle.shared.material.bond.softening = std::numeric_limits<double>::infinity();
-  CalibrationTest<2> tb(brittle);
+  CalibrationScene<2> tb(brittle);
   const auto         rb = tb.run();
   EXPECT_TRUE(rb.failed);
   EXPECT_GT(rb.n_grip_particles, 20u);
@@ -600,7 +600,7 @@ TEST(DirectTension2D, BrittleUtsAgainstAffineEstimateAndUcsOverUtsGrowsAsBetaDec
   // softening bonds carry load beyond the onset: a higher UTS
   auto soft = small_specimen(dir + "/soft", CalibrationParameters::Test::direct_tension);
   soft.shared.material.bond.softening = 0.1;
-  CalibrationTest<2> ts(soft);
+  CalibrationScene<2> ts(soft);
   const auto         rs = ts.run();
   EXPECT_GT(rs.peak_stress, 1.2 * rb.peak_stress);
   EXPECT_NEAR(rs.youngs_modulus_tangent / rb.youngs_modulus_tangent, 1., 0.05); // same elastic bonds
@@ -614,7 +614,7 @@ TEST(DirectTension2D, BrittleUtsAgainstAffineEstimateAndUcsOverUtsGrowsAsBetaDec
                               CalibrationParameters::Test::uniaxial_compression);
       c.shared.platen_speed            = 0.025;
       c.shared.material.bond.softening = is_brittle ? std::numeric_limits<double>::infinity() : 0.1;
-      CalibrationTest<2> t(c);
+      CalibrationScene<2> t(c);
       ucs[is_brittle ? 0 : 1] = t.run().peak_stress;
     }
   const double ratio_brittle = ucs[0] / rb.peak_stress, ratio_soft = ucs[1] / rs.peak_stress;
