@@ -159,6 +159,14 @@ add_test(NAME module_boundaries_refuse_bad_layout
           -DCHECK=${CMAKE_CURRENT_SOURCE_DIR}/tests/check_includes.cmake
           -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_includes_test.cmake)
 
+# tests/benchmarks/damage_extent.py (issue 14: the area of the disk within 2 d̄ of a bond event
+# before the peak) on synthetic run outputs with closed-form answers (centre, two events, rim
+# lens, peak from statistics or from an event, 3D projection), within its own grid bound (~2 s).
+add_test(NAME damage_extent_script
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/damage_extent_test.py ${CMAKE_CURRENT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/damage_extent_test)
+set_tests_properties(damage_extent_script PROPERTIES TIMEOUT 120)
+
 # Interrupt (SIGINT) and --resume give the same results as an uninterrupted run.
 # resume_test.sh CARNEIRO PRM WORKDIR [STEP|- [CONDITION ...]]: the CONDITIONs state what the
 # stop step was placed after (tests/resume_precondition.py) and are checked on the interrupted
