@@ -14,6 +14,8 @@ area fractions of discs of radius 2 d̄ clipped to the disk:
   failure_step (a larger row after it, a reloading of the split halves, is ignored);
 - the peak pinned by an event at the load P_f between two statistics rows;
 - 3D: events at one (x, y) and different z count once (projection onto the x-y plane);
+- the step-averaged fraction of a region grown with the events (centre case: an event at step
+  300 of 1000 covers 0.04 for 700 steps, the second at step 700 0.04 for 300 more);
 - d̄ from the porosity: 2D rms diameter of a text packing, the uniform-radius factor of a
   generated one, the 3D cube-mean diameter.
 The tolerance is the script's own worst-case grid bound (2 sqrt(2) h L over the area, with
@@ -116,6 +118,10 @@ check("centre: peak step from statistics", res["peak_step"], 500, 0)
 check("centre: before the peak", res["fraction"]["before_peak/any"], one, tol_of(res, "before_peak/any"))
 check("centre: after the peak", res["fraction"]["after_peak/any"], one, tol_of(res, "after_peak/any"))
 check("centre: whole run", res["fraction"]["whole_run/any"], 2 * one, tol_of(res, "whole_run/any"))
+g = res["growing_region_mean_fraction"]["2"]
+check("centre: growing region, mean to the peak", g["to_peak"], one * (501 - 300) / 501., tol_of(res, "before_peak/any"))
+check("centre: growing region, mean over the run", g["whole_run"], one * (1000 - 300) / 1000. + one * 300 / 1000.,
+      tol_of(res, "whole_run/any"))
 check("centre: soft onsets before the peak", res["fraction"]["before_peak/soft_onsets"], 0., 0.)
 
 # 2. two far-apart events before the peak: a shear break and a soft onset

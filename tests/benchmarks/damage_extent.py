@@ -56,7 +56,12 @@ orders of magnitude smaller; `error_estimate` = |f(h) - f(2h)| shows it.
 Also reported: `band_fraction` (the area of the smallest band |x| <= a along the loaded
 diameter that holds every pre-peak disc, the shape of `DEM region/Shape = band` without its
 crushed zones and overlap), the fraction before the peak for r = 1, 2, 3, 5 d̄ (`by_radius`),
-and `particles_equivalent` = fraction * N. The output is a JSON (--json), one human-readable
+and `particles_equivalent` = fraction * N; `growing_region_mean_fraction` {"2", "5"} {"to_peak",
+"whole_run"}: the step-averaged fraction of a region that holds, at each step, the discs of
+r = 2 d̄ (5 d̄: 2 d̄ plus an overlap of 3 d̄) around the events so far and never shrinks, over
+steps [0, peak] and [0, end of the run] — a growing DEM region costs about this fraction of the
+all-particle DEM work (the bound on the CPU gain of a region grown exactly as needed, before the
+cost of the initial region, the FE far field and the constraints). The output is a JSON (--json), one human-readable
 line on stdout, optionally a CSV row (--csv, appending; --csv-header writes the header first)
 and a PNG of the disk, the events and the covered area (--png).
 """
@@ -185,6 +190,29 @@ class Grid:
                     rows[j][i0:i1] = b"\x01" * (i1 - i0)
         return rows
 
+    def growth(self, events, r, t_end):
+        """Mean over steps [0, t_end) of the covered fraction of the events so far (a region that
+        only grows): events is a list of (step, x, y) sorted by step."""
+        rows = [bytearray(self.n) for _ in range(self.n)]
+        covered, integral, last = 0, 0., 0
+        for (step, px, py) in events:
+            if step >= t_end:
+                break
+            integral += covered * (step - last)
+            last = step
+            j0 = max(0, int(math.floor((py - r - self.x0) / self.h - 0.5)))
+            j1 = min(self.n - 1, int(math.ceil((py + r - self.x0) / self.h - 0.5)))
+            for j in range(j0, j1 + 1):
+                y = self.x0 + (j + 0.5) * self.h
+                i0, i1 = self.span(px, r, y - py)
+                d0, d1 = self.disk_spans[j]
+                i0, i1 = max(i0, d0), min(i1, d1)
+                if i1 > i0:
+                    covered += rows[j].count(0, i0, i1)
+                    rows[j][i0:i1] = b"\x01" * (i1 - i0)
+        integral += covered * (t_end - last)
+        return integral / (t_end * self.n_disk) if t_end > 0 else 0.
+
     def measure(self, rows):
         """(covered cells, Manhattan boundary length of the covered set in cell edges)."""
         covered = sum(row.count(1) for row in rows)
@@ -307,6 +335,11 @@ def main():
     out["by_radius"] = {("%g" % m): fraction(grid, pre, m * dbar)[0] for m in (1, 2, 3, 5)}
     out["band_half_width_m"] = max((abs(x) for x, _ in pre), default=-r) + r if pre else 0.
     out["band_fraction"] = band_area_fraction(R, out["band_half_width_m"]) if pre else 0.
+    timed = sorted((int(e["step"]), float(e["x_m"]), float(e["y_m"])) for e in events)
+    n_steps = int(summary.get("steps") or 0) or (timed[-1][0] if timed else 0)
+    out["growing_region_mean_fraction"] = {
+        ("%g" % m): {"to_peak": grid.growth(timed, m * dbar, step_p + 1),
+                     "whole_run": grid.growth(timed, m * dbar, max(n_steps, step_p + 1))} for m in (2, 5)}
     out["particles_equivalent"] = out["fraction"]["before_peak/any"] * summary["n_particles"]
 
     F = out["fraction"]
@@ -325,19 +358,25 @@ def main():
     if args.csv:
         cols = ["label", "D_over_dbar", "seed", "n_particles", "peak_load_N", "scenario", "events_before_peak",
                 "before_any", "before_breaks", "before_soft", "error_bound", "after_any", "whole_any",
-                "band_fraction", "peak_window_events", "before_any_upper"]
+                "band_fraction", "peak_window_events", "before_any_upper", "before_any_5dbar",
+                "growing_mean_2dbar_run", "growing_mean_5dbar_run"]
         vals = [args.label or d, "%.2f" % (D / dbar), out["seed"], out["n_particles"], "%.6g" % out["peak_load_N"],
                 out["failure_scenario"], out["events"]["before_peak/any"], "%.4f" % F["before_peak/any"],
                 "%.4f" % F["before_peak/breaks"], "%.4f" % F["before_peak/soft_onsets"],
                 "%.4f" % B["before_peak/any"], "%.4f" % F["after_peak/any"], "%.4f" % F["whole_run/any"],
-                "%.4f" % out["band_fraction"], out["events_in_peak_window"], "%.4f" % out["before_peak_upper"]]
+                "%.4f" % out["band_fraction"], out["events_in_peak_window"], "%.4f" % out["before_peak_upper"],
+                "%.4f" % out["by_radius"]["5"], "%.4f" % out["growing_region_mean_fraction"]["2"]["whole_run"],
+                "%.4f" % out["growing_region_mean_fraction"]["5"]["whole_run"]]
         with open(args.csv, "w" if args.csv_header else "a", newline="") as f:
             w = csv.writer(f)
             if args.csv_header:
                 w.writerow(cols)
             w.writerow(vals)
     if args.png:
-        draw(args.png, grid, events, step_p, r, out)
+        try:
+            draw(args.png, grid, events, step_p, r, out)
+        except ImportError as e:
+            print("no PNG (%s): run the script with a python3 that has matplotlib, e.g. /usr/bin/python3" % e)
 
 
 def draw(path, grid, events, step_p, r, out):
