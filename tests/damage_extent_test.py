@@ -15,7 +15,7 @@ area fractions of discs of radius 2 d̄ clipped to the disk:
 - the peak pinned by an event at the load P_f between two statistics rows;
 - 3D: events at one (x, y) and different z count once (projection onto the x-y plane);
 - the step-averaged fraction of a region grown with the events (centre case: an event at step
-  300 of 1000 covers 0.04 for 700 steps, the second at step 700 0.04 for 300 more);
+  300 of 1000 covers 0.04 for 700 steps, the second at step 700 0.04 for 300 more), and of a band grown with them (|x| <= 2 d̄ from step 300, 7 d̄ from step 700);
 - d̄ from the porosity: 2D rms diameter of a text packing, the uniform-radius factor of a
   generated one, the 3D cube-mean diameter.
 The tolerance is the script's own worst-case grid bound (2 sqrt(2) h L over the area, with
@@ -122,6 +122,10 @@ g = res["growing_region_mean_fraction"]["2"]
 check("centre: growing region, mean to the peak", g["to_peak"], one * (501 - 300) / 501., tol_of(res, "before_peak/any"))
 check("centre: growing region, mean over the run", g["whole_run"], one * (1000 - 300) / 1000. + one * 300 / 1000.,
       tol_of(res, "whole_run/any"))
+gb = res["growing_band_mean_fraction"]["2"]
+band2 = 2 * (2e-3 * math.sqrt(R * R - 4e-6) + R * R * math.asin(0.2)) / disk  # |x| <= 2 d̄
+band7 = 2 * (7e-3 * math.sqrt(R * R - 49e-6) + R * R * math.asin(0.7)) / disk  # |x| <= 7 d̄
+check("centre: growing band, mean over the run", gb["whole_run"], band2 * 0.4 + band7 * 0.3, 1e-12)
 check("centre: soft onsets before the peak", res["fraction"]["before_peak/soft_onsets"], 0., 0.)
 
 # 2. two far-apart events before the peak: a shear break and a soft onset

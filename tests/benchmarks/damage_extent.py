@@ -61,7 +61,8 @@ and `particles_equivalent` = fraction * N; `growing_region_mean_fraction` {"2", 
 r = 2 d̄ (5 d̄: 2 d̄ plus an overlap of 3 d̄) around the events so far and never shrinks, over
 steps [0, peak] and [0, end of the run] — a growing DEM region costs about this fraction of the
 all-particle DEM work (the bound on the CPU gain of a region grown exactly as needed, before the
-cost of the initial region, the FE far field and the constraints). The output is a JSON (--json), one human-readable
+cost of the initial region, the FE far field and the constraints); `growing_band_mean_fraction`:
+the same for a band |x| <= max |x_event| + r grown with the events (band_area_fraction closed form). The output is a JSON (--json), one human-readable
 line on stdout, optionally a CSV row (--csv, appending; --csv-header writes the header first)
 and a PNG of the disk, the events and the covered area (--png).
 """
@@ -246,6 +247,22 @@ def band_area_fraction(R, a):
     return 2. * (a * math.sqrt(R * R - a * a) + R * R * math.asin(a / R)) / (math.pi * R * R)
 
 
+def band_growth(R, events, r, t_end):
+    """Mean over steps [0, t_end) of the area fraction of the band |x| <= max |x_event| + r of the
+    events so far (0 before the first): a band-shaped region grown with the damage."""
+    integral, last, f, a = 0., 0, 0., -1.
+    for (step, px, _) in events:
+        if step >= t_end:
+            break
+        integral += f * (step - last)
+        last = step
+        if abs(px) + r > a:
+            a = abs(px) + r
+            f = band_area_fraction(R, a)
+    integral += f * (t_end - last)
+    return integral / t_end if t_end > 0 else 0.
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("run_dir")
@@ -340,6 +357,9 @@ def main():
     out["growing_region_mean_fraction"] = {
         ("%g" % m): {"to_peak": grid.growth(timed, m * dbar, step_p + 1),
                      "whole_run": grid.growth(timed, m * dbar, max(n_steps, step_p + 1))} for m in (2, 5)}
+    out["growing_band_mean_fraction"] = {
+        ("%g" % m): {"to_peak": band_growth(R, timed, m * dbar, step_p + 1),
+                     "whole_run": band_growth(R, timed, m * dbar, max(n_steps, step_p + 1))} for m in (2, 5)}
     out["particles_equivalent"] = out["fraction"]["before_peak/any"] * summary["n_particles"]
 
     F = out["fraction"]
@@ -359,14 +379,17 @@ def main():
         cols = ["label", "D_over_dbar", "seed", "n_particles", "peak_load_N", "scenario", "events_before_peak",
                 "before_any", "before_breaks", "before_soft", "error_bound", "after_any", "whole_any",
                 "band_fraction", "peak_window_events", "before_any_upper", "before_any_5dbar",
-                "growing_mean_2dbar_run", "growing_mean_5dbar_run"]
+                "growing_mean_2dbar_run", "growing_mean_5dbar_run", "growing_band_2dbar_run",
+                "growing_band_5dbar_run"]
         vals = [args.label or d, "%.2f" % (D / dbar), out["seed"], out["n_particles"], "%.6g" % out["peak_load_N"],
                 out["failure_scenario"], out["events"]["before_peak/any"], "%.4f" % F["before_peak/any"],
                 "%.4f" % F["before_peak/breaks"], "%.4f" % F["before_peak/soft_onsets"],
                 "%.4f" % B["before_peak/any"], "%.4f" % F["after_peak/any"], "%.4f" % F["whole_run/any"],
                 "%.4f" % out["band_fraction"], out["events_in_peak_window"], "%.4f" % out["before_peak_upper"],
                 "%.4f" % out["by_radius"]["5"], "%.4f" % out["growing_region_mean_fraction"]["2"]["whole_run"],
-                "%.4f" % out["growing_region_mean_fraction"]["5"]["whole_run"]]
+                "%.4f" % out["growing_region_mean_fraction"]["5"]["whole_run"],
+                "%.4f" % out["growing_band_mean_fraction"]["2"]["whole_run"],
+                "%.4f" % out["growing_band_mean_fraction"]["5"]["whole_run"]]
         with open(args.csv, "w" if args.csv_header else "a", newline="") as f:
             w = csv.writer(f)
             if args.csv_header:

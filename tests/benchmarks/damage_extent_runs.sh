@@ -73,7 +73,8 @@ groups = {}
 for r in rows:
     groups.setdefault(r["label"].split("s")[0], []).append(r)
 cols = ["peak_load_N", "before_any", "before_breaks", "before_soft", "before_any_5dbar", "band_fraction",
-        "after_any", "growing_mean_2dbar_run", "growing_mean_5dbar_run"]
+        "after_any", "growing_mean_2dbar_run", "growing_mean_5dbar_run", "growing_band_2dbar_run",
+        "growing_band_5dbar_run"]
 for g, rs in sorted(groups.items(), key=lambda kv: float(kv[0][1:])):
     parts = []
     for c in cols:
