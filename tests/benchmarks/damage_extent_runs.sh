@@ -4,15 +4,15 @@
 # Runs the all-particle 2D disks of the hybrid headline (BENCHMARKS.md "Hybrid Brazilian disk
 # against the all-particle disk": apps/brazilian_hybrid_2d.prm with D = 100 mm, R_min = 0.375 mm
 # (d̄ ≈ 1 mm), rigid flat platens at 12.5 mm/s each, friction 0.3, DEM region/Shape = whole disk)
-# for several packing seeds, and D = 50 d̄ and 150 d̄ disks of the same packing statistics (the same
+# for several packing seeds, and D = 50, 70 and 150 d̄ disks of the same packing statistics (the same
 # entries, only Disk/Diameter changes), then measures
 # on each run the area fraction of the disk within 2 d̄ of a bond event before the peak
 # (tests/benchmarks/damage_extent.py) and collects the results in OUTDIR/damage_extent.csv.
 #
 # usage: tests/benchmarks/damage_extent_runs.sh OUTDIR [CASE...]
-#   CASE is D<diameter in mm>s<seed>, e.g. D100s1 (D in mm = D/d̄ to 1 %; default: D100s1 D100s2
-#   D100s3 D50s1 D50s2 D50s3 D150s1 D150s2). D100s1 is the packing of the headline (8253 particles,
-#   45.08 kN). Cost on one core of the 2-core AMD EPYC: D50 1 min, D100 6-11 min, D150 ~25 min.
+#   CASE is D<diameter in mm>s<seed>, e.g. D100s1 (D in mm = D/d̄ to 1 %; default: D50s1-3,
+#   D70s1-3, D100s1-3, D150s1). D100s1 is the packing of the headline (8253 particles, 45.08 kN).
+#   CPU on the 2-core AMD EPYC: D50 ~50 s, D70 ~2 min, D100 ~6 min, D150 ~20 min per run.
 #   CARNEIRO (default build/carneiro), JOBS (default 2: runs at once), NICE (default 10),
 #   PYTHON (for the analysis; default /usr/bin/python3 if it has matplotlib, else python3).
 #   Runs whose OUTDIR/CASE/summary.json exists are not run again (delete it to rerun).
@@ -21,7 +21,7 @@ here=$(cd "$(dirname "$0")/../.." && pwd)
 out=${1:?usage: damage_extent_runs.sh OUTDIR [CASE...]}
 shift
 cases=("$@")
-[ ${#cases[@]} -eq 0 ] && cases=(D100s1 D100s2 D100s3 D50s1 D50s2 D50s3 D150s1 D150s2)
+[ ${#cases[@]} -eq 0 ] && cases=(D50s1 D50s2 D50s3 D70s1 D70s2 D70s3 D100s1 D100s2 D100s3 D150s1)
 carneiro=${CARNEIRO:-$here/build/carneiro}
 jobs=${JOBS:-2}
 nice=${NICE:-10}
