@@ -57,7 +57,8 @@ def lens(d, r, Rd):
     return a + b - c
 
 
-def write_run(name, events, stats, peak_load, failure_step=-1, dim=2, n=None, source="text", ratio=1.66, t=0.01):
+def write_run(name, events, stats, peak_load, failure_step=-1, dim=2, n=None, source="text", ratio=1.66, t=0.01,
+              peak_step=None):
     d = os.path.join(work, name)
     os.makedirs(d, exist_ok=True)
     if n is None:
@@ -65,6 +66,8 @@ def write_run(name, events, stats, peak_load, failure_step=-1, dim=2, n=None, so
     summary = {"scene": "brazilian", "dimension": dim, "diameter_m": D, "thickness_m": t, "n_particles": n,
                "packing_porosity": PHI, "peak_load_N": peak_load, "failure_step": failure_step,
                "steps": stats[-1][0], "failure_scenario": "II"}
+    if peak_step is not None:
+        summary["peak_step"] = peak_step
     with open(os.path.join(d, "summary.json"), "w") as f:
         json.dump(summary, f)
     with open(os.path.join(d, "parameters.prm"), "w") as f:
@@ -163,6 +166,14 @@ res = write_run("3d", [(100, "break_tensile", 0., 0., -3e-3), (200, "break_tensi
                 rising(500, 1e4), 1e4, dim=3)
 check("3D: mean diameter (cube mean, text packing)", res["mean_diameter_m"], DBAR, 1e-12)
 check("3D: projected onto x-y", res["fraction"]["before_peak/any"], one, tol_of(res, "before_peak/any"))
+
+# 6b. the step the scene wrote wins over what statistics.csv suggests: the peak at step 450 (between
+# rows) puts the event at step 480 after it, although the largest row is at step 500
+res = write_run("summary_peak", [(400, "soft_onset", 0., 0.), (480, "break_tensile", 5 * DBAR, 0.)],
+                rising(500, 1e4), 1e4, peak_step=450)
+check("summary peak: peak step", res["peak_step"], 450, 0)
+check("summary peak: before the peak", res["fraction"]["before_peak/any"], one, tol_of(res, "before_peak/any"))
+check("summary peak: after the peak", res["fraction"]["after_peak/any"], one, tol_of(res, "after_peak/any"))
 
 # 7. generated packing: d̄ = d_rms E[r] / sqrt(E[r^2]) for radii uniform with ratio 1.66
 res = write_run("generated", [(100, "break_tensile", 0., 0.)], rising(500, 1e4), 1e4, source="generate")

@@ -230,6 +230,7 @@ namespace Scenes
       s.add("peak_load_N", result.peak_load);
       s.add("nominal_strength_Pa", result.nominal_strength);
       s.add("platen_displacement_at_peak_m", result.displacement_at_peak);
+      s.add("peak_step", static_cast<std::size_t>(loop.peak_step)); // the step of P_f
       s.add("failure_load_rule", result.failure_load_rule);
       s.add("global_peak_load_N", result.global_peak_load);
       s.add("platen_displacement_at_global_peak_m", result.displacement_at_global_peak);

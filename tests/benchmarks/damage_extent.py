@@ -19,7 +19,8 @@ Windows and kinds of event (events.csv `type`: soft_onset, break_tensile, break_
 each for "any" (all three types), "breaks" (break_tensile + break_shear) and "soft_onsets".
 
 The peak. P_f = summary.json `peak_load_N` (the maximum before failure; README "The failure
-load"). The scene does not write the step of P_f; this script takes it as
+load"). The step of P_f is summary.json `peak_step` when the scene wrote it (runs since
+2026-12-18); for older outputs this script takes it as
   1. the first event whose `load_N` (the load of the step it happened in) equals P_f to
      1e-9 relative (events.csv has 10 significant digits), if there is one; otherwise
   2. the first statistics.csv row (every `Output/Statistics interval` steps) whose load_N is
@@ -133,6 +134,9 @@ def read_rows(path):
 def peak_step(summary, stats, events):
     """(step, how, window (lo, hi) of steps that may hold the true peak, exclusive)."""
     P = summary["peak_load_N"]
+    if summary.get("peak_step") is not None:  # written by the scene since issue 13's session
+        s = int(summary["peak_step"])
+        return s, "summary.json peak_step (step %d)" % s, (s, s)
     for e in events:
         if abs(float(e["load_N"]) - P) <= 1e-9 * abs(P):
             s = int(e["step"])
