@@ -255,6 +255,11 @@ if(TARGET carneiro)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/hybrid_fe_platens_test.sh $<TARGET_FILE:carneiro>
             ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/hybrid_fe_platens_test)
   set_tests_properties(hybrid_fe_platens PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 600)
+  # DEM region/Shape = automatic: the region kept, its area, its trial load, its picture
+  add_test(NAME hybrid_automatic_region
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/automatic_region_test.sh $<TARGET_FILE:carneiro>
+            ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/automatic_region_test)
+  set_tests_properties(hybrid_automatic_region PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
 endif()
 
 # Under mpirun (fem/elastic_solid.h "MPI", dem/mpi_ranks.h): the distributed

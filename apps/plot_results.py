@@ -8,6 +8,9 @@ Brazilian test:
   crack_map.png          bond events at their contact points, coloured by type
                          (softening onset, tensile break, shear break) and by time
   energy.png             energy budget: boundary work, stored, kinetic, dissipated terms
+  dem_region.png         hybrid disks: the particles kept (DEM-only, overlap shaded by the
+                         bridging weight alpha) over the disk, the rest is FE far field, with the
+                         bond events of the run (from dem_region.csv)
 
 Uniaxial compression, direct tension:
   stress_strain.png      axial stress against the platen (grip) strain and the internal strain,
@@ -131,7 +134,47 @@ def brazilian(directory):
     fig.tight_layout()
     fig.savefig(os.path.join(out, "energy.png"), dpi=120)
     plt.close(fig)
+
+    region_file = os.path.join(directory, "dem_region.csv")
+    if os.path.exists(region_file):
+        dem_region(region_file, summary, events, os.path.join(out, "dem_region.png"), title)
     print("plots written to %s/" % out)
+
+
+def dem_region(path, summary, events, png, title):
+    """The DEM region of a hybrid disk: kept particles by alpha, the far field elsewhere, the events."""
+    rows = read_csv(path)
+    fig, ax = plt.subplots(figsize=(6.5, 6.5))
+    radius = 0.5e3 * summary["diameter_m"]
+    ax.add_patch(plt.Circle((0, 0), radius, color="0.92", zorder=0))
+    ax.add_patch(plt.Circle((0, 0), radius, fill=False, color="grey"))
+    x = [1e3 * float(r["x"]) for r in rows]
+    y = [1e3 * float(r["y"]) for r in rows]
+    alpha = [float(r["alpha"]) for r in rows]
+    # marker area in points^2 from the particle radius (the axes span 2.2 radii over ~5.5 inches)
+    scale = 72. * 5.5 / (2.2 * radius)
+    size = [(2e3 * float(r["radius"]) * scale) ** 2 * 0.6 for r in rows]
+    sc = ax.scatter(x, y, s=size, c=alpha, cmap="viridis", vmin=0, vmax=1, linewidths=0)
+    fig.colorbar(sc, ax=ax, label="bridging weight alpha (1: DEM only)", shrink=0.8)
+    breaks = [e for e in events if e["type"] != "soft_onset"]
+    ax.scatter([1e3 * float(e["x_m"]) for e in breaks], [1e3 * float(e["y_m"]) for e in breaks], s=6, c="tab:red",
+               label="bond breaks (%d)" % len(breaks))
+    ax.legend(loc="upper right", fontsize=8)
+    ax.set_aspect("equal")
+    ax.set_xlim(-1.1 * radius, 1.1 * radius)
+    ax.set_ylim(-1.1 * radius, 1.1 * radius)
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y, load axis (mm)")
+    kept = summary.get("hybrid_kept_particles", len(rows))
+    whole = summary.get("hybrid_particles_of_the_whole_disk", kept)
+    sub = "%d of %d particles kept (%.1f %%)" % (kept, whole, 100. * kept / max(whole, 1))
+    if summary.get("hybrid_region") == "automatic":
+        sub += "; automatic region %.1f %% of the disk, %.1f %% with the overlap" % (
+            100. * summary["hybrid_region_area_fraction"], 100. * summary["hybrid_region_area_fraction_with_overlap"])
+    ax.set_title(title + "\n" + sub, fontsize=8)
+    fig.tight_layout()
+    fig.savefig(png, dpi=120)
+    plt.close(fig)
 
 
 def stress_strain(directory, summary):

@@ -489,6 +489,13 @@ namespace Coupling
   // ---------------------------------------------------------------------------
 
   template <int dim>
+  void
+  BridgingZone<dim>::set_stop_on_damage(const bool stop)
+  {
+    impl->settings.stop_on_damage = stop;
+  }
+
+  template <int dim>
   BridgingZone<dim>::BridgingZone(const Settings &settings, DEM::BondedAssembly<dim> &dem,
                                   FEM::ElasticSolid<dim> &fe, const WeightFunction &alpha,
                                   const AdviceFunction &advice)

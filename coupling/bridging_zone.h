@@ -187,6 +187,10 @@ namespace Coupling
     n_multipliers() const;
     const std::vector<DamageEvent> &
     damage_events() const;
+    /** Switch the damage watch's stop on or off (Settings::stop_on_damage);
+     *  the events are recorded either way. */
+    void
+    set_stop_on_damage(const bool stop);
     /** Wall time spent in step() so far: DEM, FE, constraint projections and
      *  damage watch, s. */
     std::array<double, 3>

@@ -31,6 +31,10 @@ namespace Coupling
         return 0.;
       case Shape::disk:
         return std::max(std::hypot(x, y) - zone_radius, 0.);
+      case Shape::automatic:
+        AssertThrow(map, dealii::ExcMessage("DemRegion: Shape = automatic before its region map was built "
+                                            "(make_automatic_region())."));
+        return map->distance(x, y);
       case Shape::band:
         {
           const double R      = 0.5 * disk_diameter;
@@ -68,8 +72,10 @@ namespace Coupling
                 dealii::ExcMessage("DEM region/Overlap width = " + metres(overlap_width) + " m is less than " +
                                    metres(minimum_overlap_diameters) + " mean particle diameters (" + metres(minimum) +
                                    " m); widen the overlap or refine the packing."));
-    AssertThrow(zone_radius > 0.,
+    AssertThrow(zone_radius > 0. || shape == Shape::automatic,
                 dealii::ExcMessage("DEM region/Zone radius = " + metres(zone_radius) + " m: must be > 0."));
+    if (shape == Shape::automatic)
+      return; // its size is checked when it is built (make_automatic_region())
     if (shape == Shape::band)
       {
         AssertThrow(band_width > 0. && band_width + 2. * overlap_width < disk_diameter,
@@ -115,6 +121,10 @@ namespace Coupling
           << " m) or, near a platen, 'DEM region/Zone radius' to at least " << r_need << " m (now " << zone_radius
           << " m).";
       }
+    else if (shape == Shape::automatic)
+      s << "The automatic DEM region does not reach (" << p[0] << ", " << p[1]
+        << ") m: lower 'DEM region/Threshold', raise 'DEM region/Strength ratio' toward the packing's UCS/UTS "
+           "or 'DEM region/Margin'.";
     else if (shape == Shape::disk)
       s << "Enlarge 'DEM region/Zone radius' to at least " << std::hypot(p[0], p[1]) + margin << " m (now "
         << zone_radius << " m).";

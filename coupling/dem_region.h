@@ -16,8 +16,11 @@
  */
 #pragma once
 
+#include <coupling/region_map.h>
+
 #include <deal.II/base/point.h>
 
+#include <memory>
 #include <string>
 
 namespace Coupling
@@ -29,7 +32,9 @@ namespace Coupling
       whole_disk, ///< particles everywhere, no far field
       band,       ///< |x| <= w/2, joined to disks of radius r around the platen
                   ///< contacts (0, +-D/2)
-      disk        ///< |(x, y)| <= r
+      disk,       ///< |(x, y)| <= r
+      automatic   ///< wherever a stress criterion fires (coupling/automatic_region.h):
+                  ///< the node set of @p map
     };
     enum class Ramp
     {
@@ -42,6 +47,9 @@ namespace Coupling
     double band_width    = 0.01;  ///< w, m (band)
     double zone_radius   = 0.005; ///< r: crushed zones (band) or the DEM disk (disk), m
     double overlap_width = 0.004; ///< W, m
+    /** Shape automatic: the region, built by make_automatic_region() once the
+     *  packing's constants are known (shared by the copies of the region). */
+    std::shared_ptr<const RegionMap> map;
     /** Smallest overlap width in mean particle diameters accepted by check(). */
     static constexpr double minimum_overlap_diameters = 3.;
 

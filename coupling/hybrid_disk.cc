@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
@@ -146,10 +147,11 @@ namespace Coupling
     auto &a = dem_;
     AssertThrow(prm_.enabled(), dealii::ExcMessage("HybridDisk: DEM region/Shape = whole disk needs no far field."));
     prm_.region.disk_diameter = diameter;
-    AssertThrow(prm_.region.shape == DemRegion::Shape::band,
+    AssertThrow(prm_.region.shape == DemRegion::Shape::band || prm_.region.shape == DemRegion::Shape::automatic,
                 dealii::ExcMessage("DEM region/Shape = disk leaves the platen contacts in the FE far field, but the "
-                                   "platens act on particles only; use Shape = band (a band along the loaded "
-                                   "diameter joined to crushed zones under the platens)."));
+                                   "platens act on particles only; use Shape = automatic (the region where the "
+                                   "elastic stresses approach the strength, with crushed zones under the platens) or "
+                                   "band (a band along the loaded diameter joined to crushed zones)."));
     // calibration -> cut -> far-field mesh weighted by 1 - alpha -> bridging zone (coupling/hybrid_setup.h)
     FEM::DiskMeshParameters mesh;
     mesh.half_angle           = M_PI / 4.; // arcs are not loaded: no local refinement, no hanging nodes
@@ -203,9 +205,14 @@ namespace Coupling
           }
       }
     measured_ = far.measured;
+    region_   = far.region;
+    automatic_ = far.automatic;
+    n_kept_   = P.size();
     E_        = far.youngs_modulus;
     nu_       = far.poisson_ratio;
     warning_  = far.warning;
+    overlap_cells_across_ = far.overlap_cells_across;
+    resolution_warning_   = far.resolution_warning;
     n_all_    = far.n_particles_all;
     n_calibration_ = far.calibration_particles;
     fe_       = std::move(far.solid);
@@ -247,6 +254,43 @@ namespace Coupling
     n_frames_          = static_cast<unsigned int>(setup[4]);
     fe_->load_state(checkpoint, "far_field.");
     zone_->load_state(checkpoint, "bridging.");
+  }
+
+  template <int dim>
+  void
+  HybridDisk<dim>::relax_damage_watch()
+  {
+    zone_->set_stop_on_damage(false);
+  }
+
+  template <int dim>
+  void
+  HybridDisk<dim>::arm_damage_watch()
+  {
+    zone_->set_stop_on_damage(prm_.stop_on_damage);
+  }
+
+  template <int dim>
+  std::string
+  HybridDisk<dim>::overlap_damage_message(const std::size_t first) const
+  {
+    const auto &d = zone_->damage_events();
+    if (first >= d.size())
+      return "";
+    std::ostringstream s;
+    s << d.size() - first << " bond events inside the overlap, the first at (" << d[first].position
+      << ") m, t = " << d[first].time << " s; " << region_.advice(d[first].position);
+    return s.str();
+  }
+
+  template <int dim>
+  std::vector<double>
+  HybridDisk<dim>::overlap_damage_times() const
+  {
+    std::vector<double> t;
+    for (const auto &d : zone_->damage_events())
+      t.push_back(d.time);
+    return t;
   }
 
   template <int dim>
@@ -311,7 +355,23 @@ namespace Coupling
     nlohmann::ordered_json s = nlohmann::ordered_json::object();
     s["hybrid"] = true;
     s["hybrid_particles_of_the_whole_disk"] = n_all_;
+    s["hybrid_kept_particles"] = n_kept_;
+    s["hybrid_kept_fraction"] = n_all_ > 0 ? double(n_kept_) / double(n_all_) : 0.;
     s["hybrid_overlap_particles"] = zone_->n_overlap_particles();
+    if (region_.shape == DemRegion::Shape::automatic)
+      {
+        s["hybrid_region"] = "automatic";
+        s["hybrid_region_area_fraction"] = automatic_.area_fraction;
+        s["hybrid_region_area_fraction_with_overlap"] = automatic_.area_fraction_with_overlap;
+        s["automatic_trial_load_N"] = automatic_.trial_load;
+        s["automatic_tensile_strength_Pa"] = automatic_.tensile_strength;
+        s["automatic_tensile_strength_estimated"] = automatic_.strength_estimated;
+        s["automatic_contact_half_width_m"] = automatic_.contact_half_width;
+        s["automatic_contact_half_angle_deg"] = automatic_.half_angle * 180. / M_PI;
+        s["automatic_crushed_zone_radius_m"] = automatic_.crushed_zone_radius;
+        s["automatic_threshold"] = prm_.automatic.threshold;
+        s["automatic_strength_ratio"] = prm_.automatic.strength_ratio;
+      }
     s["hybrid_multipliers"] = zone_->n_multipliers();
     s["hybrid_redundant_multipliers_dropped"] = zone_->n_redundant_multipliers();
     s["hybrid_overlap_damage_events"] = zone_->damage_events().size();
@@ -322,8 +382,29 @@ namespace Coupling
     s["measured_tension_compression_ratio"] = measured_.tension_compression_ratio;
     s["calibration_particles"] = n_calibration_;
     s["far_field_warning"] = warning_;
+    s["overlap_fe_cells_across"] = overlap_cells_across_;
+    s["overlap_resolution_warning"] = resolution_warning_;
     s["hybrid_setup_wall_time_s"] = setup_seconds_;
     return s;
+  }
+
+  template <int dim>
+  void
+  HybridDisk<dim>::write_region_csv(const std::string &file) const
+  {
+    std::ofstream out(file);
+    AssertThrow(out, dealii::ExcMessage("Hybrid disk: cannot write '" + file + "'."));
+    out << "id,x,y,radius,alpha\n";
+    out.precision(9);
+    const auto  &P = dem_.particles;
+    const double *q = reference_.data();
+    for (std::size_t i = 0; i < P.size(); ++i, q += reference_size<dim>())
+      {
+        dealii::Point<dim> x;
+        for (int d = 0; d < dim; ++d)
+          x[d] = q[d];
+        out << P.id[i] << ',' << x[0] << ',' << x[1] << ',' << P.radius[i] << ',' << region_.alpha(x) << '\n';
+      }
   }
 
   template <int dim>

@@ -16,6 +16,7 @@
  */
 #pragma once
 
+#include <coupling/automatic_region.h>
 #include <coupling/bridging_zone.h>
 #include <coupling/dem_region.h>
 #include <coupling/elastic_calibration.h>
@@ -44,6 +45,8 @@ namespace Coupling
       region.shape = DemRegion::Shape::whole_disk; // all particles unless a scene asks for a far field
     }
     DemRegion          region;           ///< shape whole_disk = no far field
+    AutomaticRegionParameters automatic; ///< region.shape = automatic: its criterion
+    PlatenLoading      platens;          ///< region.shape = automatic: the contact width
     BridgingConstraint constraint = BridgingConstraint::weak;
     unsigned int       refinements = 4;  ///< uniform refinements of the far-field disk mesh
     double             youngs_modulus = 0.; ///< 0: measured on the packing
@@ -118,6 +121,25 @@ namespace Coupling
     void
     step(const std::function<void(double)> &forces = {});
 
+    /** After the peak, once the load has fallen by Loading/Failure load drop:
+     *  damage in the overlap from now on is recorded but no longer stops the
+     *  run (the post-peak curve carries that error; the scene counts the events
+     *  before and after P_f by their times, overlap_damage_times(), and stops
+     *  the run if the load rises above the peak again after such an event). */
+    void
+    relax_damage_watch();
+    /** Undo relax_damage_watch(): the load rose above the peak again with no
+     *  damage in the overlap meanwhile (Far field/Stop on damage as given). */
+    void
+    arm_damage_watch();
+    /** Times of the bond events in the overlap so far, s. */
+    std::vector<double>
+    overlap_damage_times() const;
+    /** The watch's message for the overlap events from the @p first -th on:
+     *  where the first was and what the region must become. */
+    std::string
+    overlap_damage_message(const std::size_t first) const;
+
     /** Start the energy balance from now (after the DEM's own reset). */
     void
     reset_energy_accounting();
@@ -164,10 +186,33 @@ namespace Coupling
     {
       return warning_;
     }
+    /** Empty, or the warning that the overlap has fewer than 3 FE cells across. */
+    const std::string &
+    resolution_warning() const
+    {
+      return resolution_warning_;
+    }
     /** Its entries of summary.json, in order (the scene merges them; non-finite numbers
      *  become null there). */
     nlohmann::ordered_json
     summary() const;
+    /** The DEM region used (Shape = automatic: with its map). */
+    const DemRegion &
+    region() const
+    {
+      return region_;
+    }
+    /** Shape = automatic: how the region was made. */
+    const AutomaticRegion &
+    automatic_region() const
+    {
+      return automatic_;
+    }
+    /** The kept particles where the far field was built on them: id, x, y,
+     *  radius, alpha (CSV with a header), for the picture of the region and
+     *  to place a run's bond events (events.csv id_a, id_b) in it. */
+    void
+    write_region_csv(const std::string &file) const;
     /** Wall time of the coupled steps: DEM, FE far field, constraints, s. */
     std::array<double, 3>
     timings() const;
@@ -186,6 +231,11 @@ namespace Coupling
 
     DEM::BondedAssembly<dim> &               dem_;
     HybridParameters                          prm_;
+    DemRegion                                 region_;   ///< as built (automatic: with its map)
+    AutomaticRegion                           automatic_;
+    std::size_t                               n_kept_ = 0; ///< particles after the cut
+    double                                    overlap_cells_across_ = 0.;
+    std::string                               resolution_warning_;
     ElasticConstants                          measured_;
     double                                    E_ = 0., nu_ = 0.;
     std::string                               warning_;

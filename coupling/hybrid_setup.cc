@@ -2,10 +2,14 @@
 #include <coupling/hybrid_setup.h>
 
 #include <deal.II/base/exceptions.h>
+#include <deal.II/grid/tria.h>
+#include <deal.II/grid/tria_accessor.h>
+#include <deal.II/grid/tria_iterator.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -85,6 +89,17 @@ namespace Coupling
       out.warning = far_field_constants_warning(out.youngs_modulus, out.poisson_ratio, out.measured.youngs_modulus,
                                                 out.measured.poisson_ratio);
 
+    // 1b. the automatic region: from the elastic stresses at the trial load (coupling/automatic_region.h)
+    if (region.shape == DemRegion::Shape::automatic)
+      {
+        const auto &bond = a.materials().front().bond;
+        out.automatic    = make_automatic_region(parameters.automatic, parameters.platens, 0.5 * diameter, thickness,
+                                                 mean_d, out.youngs_modulus, out.poisson_ratio, dim == 2,
+                                                 bond.tensile_strength, bond.modulus, region.overlap_width);
+        region.map = out.automatic.map;
+      }
+    out.region = region;
+
     // 2. particles only where alpha > 0
     std::vector<std::uint8_t> keep(P.size());
     for (std::size_t i = 0; i < P.size(); ++i)
@@ -129,6 +144,42 @@ namespace Coupling
         mesh.n_slices  = static_cast<unsigned int>(std::max(1., std::round(thickness / h)));
       }
     FEM::make_disk<dim>(out.solid->triangulation(), mesh);
+
+    // the overlap's resolution: the weights 1 - alpha ramp across it, so it needs several FE cells
+    // (the coarsest cell that reaches into it sets the worst case; 3D: in-plane size of the cell)
+    {
+      double coarsest = 0.;
+      for (const auto &cell : out.solid->triangulation().active_cell_iterators())
+        {
+          bool in_overlap = false;
+          for (const unsigned int v : cell->vertex_indices())
+            {
+              const double a = region.alpha(cell->vertex(v));
+              in_overlap     = in_overlap || (a > 0. && a < 1.);
+            }
+          if (!in_overlap)
+            continue;
+          double h = 0.; // the longest in-plane edge
+          for (const unsigned int l : cell->line_indices())
+            {
+              const auto e = cell->line(l)->vertex(1) - cell->line(l)->vertex(0);
+              h            = std::max(h, std::hypot(e[0], e[1]));
+            }
+          coarsest = std::max(coarsest, h);
+        }
+      out.overlap_cells_across = coarsest > 0. ? region.overlap_width / coarsest : 0.;
+      if (coarsest > 0. && out.overlap_cells_across < 3.)
+        {
+          std::ostringstream w;
+          w.precision(3);
+          w << "Far field: the overlap (DEM region/Overlap width = " << region.overlap_width << " m) is "
+            << out.overlap_cells_across << " FE cells across (cells up to " << coarsest
+            << " m); the bridging weights need at least 3. Widen the overlap to " << 3. * coarsest
+            << " m, or raise Far field/Mesh refinements (each halves the cells; with cells near a particle diameter ("
+            << mean_d << " m) use Far field/Constraint = strong: the weak multipliers become singular).";
+          out.resolution_warning = w.str();
+        }
+    }
 
     // 4. the caller's boundary conditions, then dynamics and the multiplier system
     if (boundary_conditions)

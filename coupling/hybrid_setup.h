@@ -40,8 +40,12 @@ namespace Coupling
     double           youngs_modulus = 0.;    ///< E used by the far field, Pa
     double           poisson_ratio  = 0.;    ///< nu used by the far field
     std::string      warning;                ///< empty, or: given constants differ from the measured ones
+    std::string      resolution_warning;     ///< empty, or: the overlap has fewer than 3 FE cells across
+    double           overlap_cells_across = 0.; ///< overlap width over the coarsest FE cell reaching into it
     std::size_t      n_particles_all = 0;    ///< particles of the whole disk before the cut
     double           mean_particle_diameter = 0.; ///< of the whole disk, m
+    DemRegion        region;                 ///< the region used (shape automatic: with its map)
+    AutomaticRegion  automatic;              ///< shape automatic: how the region was made
     std::unique_ptr<FEM::ElasticSolid<dim>> solid; ///< the far field (dynamics initialised)
     std::unique_ptr<BridgingZone<dim>>      zone;  ///< initialised: ready to step()
   };

@@ -44,6 +44,10 @@ namespace Scenes
     /** the maximum of the whole run, beside P_f */
     double        global_peak = 0., disp_at_global_peak = 0.;
     bool          failure_declared = false;
+    /** hybrid: the load fell by Failure load drop after the peak; overlap damage no longer stops */
+    bool          overlap_watch_relaxed = false;
+    double        relaxed_at_peak = 0.;              ///< the peak load when it was relaxed, N
+    std::size_t   overlap_events_at_relax = 0;       ///< overlap damage events then
     std::int64_t  span_step = -1, failure_step = -1;
     /** wall time of the loading stage in the processes before this one (a resumed run), s */
     double        wall_time_before = 0.;
@@ -86,6 +90,9 @@ namespace Scenes
       f("global_peak_load", s.global_peak);
       f("displacement_at_global_peak", s.disp_at_global_peak);
       f("failure_declared", s.failure_declared);
+      f("overlap_watch_relaxed", s.overlap_watch_relaxed);
+      f("relaxed_at_peak", s.relaxed_at_peak);
+      f("overlap_events_at_relax", s.overlap_events_at_relax);
       f("crack_span_step", s.span_step);
       f("failure_step", s.failure_step);
       f("wall_time", s.wall_time_before); // written as the wall time up to the checkpoint

@@ -121,8 +121,11 @@ namespace Scenes
     prm.leave_subsection();
 
     prm.enter_subsection("DEM region");
-    prm.declare_entry("Shape", "whole disk", Selection("whole disk|band|disk"),
-                      "whole disk: particles everywhere (no far field); band: particles only in a band of "
+    prm.declare_entry("Shape", "whole disk", Selection("whole disk|automatic|band|disk"),
+                      "whole disk: particles everywhere (no far field); automatic: particles where the elastic "
+                      "stresses of the disk at a trial peak load reach 'Threshold' of a Mohr-Coulomb criterion with "
+                      "a tension cut-off, plus crushed zones under the platens and 'Margin', plus the overlap "
+                      "(coupling/automatic_region.h); band: particles only in a band of "
                       "'Band width' along the loaded diameter joined to crushed zones of 'Zone radius' under the "
                       "platens, plus the overlap; an elastic FE far field (subsection Far field) elsewhere (2D); "
                       "disk: particles only in a central disk of radius 'Zone radius' plus the overlap (Scene = "
@@ -134,6 +137,26 @@ namespace Scenes
                       "Width W of the bridging overlap around the DEM region, m (>= 3 mean particle diameters).");
     prm.declare_entry("Ramp", "cubic", Selection("linear|cubic"),
                       "Bridging weight across the overlap: linear or cubic (zero slope at both edges).");
+    {
+      const AutomaticRegionParameters d;
+      prm.declare_entry("Threshold", std::to_string(d.threshold), Double(0., 10.),
+                        "Shape = automatic: particles where the criterion index f = max(s1/T0, s1/T0 - s2/C0) "
+                        "(in-plane principal stresses s1 >= s2, tension +) reaches this fraction of its limit at the "
+                        "trial load (the load at which the Hondros centre stress equals T0), in (0, 10].");
+      prm.declare_entry("Strength ratio", std::to_string(d.strength_ratio), Double(1., 1e6),
+                        "Shape = automatic: C0/T0 of the criterion (8: Griffith's UCS/UTS; use the packing's measured "
+                        "UCS/UTS, e.g. from the calibration scenes).");
+      prm.declare_entry("Tensile strength", "0", Double(0.),
+                        "Shape = automatic: T0, Pa; 0: estimated from the packing as Material/Bond/Tensile strength "
+                        "x E / Material/Bond/Modulus (E measured on the packing): the first-onset stress.");
+      prm.declare_entry("Margin", std::to_string(d.margin), Double(0., 50.),
+                        "Shape = automatic: growth of the criterion's region, mean particle diameters, in [0, 50].");
+      prm.declare_entry("Crushed zone", std::to_string(d.crushed_zone), Double(1., 50.),
+                        "Shape = automatic: radius of the DEM zones around the platen contacts beyond twice the "
+                        "Hertz half-width b, mean particle diameters, in [1, 50].");
+      prm.declare_entry("Grid spacing", std::to_string(d.grid_spacing), Double(0.01, 1.),
+                        "Shape = automatic: node spacing of the region's map, mean particle diameters, in (0, 1].");
+    }
     prm.leave_subsection();
     prm.enter_subsection("Far field");
     prm.declare_entry("Constraint", "weak", Selection("weak|strong"),
@@ -153,7 +176,10 @@ namespace Scenes
                       "The calibration cost grows as N^1.5: 40 diameters measure the same constants as a "
                       "100-diameter disk to about 1 % at 1/15 of the cost.");
     prm.declare_entry("Stop on damage", "true", Bool(),
-                      "Stop when a bond softens or breaks in the overlap (the far field is elastic).");
+                      "Stop when a bond softens or breaks in the overlap (the far field is elastic), until the load "
+                      "has fallen by Loading/Failure load drop after the peak; from then on such events are "
+                      "counted (summary.json hybrid_overlap_damage_events_after_peak), not fatal, and a run in "
+                      "which one falls before P_f is not valid.");
     prm.leave_subsection();
     prm.enter_subsection("Loading");
     prm.declare_entry("Stop load fraction", "0.5", Double(0., 1.),
@@ -279,15 +305,30 @@ namespace Scenes
     prm.enter_subsection("DEM region");
     {
       const std::string shape = prm.get("Shape");
-      hybrid.region.shape     = shape == "band" ? DemRegion::Shape::band :
-                                shape == "disk" ? DemRegion::Shape::disk :
-                                                  DemRegion::Shape::whole_disk;
+      hybrid.region.shape     = shape == "band"      ? DemRegion::Shape::band :
+                                shape == "disk"      ? DemRegion::Shape::disk :
+                                shape == "automatic" ? DemRegion::Shape::automatic :
+                                                       DemRegion::Shape::whole_disk;
     }
     hybrid.region.band_width    = prm.get_double("Band width");
     hybrid.region.zone_radius   = prm.get_double("Zone radius");
     hybrid.region.overlap_width = prm.get_double("Overlap width");
     hybrid.region.ramp = prm.get("Ramp") == "linear" ? DemRegion::Ramp::linear : DemRegion::Ramp::cubic;
     hybrid.region.disk_diameter = diameter;
+    hybrid.automatic.threshold        = prm.get_double("Threshold");
+    hybrid.automatic.strength_ratio   = prm.get_double("Strength ratio");
+    hybrid.automatic.tensile_strength = prm.get_double("Tensile strength");
+    hybrid.automatic.margin           = prm.get_double("Margin");
+    hybrid.automatic.crushed_zone     = prm.get_double("Crushed zone");
+    hybrid.automatic.grid_spacing     = prm.get_double("Grid spacing");
+    if (hybrid.region.shape == DemRegion::Shape::automatic)
+      hybrid.automatic.validate();
+    // the contact width of the trial load: the platens' shape and stiffness
+    hybrid.platens.jaw_radius_ratio =
+      platen_type == PlatenType::jaw || platen_type == PlatenType::fe_jaw ? jaw_radius_ratio : 0.;
+    hybrid.platens.compliance = platen_type == PlatenType::flat || platen_type == PlatenType::jaw ?
+                                  0. :
+                                  (1. - fe_platens.poisson_ratio * fe_platens.poisson_ratio) / fe_platens.youngs_modulus;
     prm.leave_subsection();
     prm.enter_subsection("Far field");
     hybrid.constraint = prm.get("Constraint") == "strong" ? BridgingConstraint::strong : BridgingConstraint::weak;

@@ -338,7 +338,7 @@ namespace Scenes
   {
     // under mpirun: FE platens only; the DEM is replicated, rank 0 writes (dem/mpi_ranks.h)
     if (prm_.hybrid.enabled())
-      DEM::require_one_rank("A hybrid disk (DEM region/Shape = band, the bridging zone)");
+      DEM::require_one_rank("A hybrid disk (DEM region/Shape = automatic or band, the bridging zone)");
     if (!fe_platens())
       DEM::require_one_rank("A Brazilian test with rigid platens (no FE part)");
     if (DEM::is_output_rank())
@@ -395,12 +395,18 @@ namespace Scenes
                                                     calibration.get());
         if (!hybrid_->warning().empty())
           std::cerr << hybrid_->warning() << std::endl;
+        if (!hybrid_->resolution_warning().empty())
+          std::cerr << hybrid_->resolution_warning() << std::endl;
         if (!prm_.quiet)
           std::cout << "  hybrid disk: " << a.particles.size() << " of " << hybrid_->n_particles_all()
                     << " particles kept, " << hybrid_->n_overlap_particles() << " in the overlap, "
                     << hybrid_->n_dofs() << " far-field DoFs; far field E = " << hybrid_->youngs_modulus() / 1e9
                     << " GPa, nu = " << hybrid_->poisson_ratio() << " (measured: " << hybrid_->measured().summary()
                     << ")" << std::endl;
+        if (hybrid_->region().shape == DemRegion::Shape::automatic && !prm_.quiet)
+          std::cout << "  " << hybrid_->automatic_region().summary() << std::endl;
+        if (DEM::is_output_rank())
+          hybrid_->write_region_csv(prm_.output_directory + "/dem_region.csv");
         result.n_particles = a.particles.size();
         result.n_bonds     = a.bonds.size();
       }
@@ -453,6 +459,8 @@ namespace Scenes
                                                     result.packing.porosity, prm_.local_damping, x);
         load_checkpoint(a, file, std::string(brazilian_checkpoint_prefix) + "peak_load");
         hybrid_->load_state(x);
+        if (loop.overlap_watch_relaxed)
+          hybrid_->relax_damage_watch();
       }
   }
 
@@ -705,6 +713,33 @@ namespace Scenes
     loop.dropped = loop.peak > 0. && std::max(loop.load, loop.contact_load) < prm_.stop_load_fraction * loop.peak &&
                    loop.broken_now > 0 && a.step_number() > loop.peak_step;
     loop.reloaded = loop.failure_declared && loop.load > loop.peak; // the split halves carry more than P_f
+    // hybrid: once the load has fallen by Failure load drop after the peak, damage in the overlap
+    // no longer stops the run (counted before and after P_f by time in write_results()); should
+    // the load rise above that peak again (a local crushing drop, not the failure), the watch is
+    // armed again, or, if the overlap was damaged meanwhile, the run stops as the watch would
+    if (hybrid_ && prm_.hybrid.stop_on_damage)
+      {
+        const std::size_t n_overlap = hybrid_->overlap_damage_times().size();
+        if (!loop.overlap_watch_relaxed && loop.peak > 0. && a.step_number() > loop.peak_step &&
+            loop.load <= (1. - prm_.failure_load_drop) * loop.peak)
+          {
+            loop.overlap_watch_relaxed   = true;
+            loop.relaxed_at_peak         = loop.peak;
+            loop.overlap_events_at_relax = n_overlap;
+            hybrid_->relax_damage_watch();
+          }
+        else if (loop.overlap_watch_relaxed && loop.load > loop.relaxed_at_peak && !loop.failure_declared)
+          {
+            AssertThrow(n_overlap == loop.overlap_events_at_relax,
+                        dealii::ExcMessage("Bridging zone: the load fell by Loading/Failure load drop after " +
+                                           std::to_string(loop.relaxed_at_peak) +
+                                           " N and rose above it again, and meanwhile there were " +
+                                           hybrid_->overlap_damage_message(loop.overlap_events_at_relax) +
+                                           " The peak would include damage the elastic far field cannot follow."));
+            loop.overlap_watch_relaxed = false;
+            hybrid_->arm_damage_watch();
+          }
+      }
     if (loop.dropped || loop.reloaded)
       {
         result.failed                 = true;

@@ -304,6 +304,9 @@ namespace Scenes
     std::size_t              top_ = 0, bottom_ = 1;
     /** Elastic platens (Type = FE flat, FE jaw, mesh); null for rigid platens. */
     std::unique_ptr<FePlatens<dim>> platens_;
+    /** Hybrid: bond events in the overlap up to the time of P_f. */
+    std::size_t
+    overlap_damage_before_peak(const Loop &loop) const;
     std::unique_ptr<HybridDisk<dim>> hybrid_;
     /** 3D hybrid disk a few particle layers thick: a cylinder of the same
      *  packing statistics, thick enough for the elastic calibration of the

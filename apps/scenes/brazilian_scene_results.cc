@@ -130,6 +130,10 @@ namespace Scenes
         why.push_back("energy-balance error " + num(result.energy_balance_error) +
                       " > Validity/Maximum energy error = " + num(prm_.validity_max_energy_error) +
                       " (lower DEM/Time step safety factor)");
+      if (hybrid_ && prm_.hybrid.stop_on_damage && overlap_damage_before_peak(loop) > 0)
+        why.push_back(std::to_string(overlap_damage_before_peak(loop)) +
+                      " bond events in the overlap before P_f (the watch was relaxed after a load drop, and the "
+                      "load rose above the peak again): enlarge the DEM region");
       result.valid = why.empty();
       if (!result.valid && DEM::is_output_rank())
         for (const auto &w : why)
@@ -264,10 +268,25 @@ namespace Scenes
       }
       add_fe_platen_summary(s, result.peak_contact_load);
       if (hybrid_)
-        s.merge(hybrid_->summary());
+        {
+          s.merge(hybrid_->summary());
+          const auto before = overlap_damage_before_peak(loop);
+          s.add("hybrid_overlap_damage_events_before_peak", before);
+          s.add("hybrid_overlap_damage_events_after_peak", hybrid_->overlap_damage_times().size() - before);
+        }
       s.add("energy_balance_error", result.energy_balance_error);
       s.write(dir + "/summary.json");
     }
+  }
+
+  template <int dim>
+  std::size_t
+  BrazilianScene<dim>::overlap_damage_before_peak(const Loop &loop) const
+  {
+    std::size_t n = 0;
+    for (const double t : hybrid_->overlap_damage_times())
+      n += t <= loop.peak_time ? 1 : 0;
+    return n;
   }
 
   template class BrazilianScene<2>;

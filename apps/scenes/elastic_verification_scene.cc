@@ -756,6 +756,8 @@ namespace Scenes
     auto &zone = *far.zone;
     if (!far.warning.empty())
       std::cerr << far.warning << std::endl;
+    if (!far.resolution_warning.empty())
+      std::cerr << far.resolution_warning << std::endl;
     a.reset_clock();
     a.reset_energy_accounting();
     const double initial_energy = zone.total_energy() + zone.dissipated_energy();

@@ -410,7 +410,7 @@ run_case hy-overlap-0 $H "DEM region/Overlap width=0"
 run_case hy-overlap-3d $H "DEM region/Overlap width=0.0035"
 run_case hy-overlap-huge $H "DEM region/Overlap width=1"
 run_case hy-linear $H "DEM region/Ramp=linear"
-run_case hy-stop $H "Far field/Stop on damage=true"
+run_case hy-stop $H "Far field/Stop on damage=true;DEM region/Band width=0.006"  # narrow: the damage reaches the overlap before the peak
 run_case hy-damping-0 $H "DEM/Local damping=0"
 run_case hy-fe-platens $H "Platens/Type=FE flat"
 
