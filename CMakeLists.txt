@@ -192,6 +192,11 @@ if(TARGET carneiro)
     breaks>=1 summary:hybrid_overlap_damage_events>=1)
   carneiro_resume_test(resume_after_interrupt_hybrid_fe_platens resume_hybrid_fe_platens_small.prm 42330
     breaks>=1 summary:hybrid_overlap_damage_events>=1)
+  # the automatic DEM region, rebuilt on resume from the recorded constants (no calibration), with the
+  # damage watch on: stopped at step 40000, after the peak and its break at step 33956 (46015 steps in all)
+  carneiro_resume_test(resume_after_interrupt_hybrid_automatic resume_hybrid_small.prm 40000 peak breaks>=1
+    "set:DEM region/Shape=automatic" "set:DEM region/Threshold=1.2" "set:DEM region/Crushed zone=2"
+    "set:DEM region/Margin=1" "set:Far field/Stop on damage=true")
   # every other checkpointing scene, stopped by the step limit after a break (and the peak where
   # it comes early enough), resumed and compared with the uninterrupted run (CPU, user + sys:
   # ISRM 12 s, uniaxial 11 s, 3D 32 s and 3D hybrid 28 s (3D genesis dominates), FE jaw 16 s, mesh 16 s)
