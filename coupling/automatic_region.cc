@@ -127,6 +127,10 @@ namespace Coupling
     const double h       = prm.grid_spacing * d;
     const double L       = R + 0.5 * out.crushed_zone_radius; // the discs reach beyond the rim
     const auto   n       = static_cast<long>(std::ceil(2. * L / h) + 1.);
+    AssertThrow(n <= 2048,
+                dealii::ExcMessage("DEM region/Grid spacing = " + number(prm.grid_spacing) + " mean particle diameters (" +
+                                   number(h) + " m) needs " + std::to_string(n) + " map nodes across the disk, more "
+                                   "than 2048; raise it to at least " + number(2. * L / 2047. / d) + "."));
     const double x0      = -0.5 * (n - 1) * h;
     const long   half    = n / 2; // nodes i and n-1-i mirror each other
     std::vector<signed char> quadrant(std::size_t(half + 1) * (half + 1), -1);

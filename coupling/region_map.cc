@@ -61,10 +61,10 @@ namespace Coupling
                                    std::to_string(half_extent) + " m and margin " + std::to_string(margin) +
                                    " m must be > 0, > 0 and >= 0."));
     const double nodes = std::ceil(2. * half_extent / spacing) + 1.;
-    AssertThrow(nodes <= 4096.,
+    AssertThrow(nodes <= 2048.,
                 dealii::ExcMessage("RegionMap: " + std::to_string(nodes) + " nodes per side (spacing " +
                                    std::to_string(spacing) + " m over " + std::to_string(2. * half_extent) +
-                                   " m) is more than 4096; use a coarser spacing."));
+                                   " m) is more than 2048; use a coarser spacing."));
     n_  = static_cast<unsigned int>(nodes);
     h_  = spacing;
     x0_ = -0.5 * (n_ - 1) * h_; // centred: the grid is symmetric about both axes

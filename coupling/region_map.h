@@ -29,7 +29,7 @@ namespace Coupling
      * to the nearest node where @p inside(x, y) is true, minus @p margin
      * (m, >= 0; clipped at 0): the region is the node set grown by the margin.
      * @throws dealii::ExceptionBase if h <= 0, the grid would have more than
-     *         4096 nodes per side, or no node is inside.
+     *         2048 nodes per side, or no node is inside.
      */
     RegionMap(const double half_extent, const double spacing, const double margin,
               const std::function<bool(double, double)> &inside);

@@ -270,6 +270,9 @@ TEST(AutomaticRegion, BadEntriesAreNamed)
   p               = {};
   p.grid_spacing  = 2.;
   check(p, "DEM region/Grid spacing");
+  p               = {};
+  p.grid_spacing  = 0.01; // in range, but more than 2048 map nodes across this disk
+  check(p, "DEM region/Grid spacing");
   p           = {};
   p.threshold = 1e-3;
   check(p, "cover the whole disk");
