@@ -21,6 +21,7 @@ find_package(GTest REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(benchmark QUIET)
 find_package(nlohmann_json 3.9 REQUIRED) # JSON output and readers (Debian nlohmann-json3-dev)
+find_package(ZLIB REQUIRED) # compressed VTU arrays (Debian zlib1g-dev)
 include(GoogleTest)
 enable_testing()
 
@@ -68,7 +69,7 @@ endif()
 # --- libraries: one per module (sources picked up by folder) --------------------
 file(GLOB DEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dem/*.cc)
 add_library(carneiro_dem STATIC ${DEM_SOURCES})
-target_link_libraries(carneiro_dem PUBLIC dealii_config project_options OpenMP::OpenMP_CXX)
+target_link_libraries(carneiro_dem PUBLIC dealii_config project_options OpenMP::OpenMP_CXX ZLIB::ZLIB)
 # Link-time optimisation of the DEM library: the per-contact law functions live
 # in their own files (one per law) but must inline into the force loops.
 include(CheckIPOSupported)
@@ -116,9 +117,17 @@ file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cc)
 if(APP_SOURCES)
   add_executable(carneiro ${APP_SOURCES})
   target_link_libraries(carneiro PRIVATE carneiro_scenes)
-  target_compile_definitions(carneiro PRIVATE
-    CARNEIRO_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/apps/plot_results.py"
-    CARNEIRO_SWEEP_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/apps/plot_sweep.py")
+  # scripts: beside an installed program (share/carneiro), else in this source tree (apps/run_record.h)
+  target_compile_definitions(carneiro PRIVATE CARNEIRO_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  # cmake --install: the program, its scripts and the example scenes (run from any folder:
+  # carneiro share/carneiro/examples/brazilian_2d.prm --output DIR)
+  include(GNUInstallDirs)
+  install(TARGETS carneiro RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  file(GLOB _carneiro_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.py)
+  install(FILES ${_carneiro_scripts} DESTINATION ${CMAKE_INSTALL_DATADIR}/carneiro)
+  file(GLOB _carneiro_examples CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.prm)
+  install(FILES ${_carneiro_examples} DESTINATION ${CMAKE_INSTALL_DATADIR}/carneiro/examples)
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/meshes DESTINATION ${CMAKE_INSTALL_DATADIR}/carneiro)
 endif()
 
 # --- tests ----------------------------------------------------------------------
@@ -231,6 +240,13 @@ if(TARGET carneiro)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_test.sh $<TARGET_FILE:carneiro>
             ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_test)
   set_tests_properties(command_line PROPERTIES TIMEOUT 300)
+  # the run as a record (log.txt, original.prm and its includes), --validate, the parameter
+  # listings, an output directory with a quote and a space, the installed program (about 10 s)
+  find_program(CARNEIRO_TEST_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  add_test(NAME run_record
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_record_test.sh $<TARGET_FILE:carneiro>
+            ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/run_record_test ${CARNEIRO_TEST_PYTHON})
+  set_tests_properties(run_record PROPERTIES TIMEOUT 300 ENVIRONMENT "OMP_NUM_THREADS=1")
 endif()
 
 # Every bounded entry refuses a value just above its upper bound (about 15 s).

@@ -68,4 +68,10 @@ if(CARNEIRO_SYSTEM_PYTHON)
             ${CMAKE_CURRENT_BINARY_DIR}/examples/brazilian_2d ${CMAKE_CURRENT_BINARY_DIR}/examples/uniaxial_2d)
   set_tests_properties(example_brazilian_2d example_uniaxial_2d PROPERTIES FIXTURES_SETUP plot_inputs)
   set_tests_properties(plot_scripts PROPERTIES FIXTURES_REQUIRED plot_inputs TIMEOUT 120)
+  # results.h5 holds statistics.csv and events.csv with units; the frames at the first break and
+  # the peak; the frame arrays decode (tests/output_record_test.py)
+  add_test(NAME output_record
+    COMMAND ${CARNEIRO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/tests/output_record_test.py
+            ${CMAKE_CURRENT_BINARY_DIR}/examples/brazilian_2d 100)
+  set_tests_properties(output_record PROPERTIES FIXTURES_REQUIRED plot_inputs TIMEOUT 120)
 endif()

@@ -3,12 +3,14 @@
  *
  *   carneiro SCENE.prm [--output DIR] [--set Section/Entry=value]... [--threads N]
  *   carneiro sweep SWEEP.prm [--jobs N] [--output DIR]   variants of a scene (apps/sweep.h)
- *   carneiro --print-parameters     every entry with its documentation and range
+ *   carneiro --print-parameters [text|json|markdown]   every entry with its documentation and range
+ *   carneiro --validate SCENE.prm   check a scene or sweep file and exit without running
  *   carneiro --help | --version
  *
  * Exit codes: 0 success; 1 bad input (nothing run); 2 the run failed, or was
  * interrupted by SIGINT/SIGTERM (checkpoint written; --resume DIR continues it).
  */
+#include "run_record.h"
 #include "scene_dispatch.h"
 #include "sweep.h"
 
@@ -44,7 +46,10 @@ namespace
     "  --resume DIR                  continue the run in DIR from its checkpoint (DIR/parameters.prm\n"
     "                                and DIR/checkpoint.h5; --set may change e.g. Loading/Maximum steps;\n"
     "                                no parameter file and no --output: the run stays in DIR)\n"
-    "  --print-parameters            print every entry with its documentation and allowed values\n"
+    "  --print-parameters [FORMAT]   print every entry with its documentation and allowed values;\n"
+    "                                FORMAT text (default), json or markdown\n"
+    "  --validate                    check the parameter file (a scene or a sweep file) and exit without\n"
+    "                                running: 0 valid, 1 bad input (each problem named)\n"
     "  --help, -h                    this text\n"
     "  --version                     version, commit, build type, compiler and threads\n"
     "Exit codes: 0 success, 1 bad input (nothing run), 2 the run failed or was interrupted (SIGINT or\n"
@@ -104,7 +109,9 @@ namespace
     std::string              file, output, resume;
     std::vector<std::string> sets;
     int                      threads = 0;
-    bool                     print   = false;
+    bool                     print   = false, validate = false;
+    Apps::ParameterFormat    format  = Apps::ParameterFormat::text;
+    std::string              command; ///< the whole command line, for the run log
   };
 
   /** Parse the options into @p c. @return an exit code if the program ends here (help,
@@ -112,6 +119,9 @@ namespace
   int
   parse_command_line(const int argc, char **argv, CommandLine &c)
   {
+    c.command = "carneiro";
+    for (int i = 1; i < argc; ++i)
+      c.command += " " + Apps::shell_quote(argv[i]);
     for (int i = 1; i < argc; ++i)
       {
         const std::string a    = argv[i];
@@ -137,7 +147,21 @@ namespace
             return 0;
           }
         else if (a == "--print-parameters")
-          c.print = true;
+          {
+            c.print = true;
+            if (i + 1 < argc && argv[i + 1][0] != '-' && !std::filesystem::exists(argv[i + 1]))
+              try
+                {
+                  c.format = Apps::parameter_format(argv[++i]);
+                }
+              catch (const std::exception &e)
+                {
+                  std::cerr << "carneiro: " << DEM::readable_message(e.what()) << "\n";
+                  return 1;
+                }
+          }
+        else if (a == "--validate")
+          c.validate = true;
         else if (a == "--output")
           c.output = next();
         else if (a == "--resume")
@@ -291,12 +315,13 @@ main(int argc, char **argv)
   Scenes::declare_scene_parameters(prm);
   if (c.print)
     {
-      prm.print_parameters(std::cout, dealii::ParameterHandler::OutputStyle(dealii::ParameterHandler::Description |
-                                                                               dealii::ParameterHandler::KeepDeclarationOrder));
+      Apps::print_parameters(prm, c.format, std::cout);
       return 0;
     }
   if (const int code = resolve_input(c); code >= 0)
     return code;
+  if (c.validate && Sweep::is_sweep_file(c.file))
+    return Sweep::validate_file(c.file);
   // MPI starts after the command line and the parameters are read: a refusal
   // of bad input then costs no MPI start-up (about 1 s of a singleton
   // launch), and it needs no communication (every rank parses the same file)
@@ -304,6 +329,16 @@ main(int argc, char **argv)
   std::unique_ptr<Apps::Scene>  other_scene; // every scene but brazilian (apps/scene_dispatch.h)
   if (const int code = read_parameters(c, prm, p, other_scene); code >= 0)
     return code;
+  if (c.validate)
+    {
+      std::cout << "carneiro: " << c.file << " is valid: Scene = " << prm.get("Scene") << ", output into "
+                << p.output_directory
+                << "/; every entry is in its range. Nothing was run: the checks that need the packing "
+                   "or the mesh (the time step, a DEM region against the disk, a far-field mesh against "
+                   "the particles) are made when the run starts."
+                << std::endl;
+      return 0;
+    }
   // MPI for every FE part (FEM::ElasticSolid's distributed mesh); under mpirun
   // only rank 0 prints (the DEM is replicated, dem/mpi_ranks.h)
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
@@ -311,6 +346,7 @@ main(int argc, char **argv)
     std::cout.rdbuf(nullptr);
   if (c.threads > 0)
     omp_set_num_threads(c.threads);
+  std::unique_ptr<Apps::RunLog> log; // declared before the try: the messages of a failure are logged too
   try
     {
       if (!write_used_parameters(prm, p.output_directory))
@@ -318,6 +354,13 @@ main(int argc, char **argv)
           if (DEM::n_mpi_ranks() > 1) // the other ranks would wait for rank 0
             MPI_Abort(MPI_COMM_WORLD, 1);
           return 1;
+        }
+      if (DEM::is_output_rank())
+        {
+          // the run as a record: what it printed (a resumed run appends), the input as given
+          log = std::make_unique<Apps::RunLog>(p.output_directory + "/log.txt", c.command, !c.resume.empty());
+          if (c.resume.empty())
+            Apps::copy_original_parameters(c.file, p.output_directory);
         }
       std::signal(SIGINT, on_stop_signal);
       std::signal(SIGTERM, on_stop_signal);

@@ -1,5 +1,7 @@
 #include "scene_dispatch.h"
 
+#include "run_record.h"
+
 #include <apps/scenes/calibration_scene.h>
 #include <apps/scenes/elastic_verification_scene.h>
 #include <dem/mpi_ranks.h>
@@ -19,8 +21,8 @@ namespace Apps
   {
     // Debian's python3 has python3-matplotlib (a python3 earlier on PATH may not)
     const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string cmd    = python + " '" + CARNEIRO_PLOT_SCRIPT + "' '" + dir + "'";
-    if (std::system(cmd.c_str()) != 0)
+    const std::string cmd    = python + " " + shell_quote(script_path("plot_results.py")) + " " + shell_quote(dir);
+    if (run_and_print(cmd) != 0)
       std::cout << "  plots skipped: '" << cmd << "' failed (needs python3-matplotlib)\n";
   }
 

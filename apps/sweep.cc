@@ -4,6 +4,8 @@
  */
 #include "sweep.h"
 
+#include "run_record.h"
+
 #include <apps/scenes/brazilian_scene.h>
 #include <apps/scenes/output/scene_output.h>
 
@@ -595,8 +597,9 @@ namespace Sweep
     plot(const SweepSpec &s)
     {
       const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-      const std::string cmd    = python + " '" + CARNEIRO_SWEEP_PLOT_SCRIPT + "' '" + s.output + "/sweep.csv' '" +
-                              s.output + "/sweep.png' " + std::to_string(s.variables.size());
+      const std::string cmd    = python + " " + Apps::shell_quote(Apps::script_path("plot_sweep.py")) + " " +
+                              Apps::shell_quote(s.output + "/sweep.csv") + " " +
+                              Apps::shell_quote(s.output + "/sweep.png") + " " + std::to_string(s.variables.size());
       if (std::system(cmd.c_str()) != 0)
         std::cout << "plot skipped: '" << cmd << "' failed (needs python3-matplotlib)\n";
       else
@@ -617,6 +620,40 @@ namespace Sweep
       {
         return -1;
       }
+  }
+
+  int
+  validate_file(const std::string &file)
+  {
+    try
+      {
+        const SweepSpec s = read_spec(file, "");
+        validate(s);
+        std::cout << "carneiro: " << file << " is a valid sweep: " << s.variants.size() << " variants of "
+                  << s.base_scene << " (" << (s.grid ? "grid" : "list")
+                  << "), each a valid scene; nothing was run." << std::endl;
+        return 0;
+      }
+    catch (const std::exception &e)
+      {
+        std::cerr << "carneiro sweep: bad input: " << e.what() << std::endl;
+        return 1;
+      }
+  }
+
+  bool
+  is_sweep_file(const std::string &file)
+  {
+    std::ifstream in(file);
+    std::string   line;
+    while (std::getline(in, line))
+      {
+        const std::string code = line.substr(0, line.find('#'));
+        const auto        at   = code.find("set");
+        if (at != std::string::npos && code.find("Base scene", at) != std::string::npos)
+          return true;
+      }
+    return false;
   }
 
   int

@@ -44,6 +44,16 @@ namespace Sweep
   int
   positive_integer(const std::string &text);
 
+  /** True if @p file is a sweep file (it sets "Base scene"). */
+  bool
+  is_sweep_file(const std::string &file);
+
+  /** `carneiro --validate SWEEP.prm`: read and check the sweep file (the base scene with
+   *  the fixed overrides, every value of every variable, every variant) without running;
+   *  prints the verdict. @return 0 valid, 1 bad input. */
+  int
+  validate_file(const std::string &file);
+
   /** Run the sweep; @p argv[1] is "sweep". Exit codes: 0 every variant
    *  succeeded (or had finished earlier), 1 bad input (nothing run), 2 some
    *  variant failed or gave a bad summary (the others ran), or the sweep was

@@ -331,6 +331,12 @@ namespace DEM
      *  whose contact point lies inside (PHYSICS.md §4.1), symmetric part, Pa. */
     dealii::Tensor<2, dim>
     average_stress(const Vector<dim> &center, const double radius) const;
+    /** Touching particle–particle contacts and their contact-law forces (K_n times
+     *  the overlap beyond any reference overlap, and the stored shear force;
+     *  dashpots left out, not weighted by a bridging weight), for the
+     *  contact network output; O(candidate pairs). */
+    std::vector<ContactForce<dim>>
+    contact_forces() const;
     /** Per-particle (Love–Weber) stress, symmetric part, Pa (PHYSICS.md §4.2). */
     std::vector<dealii::Tensor<2, dim>>
     particle_stress() const;

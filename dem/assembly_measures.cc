@@ -116,6 +116,26 @@ namespace DEM
   }
 
   template <int dim>
+  std::vector<ContactForce<dim>>
+  BondedAssembly<dim>::contact_forces() const
+  {
+    std::vector<ContactForce<dim>> out;
+    const auto &                   P = particles;
+    for (std::size_t k = 0; k < neighbors_.pairs().size(); ++k)
+      {
+        const auto   a = neighbors_.pairs()[k].first, b = neighbors_.pairs()[k].second;
+        const double d = (P.position[b] - P.position[a]).norm();
+        const double gap = force_gap(k, d - P.radius[a] - P.radius[b]);
+        if (gap >= 0.)
+          continue;
+        const auto s =
+          contact_stiffness<dim>(materials_[P.material[a]].contact, P.radius[a], P.radius[b], settings_.thickness);
+        out.push_back({a, b, -s.normal * gap, contact_state_[k].shear_force});
+      }
+    return out;
+  }
+
+  template <int dim>
   dealii::Tensor<2, dim>
   BondedAssembly<dim>::average_stress(const Vector<dim> &center, const double radius) const
   {
@@ -182,6 +202,8 @@ namespace DEM
   template std::size_t BondedAssembly<3>::n_contacts() const;
   template dealii::Tensor<2, 2> BondedAssembly<2>::average_stress(const Vector<2> &, const double) const;
   template dealii::Tensor<2, 3> BondedAssembly<3>::average_stress(const Vector<3> &, const double) const;
+  template std::vector<ContactForce<2>> BondedAssembly<2>::contact_forces() const;
+  template std::vector<ContactForce<3>> BondedAssembly<3>::contact_forces() const;
   template std::vector<dealii::Tensor<2, 2>> BondedAssembly<2>::particle_stress() const;
   template std::vector<dealii::Tensor<2, 3>> BondedAssembly<3>::particle_stress() const;
 } // namespace DEM

@@ -50,6 +50,15 @@ namespace DEM
     Vector<dim> shear_force;
   };
 
+  /** One touching particle–particle contact (BondedAssembly::contact_forces()). */
+  template <int dim>
+  struct ContactForce
+  {
+    std::uint32_t a = 0, b = 0; ///< particle indices
+    double        normal = 0.;  ///< normal force, compression positive, N
+    Vector<dim>   shear;        ///< shear force on b, N
+  };
+
   /** What one contact does in one step. */
   template <int dim>
   struct PointContactResponse

@@ -273,7 +273,8 @@ namespace DEM
       write_dataset(const hid_t                 group,
                     const std::string &         name,
                     const std::vector<hsize_t> &shape,
-                    const std::vector<Scalar> & data) const
+                    const std::vector<Scalar> & data,
+                    const std::string &         units = "") const
       {
         Handle space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose);
         check(space.get(), "the dataspace of " + name);
@@ -290,18 +291,22 @@ namespace DEM
         if (!data.empty())
           check(H5Dwrite(dataset.get(), Hdf5Type<Scalar>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()),
                 "dataset " + name);
+        if (!units.empty())
+          write_attribute(dataset.get(), "units", units);
       }
 
-      /** One row per item of @p values (scalars: 1-D dataset, tensors: N x d). */
+      /** One row per item of @p values (scalars: 1-D dataset, tensors: N x d); @p units, if
+       *  given, as the dataset's string attribute "units" (SI; "1": a number without unit). */
       template <typename T>
       void
-      write_rows(const hid_t group, const std::string &name, const std::vector<T> &values) const
+      write_rows(const hid_t group, const std::string &name, const std::vector<T> &values,
+                 const std::string &units = "") const
       {
         using Scalar = typename Row<T>::Scalar;
         std::vector<Scalar> buffer(values.size() * Row<T>::n_columns);
         for (std::size_t i = 0; i < values.size(); ++i)
           Row<T>::to_buffer(values[i], &buffer[i * Row<T>::n_columns]);
-        write_dataset(group, name, shape_of_rows<T>(values.size()), buffer);
+        write_dataset(group, name, shape_of_rows<T>(values.size()), buffer, units);
       }
 
       template <typename Scalar>

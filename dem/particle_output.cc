@@ -125,7 +125,11 @@ namespace DEM
         fixed.push_back(particles.fixed[i]);
       }
 
+    std::vector<double> diameter(particles.radius);
+    for (double &d : diameter)
+      d *= 2.;
     grid.point_data = {{"radius", 1, particles.radius},
+                       {"diameter", 1, std::move(diameter)},
                        {"velocity", 3, std::move(velocity)},
                        {"angular_velocity", 3, std::move(angular_velocity)},
                        {"force", 3, std::move(force)},
@@ -140,32 +144,81 @@ namespace DEM
 
   template <int dim>
   void
-  write_bonds_vtu(const std::string &filename, const ParticleStore<dim> &particles, const BondStore<dim> &bonds)
+  write_bonds_vtu(const std::string &          filename,
+                  const ParticleStore<dim> &   particles,
+                  const BondStore<dim> &       bonds,
+                  const std::vector<Material> &materials,
+                  const double                 thickness)
   {
     VtuGrid grid;
     grid.points.reserve(3 * particles.size());
     for (std::size_t i = 0; i < particles.size(); ++i)
       append_3d<dim>(particles.position[i], grid.points);
 
-    std::vector<std::int64_t> status, index;
-    std::vector<double>       opening, max_opening;
+    std::vector<std::int64_t> status, index, id_a, id_b;
+    std::vector<double>       opening, max_opening, tension, shear, moment, damage;
     for (std::size_t i = 0; i < bonds.size(); ++i)
       {
         const Bond<dim> &bond = bonds[i];
         if (bond.state.status == BondStatus::broken)
           continue;
         check_bond_indices(filename, particles, bonds, i);
+        const std::uint32_t material = particles.material[bond.a];
+        AssertThrow(material < materials.size(),
+                    ExcMessage("Output file '" + filename + "': particle " + std::to_string(bond.a) +
+                               " has material " + std::to_string(material) + ", but the table has " +
+                               std::to_string(materials.size()) + " materials; pass the simulation's material table."));
+        const BondMaterial &m = materials[material].bond;
+        const BondGeometry  g = bond_geometry<dim>(m, particles.radius[bond.a], particles.radius[bond.b], thickness);
         grid.add_cell(VtkCellType::line, {bond.a, bond.b});
         status.push_back(static_cast<std::int64_t>(bond.state.status));
         opening.push_back(bond.state.opening);
         max_opening.push_back(bond.state.max_opening);
+        tension.push_back(bond_tension<dim>(m, g, bond.state));
+        append_3d<dim>(bond.state.shear_force, shear);
+        append_angular_3d(bond.state.moment, moment);
+        const double w = bond.state.max_opening;
+        damage.push_back(w > 0. ? std::clamp(1. - envelope_tension(m, g, w) / (g.k_normal * w), 0., 1.) : 0.);
+        id_a.push_back(static_cast<std::int64_t>(particles.id[bond.a]));
+        id_b.push_back(static_cast<std::int64_t>(particles.id[bond.b]));
         index.push_back(static_cast<std::int64_t>(i));
       }
 
-    grid.cell_data = {{"status", 1, std::move(status)},
-                      {"opening", 1, std::move(opening)},
-                      {"max_opening", 1, std::move(max_opening)},
-                      {"bond", 1, std::move(index)}};
+    grid.cell_data = {{"status", 1, std::move(status)},       {"opening", 1, std::move(opening)},
+                      {"max_opening", 1, std::move(max_opening)}, {"tension", 1, std::move(tension)},
+                      {"shear_force", 3, std::move(shear)},   {"moment", 3, std::move(moment)},
+                      {"damage", 1, std::move(damage)},       {"id_a", 1, std::move(id_a)},
+                      {"id_b", 1, std::move(id_b)},           {"bond", 1, std::move(index)}};
+    write_vtu(filename, grid);
+  }
+
+
+
+  template <int dim>
+  void
+  write_contacts_vtu(const std::string &                   filename,
+                     const ParticleStore<dim> &            particles,
+                     const std::vector<ContactForce<dim>> &contacts)
+  {
+    VtuGrid grid;
+    grid.points.reserve(3 * particles.size());
+    for (std::size_t i = 0; i < particles.size(); ++i)
+      append_3d<dim>(particles.position[i], grid.points);
+    std::vector<double> normal, shear, magnitude;
+    for (const ContactForce<dim> &c : contacts)
+      {
+        AssertThrow(c.a < particles.size() && c.b < particles.size(),
+                    ExcMessage("Output file '" + filename + "': a contact refers to particle " +
+                               std::to_string(std::max(c.a, c.b)) + ", but there are " +
+                               std::to_string(particles.size()) + " particles."));
+        grid.add_cell(VtkCellType::line, {c.a, c.b});
+        normal.push_back(c.normal);
+        append_3d<dim>(c.shear, shear);
+        magnitude.push_back(std::sqrt(c.normal * c.normal + c.shear.norm_square()));
+      }
+    grid.cell_data = {{"normal_force", 1, std::move(normal)},
+                      {"shear_force", 3, std::move(shear)},
+                      {"force", 1, std::move(magnitude)}};
     write_vtu(filename, grid);
   }
 
@@ -229,9 +282,15 @@ namespace DEM
   template void
   write_particles_vtu<3>(const std::string &, const ParticleStore<3> &, const std::vector<VtuField> &);
   template void
-  write_bonds_vtu<2>(const std::string &, const ParticleStore<2> &, const BondStore<2> &);
+  write_bonds_vtu<2>(const std::string &, const ParticleStore<2> &, const BondStore<2> &,
+                     const std::vector<Material> &, const double);
   template void
-  write_bonds_vtu<3>(const std::string &, const ParticleStore<3> &, const BondStore<3> &);
+  write_bonds_vtu<3>(const std::string &, const ParticleStore<3> &, const BondStore<3> &,
+                     const std::vector<Material> &, const double);
+  template void
+  write_contacts_vtu<2>(const std::string &, const ParticleStore<2> &, const std::vector<ContactForce<2>> &);
+  template void
+  write_contacts_vtu<3>(const std::string &, const ParticleStore<3> &, const std::vector<ContactForce<3>> &);
   template void
   write_cracks_vtu<2>(const std::string &,
                       const ParticleStore<2> &,

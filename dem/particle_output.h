@@ -6,6 +6,7 @@
 #pragma once
 
 #include <dem/bonds.h>
+#include <dem/contact_law.h>
 #include <dem/material.h>
 #include <dem/particles.h>
 #include <dem/vtu_writer.h>
@@ -17,7 +18,7 @@ namespace DEM
 {
   /**
    * One VTK_VERTEX per particle at its centre.  Point data: radius (m),
-   * velocity (m/s), angular_velocity (rad/s), force (N), id, material, fixed,
+   * diameter (m), velocity (m/s), angular_velocity (rad/s), force (N), id, material, fixed,
    * followed by @p extra_point_fields (one tuple per particle each, e.g. a
    * per-particle stress or the number of broken bonds).
    *
@@ -32,11 +33,37 @@ namespace DEM
   /**
    * Every intact or softening bond as a VTK_LINE between the two particle
    * centres (points: all particle centres).  Cell data: status (0 intact,
-   * 1 softening), opening (m), max_opening (m), bond (index into @p bonds).
+   * 1 softening), opening (m), max_opening (m), the bond law's forces on
+   * particle b — tension T (N, tension positive, bond_tension()), shear_force
+   * (3 components, N) and moment (3 components, N m; 2D: (0, 0, M)) — damage
+   * (the secant stiffness lost: 1 − T_env(w_max)/(k_n w_max), 0 while the
+   * opening has stayed below the softening onset, → 1 at the break opening),
+   * id_a and id_b (particle ids), bond (index into @p bonds).  Forces are the
+   * bond's own, not weighted by a bridging weight.
+   *
+   * @param[in] materials material table indexed by ParticleStore::material (the
+   *            bond takes particle a's)
+   * @param[in] thickness 2D out-of-plane thickness, m (ignored in 3D)
    */
   template <int dim>
   void
-  write_bonds_vtu(const std::string &filename, const ParticleStore<dim> &particles, const BondStore<dim> &bonds);
+  write_bonds_vtu(const std::string &          filename,
+                  const ParticleStore<dim> &   particles,
+                  const BondStore<dim> &       bonds,
+                  const std::vector<Material> &materials,
+                  const double                 thickness);
+
+  /**
+   * The contact network (force chains): every touching particle–particle
+   * contact as a VTK_LINE between the two centres (points: all particle
+   * centres).  Cell data: normal_force (N, compression positive), shear_force
+   * (3 components, N), force (magnitude, N).
+   */
+  template <int dim>
+  void
+  write_contacts_vtu(const std::string &                   filename,
+                     const ParticleStore<dim> &            particles,
+                     const std::vector<ContactForce<dim>> &contacts);
 
   /**
    * Every broken bond as a crack surface through the current contact point

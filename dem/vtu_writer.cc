@@ -2,6 +2,9 @@
 
 #include <dem/vtu_writer.h>
 
+#include <zlib.h>
+
+#include <algorithm>
 #include <charconv>
 #include <cstring>
 #include <filesystem>
@@ -106,35 +109,81 @@ namespace DEM
       return "UInt8";
     }
 
+    /** Uncompressed size of the blocks of a compressed array (VTK's default). */
+    constexpr std::size_t compression_block_size = 1u << 15;
+
     /**
-     * One inline binary DataArray: base64 of [UInt64 byte count][raw bytes],
-     * encoded as one stream (VTK's layout for uncompressed data).
+     * The base64 text of one inline binary DataArray of @p n_bytes bytes.
+     * Uncompressed: base64 of [UInt64 byte count][raw bytes], one stream (VTK's
+     * layout for uncompressed data).  zlib: the data cut into blocks of
+     * compression_block_size bytes (the last one shorter), each compressed
+     * with zlib's compress2(); the header [n_blocks, block size, size of the
+     * last block, compressed size of each block] (UInt64) is encoded as one
+     * base64 stream and the concatenated compressed blocks as a second one,
+     * written one after the other (VTK's vtkZLibDataCompressor layout).
      */
+    std::string
+    encoded_array(const void *data, const std::uint64_t n_bytes, const VtuCompression compression,
+                  const std::string &filename)
+    {
+      if (compression == VtuCompression::none)
+        {
+          std::vector<char> block(sizeof(n_bytes) + n_bytes);
+          std::memcpy(block.data(), &n_bytes, sizeof(n_bytes));
+          if (n_bytes > 0)
+            std::memcpy(block.data() + sizeof(n_bytes), data, n_bytes);
+          return internal::base64_encode(block.data(), block.size());
+        }
+      const std::uint64_t n_blocks = (n_bytes + compression_block_size - 1) / compression_block_size;
+      std::vector<std::uint64_t> header(3 + n_blocks, 0);
+      header[0] = n_blocks;
+      header[1] = compression_block_size;
+      header[2] = n_blocks == 0 ? 0 : n_bytes - (n_blocks - 1) * compression_block_size;
+      std::vector<unsigned char> compressed(n_blocks == 0 ? 0 : n_blocks * compressBound(compression_block_size));
+      std::size_t                used  = 0;
+      const auto *               bytes = static_cast<const unsigned char *>(data);
+      for (std::uint64_t b = 0; b < n_blocks; ++b)
+        {
+          const std::size_t size = b + 1 < n_blocks ? compression_block_size : header[2];
+          uLongf            out  = compressBound(size);
+          const int         code = compress2(compressed.data() + used, &out, bytes + b * compression_block_size, size,
+                                             Z_BEST_SPEED);
+          AssertThrow(code == Z_OK,
+                      ExcMessage("VTU file '" + filename + "': zlib failed to compress a data block (code " +
+                                 std::to_string(code) + "); set the output uncompressed."));
+          header[3 + b] = out;
+          used += out;
+        }
+      return internal::base64_encode(header.data(), header.size() * sizeof(std::uint64_t)) +
+             internal::base64_encode(compressed.data(), used);
+    }
+
+    /** One inline binary DataArray (see encoded_array()). */
     template <typename T>
     void
     write_data_array(std::ostream &        out,
                      const std::string &   name,
                      const unsigned int    n_components,
                      const std::vector<T> &values,
-                     const std::string &   indent)
+                     const std::string &   indent,
+                     const VtuCompression  compression,
+                     const std::string &   filename)
     {
-      const std::uint64_t  n_bytes = values.size() * sizeof(T);
-      std::vector<char>    block(sizeof(n_bytes) + n_bytes);
-      std::memcpy(block.data(), &n_bytes, sizeof(n_bytes));
-      if (n_bytes > 0)
-        std::memcpy(block.data() + sizeof(n_bytes), values.data(), n_bytes);
-
       out << indent << "<DataArray type=\"" << vtk_type_name<T>() << "\" Name=\"" << xml_escape(name)
           << "\" NumberOfComponents=\"" << n_components << "\" format=\"binary\">\n"
-          << indent << "  " << internal::base64_encode(block.data(), block.size()) << '\n'
+          << indent << "  " << encoded_array(values.data(), values.size() * sizeof(T), compression, filename) << '\n'
           << indent << "</DataArray>\n";
     }
 
     void
-    write_field(std::ostream &out, const VtuField &field, const std::string &indent)
+    write_field(std::ostream &out, const VtuField &field, const std::string &indent, const VtuCompression compression,
+                const std::string &filename)
     {
-      std::visit([&](const auto &values) { write_data_array(out, field.name, field.n_components, values, indent); },
-                 field.values);
+      std::visit(
+        [&](const auto &values) {
+          write_data_array(out, field.name, field.n_components, values, indent, compression, filename);
+        },
+        field.values);
     }
 
     std::size_t
@@ -248,7 +297,7 @@ namespace DEM
   }
 
   void
-  write_vtu(const std::string &filename, const VtuGrid &grid)
+  write_vtu(const std::string &filename, const VtuGrid &grid, const VtuCompression compression)
   {
     check_grid(grid, filename);
 
@@ -259,27 +308,28 @@ namespace DEM
 
     out << "<?xml version=\"1.0\"?>\n"
         << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\""
-        << (little_endian() ? "LittleEndian" : "BigEndian") << "\" header_type=\"UInt64\">\n"
+        << (little_endian() ? "LittleEndian" : "BigEndian") << "\" header_type=\"UInt64\""
+        << (compression == VtuCompression::zlib ? " compressor=\"vtkZLibDataCompressor\"" : "") << ">\n"
         << "  <UnstructuredGrid>\n"
         << "    <Piece NumberOfPoints=\"" << grid.n_points() << "\" NumberOfCells=\"" << grid.n_cells() << "\">\n";
 
     const std::string indent = "        ";
     out << "      <PointData>\n";
     for (const VtuField &field : grid.point_data)
-      write_field(out, field, indent);
+      write_field(out, field, indent, compression, filename);
     out << "      </PointData>\n";
     out << "      <CellData>\n";
     for (const VtuField &field : grid.cell_data)
-      write_field(out, field, indent);
+      write_field(out, field, indent, compression, filename);
     out << "      </CellData>\n";
 
     out << "      <Points>\n";
-    write_data_array(out, "Points", 3, grid.points, indent);
+    write_data_array(out, "Points", 3, grid.points, indent, compression, filename);
     out << "      </Points>\n";
     out << "      <Cells>\n";
-    write_data_array(out, "connectivity", 1, grid.connectivity, indent);
-    write_data_array(out, "offsets", 1, grid.offsets, indent);
-    write_data_array(out, "types", 1, grid.types, indent);
+    write_data_array(out, "connectivity", 1, grid.connectivity, indent, compression, filename);
+    write_data_array(out, "offsets", 1, grid.offsets, indent, compression, filename);
+    write_data_array(out, "types", 1, grid.types, indent, compression, filename);
     out << "      </Cells>\n";
     out << "    </Piece>\n"
         << "  </UnstructuredGrid>\n"
@@ -297,6 +347,18 @@ namespace DEM
   PvdCollection::add(const double time, const std::string &data_file)
   {
     datasets.emplace_back(time, data_file);
+    write();
+  }
+
+  void
+  PvdCollection::set(const double time, const std::string &data_file)
+  {
+    datasets.erase(std::remove_if(datasets.begin(), datasets.end(),
+                                  [&](const auto &entry) { return entry.second == data_file; }),
+                   datasets.end());
+    const auto at = std::upper_bound(datasets.begin(), datasets.end(), time,
+                                     [](const double t, const auto &entry) { return t < entry.first; });
+    datasets.emplace(at, time, data_file);
     write();
   }
 

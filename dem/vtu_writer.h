@@ -3,10 +3,11 @@
  * A small writer of VTK XML UnstructuredGrid files (.vtu) and ParaView
  * collections (.pvd), without any external library.
  *
- * Data arrays are written "binary" inline: each array is the base64 encoding
- * of a UInt64 byte count followed by the raw little/big-endian bytes (the
- * file's byte_order), as VTK itself writes uncompressed data
- * (`header_type="UInt64"`).  ParaView and VTK >= 6 read these files.
+ * Data arrays are written "binary" inline (`header_type="UInt64"`), zlib-compressed
+ * by default in VTK's vtkZLibDataCompressor layout (blocks of 32 KiB, zlib level 1:
+ * a 2D particle frame shrinks to about half), or uncompressed: the base64 encoding
+ * of a UInt64 byte count followed by the raw little/big-endian bytes (the file's
+ * byte_order).  ParaView and VTK >= 6 read both.
  */
 #pragma once
 
@@ -76,13 +77,20 @@ namespace DEM
     add_cell(const VtkCellType type, const std::vector<std::int64_t> &point_indices);
   };
 
+  /** How write_vtu() stores the data arrays. */
+  enum class VtuCompression
+  {
+    none, ///< raw bytes, base64
+    zlib  ///< vtkZLibDataCompressor blocks, base64
+  };
+
   /**
    * Write @p grid to @p filename (.vtu).  Throws dealii::ExcMessage if the
    * grid is inconsistent (a field of the wrong length, a cell referring to a
    * missing point) or the file cannot be written.
    */
   void
-  write_vtu(const std::string &filename, const VtuGrid &grid);
+  write_vtu(const std::string &filename, const VtuGrid &grid, const VtuCompression compression = VtuCompression::zlib);
 
   /**
    * A ParaView collection (.pvd) listing one data file per output time.  The
@@ -103,6 +111,10 @@ namespace DEM
      */
     void
     add(const double time, const std::string &data_file);
+    /** Add @p data_file at @p time in time order (after entries of the same time),
+     *  replacing an entry of the same file, and rewrite the .pvd. */
+    void
+    set(const double time, const std::string &data_file);
 
     const std::string &
     filename() const

@@ -55,12 +55,20 @@ namespace Scenes
     std::vector<int>    crack_type;       ///< per bond: -1 intact, else DEM::BondEventType of its break
     std::vector<double> event_annotation; ///< (displacement, load) per event
     std::vector<double> frames;           ///< (time, step) per VTU frame
+    /** (time, step, label: 0 first break, 1 failure load) per VTU frame of a moment */
+    std::vector<double> moment_frames;
+    /** step of the last capture of the frame at the failure load (a new maximum, at most one
+     *  capture per Output/Statistics interval), + 1; 0: none */
+    std::uint64_t       peak_frame_capture = 0;
 
     // --- this process only ---
     bool                              resumed     = false;
     bool                              spin_warned = false;
     std::unique_ptr<CrackSpanTracker> span;
     std::unique_ptr<VtuFrames<dim>>   vtu;
+    /** the frame at the newest maximum before failure, not yet written (written when the
+     *  failure is declared, at a checkpoint and at the end) */
+    std::unique_ptr<FrameData<dim>>   peak_frame;
     CsvWriter                         events; ///< events.csv (opened on rank 0 only: the others write nothing)
     std::chrono::steady_clock::time_point t_run;
     double                            last_print = 0.;
@@ -105,6 +113,7 @@ namespace Scenes
       f("packing_mean_coordination", s.result.packing.mean_coordination);
       f("packing_floater_fraction", s.result.packing.floater_fraction);
       f("peak_contact_load", s.result.peak_contact_load);
+      f("peak_frame_capture", s.peak_frame_capture);
     }
 
     /** The columns of a statistics row, by name: f(name, member) for each. */

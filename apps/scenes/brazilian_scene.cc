@@ -437,6 +437,7 @@ namespace Scenes
     loop.rim_speed        = DEM::state_array(x, "rim_speed", result.records.size());
     loop.event_annotation = DEM::state_array(x, "event_annotation", 2 * loop.n_events_done);
     loop.frames           = DEM::state_array(x, "frames");
+    loop.moment_frames    = DEM::state_array(x, "moment_frames");
     top_    = 0;
     bottom_ = 1;
     // the FE parts: rebuilt from the parameters, their state from the checkpoint
@@ -480,6 +481,8 @@ namespace Scenes
     x["rim_speed"]        = loop.rim_speed;
     x["event_annotation"] = loop.event_annotation;
     x["frames"]           = loop.frames;
+    write_moment_frame(loop, 1); // a resumed run has the frame at the peak so far
+    x["moment_frames"]    = loop.moment_frames;
     if (platens_)
       platens_->save_state(x);
     if (hybrid_)
@@ -526,9 +529,12 @@ namespace Scenes
     const auto &frames = loop.frames;
     if (prm_.write_vtu && DEM::is_output_rank())
       {
-        loop.vtu = std::make_unique<VtuFrames<dim>>(dir);
+        loop.vtu = std::make_unique<VtuFrames<dim>>(dir, a.materials(), a.settings().thickness);
         for (std::size_t k = 0; k + 1 < frames.size(); k += 2)
           loop.vtu->add_existing(frames[k], static_cast<std::uint64_t>(frames[k + 1]));
+        for (std::size_t k = 0; k + 2 < loop.moment_frames.size(); k += 3)
+          loop.vtu->add_existing(loop.moment_frames[k], static_cast<std::uint64_t>(loop.moment_frames[k + 1]),
+                                 loop.moment_frames[k + 2] == 0. ? "first_break" : "peak");
         std::vector<double> times; // of the frames before a resume: the FE parts wrote one each
         for (std::size_t k = 0; k + 1 < frames.size(); k += 2)
           times.push_back(frames[k]);
@@ -566,6 +572,28 @@ namespace Scenes
       platens_->write_vtu(prm_.output_directory, a.time());
     if (hybrid_)
       hybrid_->write_vtu(prm_.output_directory, a.time());
+  }
+
+  template <int dim>
+  void
+  BrazilianScene<dim>::write_moment_frame(Loop &loop, const int label)
+  {
+    if (!loop.vtu || (label == 1 && !loop.peak_frame))
+      return;
+    const auto t_vtu = std::chrono::steady_clock::now();
+    if (label == 0)
+      loop.vtu->write(VtuFrames<dim>::capture(assembly_, loop.crack_type), "first_break");
+    else
+      loop.vtu->write(*loop.peak_frame, "peak");
+    const double time = label == 0 ? assembly_.time() : loop.peak_frame->time;
+    const double step = label == 0 ? assembly_.step_number() : loop.peak_frame->step;
+    loop.peak_frame.reset();
+    auto &m = loop.moment_frames;
+    for (std::size_t k = 0; k + 2 < m.size(); k += 3)
+      if (m[k + 2] == label)
+        m.erase(m.begin() + k, m.begin() + k + 3);
+    m.insert(m.end(), {time, step, static_cast<double>(label)});
+    loop.time_vtu += seconds_since(t_vtu);
   }
 
   template <int dim>
@@ -629,6 +657,7 @@ namespace Scenes
     // annotate new events with the current load and displacement
     const auto &ev         = a.events();
     const bool  new_events = loop.n_events_done < ev.size();
+    const bool  unbroken   = loop.broken_now == 0;
     for (; loop.n_events_done < ev.size(); ++loop.n_events_done)
       {
         const auto &e = ev[loop.n_events_done];
@@ -645,6 +674,8 @@ namespace Scenes
       }
     if (new_events)
       loop.events.flush(); // a bond event shows in events.csv as it happens (a few hundred in a run)
+    if (unbroken && loop.broken_now > 0)
+      write_moment_frame(loop, 0);
     // elastic platens: the load on the disk (contact forces), beside the back-face reaction
     loop.contact_load = platens_ ? 0.5 * (platens_->contact_load(true) + platens_->contact_load(false)) : loop.load;
     if (platens_)
@@ -661,6 +692,16 @@ namespace Scenes
         loop.peak_step        = a.step_number();
         loop.peak_time        = a.time();
         result.broken_at_peak = loop.broken_now;
+        // the frame at the failure load: the state at the newest maximum, captured at most once per
+        // statistics interval (a capture costs about one force evaluation: 1 % of the steps)
+        if (loop.vtu && (loop.peak_frame_capture == 0 ||
+                         a.step_number() + 1 >= loop.peak_frame_capture + prm_.statistics_interval))
+          {
+            const auto t_vtu        = std::chrono::steady_clock::now();
+            loop.peak_frame         = std::make_unique<FrameData<dim>>(VtuFrames<dim>::capture(a, loop.crack_type));
+            loop.peak_frame_capture = a.step_number() + 1;
+            loop.time_vtu += seconds_since(t_vtu);
+          }
       }
   }
 
@@ -705,6 +746,7 @@ namespace Scenes
       {
         loop.failure_declared = true;
         loop.failure_step     = static_cast<std::int64_t>(a.step_number());
+        write_moment_frame(loop, 1);
       }
     // the load has fallen when the disk carries less too: the back face of an undamped elastic
     // platen rings after a break under it (a stress wave through the steel, a few dozen steps,

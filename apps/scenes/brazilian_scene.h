@@ -273,6 +273,10 @@ namespace Scenes
     add_record(Loop &loop, const std::array<double, 4> &pl);
     void
     write_frame(Loop &loop);
+    /** The VTU frame of a moment: label 0 the first break (now), 1 the failure load (the
+     *  pending capture, if any). */
+    void
+    write_moment_frame(Loop &loop, const int label);
     void
     write_checkpoint(Loop &loop);
     void

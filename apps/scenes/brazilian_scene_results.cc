@@ -37,6 +37,7 @@ namespace Scenes
     loop.disp_end     = pl_end[0] + pl_end[1];
     add_record(loop, pl_end);
     write_frame(loop);
+    write_moment_frame(loop, 1);
     result.wall_time            = loop.wall_time_before + seconds_since(loop.t_run);
     result.timings = {{"genesis (this process)", result.genesis_wall_time},
                       {"time steps", loop.time_stepping},
@@ -192,23 +193,36 @@ namespace Scenes
         }
       series.write(dir, dim, {{"diameter_m", D}, {"thickness_m", t}}, [&](DEM::internal::hdf5::Writer &out) {
         const hid_t                   e = out.create_group("events");
-        std::vector<double>           time, radius;
+        std::vector<double>           time, radius, disp, load;
         std::vector<std::uint8_t>     type;
+        std::vector<std::uint64_t>    step, id_a, id_b;
         std::vector<DEM::Vector<dim>> position, normal;
-        for (const auto &ev : a.events())
+        for (std::size_t k = 0; k < a.events().size(); ++k)
           {
+            const auto &ev = a.events()[k];
+            step.push_back(ev.step);
             time.push_back(ev.time);
             radius.push_back(ev.radius);
             type.push_back(static_cast<std::uint8_t>(ev.type));
             position.push_back(ev.position);
             normal.push_back(ev.normal);
+            id_a.push_back(ev.id_a);
+            id_b.push_back(ev.id_b);
+            disp.push_back(2 * k + 1 < loop.event_annotation.size() ? loop.event_annotation[2 * k] : NAN);
+            load.push_back(2 * k + 1 < loop.event_annotation.size() ? loop.event_annotation[2 * k + 1] : NAN);
           }
-        out.write_rows(e, "time_s", time);
-        out.write_rows(e, "type", type); // 0 soft_onset, 1 break_tensile, 2 break_shear
-        out.write_rows(e, "position_m", position);
-        out.write_rows(e, "normal", normal);
-        out.write_rows(e, "bond_radius_m", radius);
-        out.write_rows(e, "platen_displacement_and_load", loop.event_annotation);
+        // the columns of events.csv, with their units
+        out.write_rows(e, "step", step, "1");
+        out.write_rows(e, "time_s", time, "s");
+        out.write_rows(e, "type", type, "1"); // 0 soft_onset, 1 break_tensile, 2 break_shear
+        out.write_attribute(e, "type_codes", std::string("0 soft_onset, 1 break_tensile, 2 break_shear"));
+        out.write_rows(e, "position_m", position, "m");
+        out.write_rows(e, "normal", normal, "1");
+        out.write_rows(e, "bond_radius_m", radius, "m");
+        out.write_rows(e, "id_a", id_a, "1");
+        out.write_rows(e, "id_b", id_b, "1");
+        out.write_rows(e, "platen_displacement_m", disp, "m");
+        out.write_rows(e, "load_N", load, "N");
         H5Gclose(e); // an open group keeps the file open: a second run in this process could not rewrite it
       });
     }
@@ -235,6 +249,15 @@ namespace Scenes
       s.add("nominal_strength_Pa", result.nominal_strength);
       s.add("platen_displacement_at_peak_m", result.displacement_at_peak);
       s.add("peak_step", static_cast<std::size_t>(loop.peak_step)); // the step of P_f
+      // the VTU frames of the moments (vtu/*_peak.vtu, vtu/*_first_break.vtu): their steps, -1 if none
+      for (const auto &[label, key] : {std::pair{0., "vtu_first_break_step"}, std::pair{1., "vtu_peak_step"}})
+        {
+          std::int64_t step = -1;
+          for (std::size_t k = 0; k + 2 < loop.moment_frames.size(); k += 3)
+            if (loop.moment_frames[k + 2] == label)
+              step = static_cast<std::int64_t>(loop.moment_frames[k + 1]);
+          s.add(key, step);
+        }
       s.add("failure_load_rule", result.failure_load_rule);
       s.add("global_peak_load_N", result.global_peak_load);
       s.add("platen_displacement_at_global_peak_m", result.displacement_at_global_peak);

@@ -412,7 +412,7 @@ namespace Scenes
     L.us.reserve(L.gauge.particles.size());
     if (sp.write_vtu)
       {
-        L.vtu = std::make_unique<VtuFrames<dim>>(dir);
+        L.vtu = std::make_unique<VtuFrames<dim>>(dir, a.materials(), a.settings().thickness);
         for (std::size_t k = 0; k + 1 < L.frames.size(); k += 2)
           L.vtu->add_existing(L.frames[k], static_cast<std::uint64_t>(L.frames[k + 1]));
       }

@@ -702,7 +702,7 @@ namespace Scenes
       r.profile.push_back(dem_circle_point(a, h, on_loaded, rho, R, r.measurement_radius));
     if (sp.write_vtu)
       {
-        VtuFrames<2> vtu(sp.output_directory);
+        VtuFrames<2> vtu(sp.output_directory, a.materials(), a.settings().thickness);
         vtu.write(a, std::vector<int>(a.bonds.size(), -1));
       }
     return r;
@@ -846,7 +846,7 @@ namespace Scenes
       }
     if (sp.write_vtu)
       {
-        VtuFrames<2> vtu(sp.output_directory);
+        VtuFrames<2> vtu(sp.output_directory, a.materials(), a.settings().thickness);
         vtu.write(a, std::vector<int>(a.bonds.size(), -1));
         const std::string   record = fe.write_vtu(sp.output_directory + "/vtu", "far_field", 0);
         DEM::PvdCollection pvd(sp.output_directory + "/far_field.pvd");

@@ -148,6 +148,18 @@ namespace Scenes
     n_cells_ = 0;
   }
 
+  std::string
+  TimeSeries::units_of(const std::string &name)
+  {
+    const auto ends_with = [&](const std::string &tail) {
+      return name.size() > tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+    };
+    for (const char *u : {"_m_s", "_Pa", "_N", "_J", "_m", "_s"})
+      if (ends_with(u))
+        return std::string(u) == "_m_s" ? "m/s" : std::string(u + 1);
+    return "1";
+  }
+
   void
   TimeSeries::write(const std::string &dir, const int dimension,
                     const std::vector<std::pair<std::string, double>> &attributes,
@@ -170,7 +182,7 @@ namespace Scenes
       out.write_attribute(out.root(), a.first, a.second);
     const hid_t group = out.create_group("statistics");
     for (const auto &name : names_)
-      out.write_rows(group, name, column(name));
+      out.write_rows(group, name, column(name), units_of(name));
     H5Gclose(group);
     if (more)
       more(out);
@@ -179,19 +191,25 @@ namespace Scenes
 
   // ----------------------------------------------------------------- VTU
   template <int dim>
-  VtuFrames<dim>::VtuFrames(const std::string &dir)
+  VtuFrames<dim>::VtuFrames(const std::string &dir, const std::vector<DEM::Material> &materials,
+                            const double thickness)
     : dir_(dir)
+    , materials_(materials)
+    , thickness_(thickness)
   {
     ensure_output_directory(dir + "/vtu");
     particles_ = std::make_unique<DEM::PvdCollection>(dir + "/particles.pvd");
     bonds_     = std::make_unique<DEM::PvdCollection>(dir + "/bonds.pvd");
     cracks_    = std::make_unique<DEM::PvdCollection>(dir + "/cracks.pvd");
+    contacts_  = std::make_unique<DEM::PvdCollection>(dir + "/contacts.pvd");
   }
 
   template <int dim>
   std::string
-  VtuFrames<dim>::frame_name(const std::string &kind, const std::uint64_t step)
+  VtuFrames<dim>::frame_name(const std::string &kind, const std::uint64_t step, const std::string &label)
   {
+    if (!label.empty())
+      return "vtu/" + kind + "_" + label + ".vtu";
     char name[64];
     std::snprintf(name, sizeof(name), "%08llu", static_cast<unsigned long long>(step));
     return "vtu/" + kind + "_" + name + ".vtu";
@@ -199,35 +217,49 @@ namespace Scenes
 
   template <int dim>
   void
-  VtuFrames<dim>::add_existing(const double time, const std::uint64_t step)
+  VtuFrames<dim>::add_existing(const double time, const std::uint64_t step, const std::string &label)
   {
-    particles_->add(time, frame_name("particles", step));
-    bonds_->add(time, frame_name("bonds", step));
-    cracks_->add(time, frame_name("cracks", step));
+    particles_->set(time, frame_name("particles", step, label));
+    bonds_->set(time, frame_name("bonds", step, label));
+    cracks_->set(time, frame_name("cracks", step, label));
+    contacts_->set(time, frame_name("contacts", step, label));
+  }
+
+  template <int dim>
+  FrameData<dim>
+  VtuFrames<dim>::capture(const DEM::BondedAssembly<dim> &a, const std::vector<int> &crack_types)
+  {
+    return {a.time(), a.step_number(), a.particles, a.bonds, a.particle_stress(), a.contact_forces(), crack_types};
   }
 
   template <int dim>
   void
   VtuFrames<dim>::write(const DEM::BondedAssembly<dim> &a, const std::vector<int> &crack_types)
   {
-    const std::string p      = frame_name("particles", a.step_number());
-    const std::string b      = frame_name("bonds", a.step_number());
-    const std::string c      = frame_name("cracks", a.step_number());
-    const auto        stress = a.particle_stress();
-    DEM::VtuField     field;
+    write(capture(a, crack_types));
+  }
+
+  template <int dim>
+  void
+  VtuFrames<dim>::write(const FrameData<dim> &f, const std::string &label)
+  {
+    DEM::VtuField field;
     field.name         = "stress";
     field.n_components = 9;
     std::vector<double> values;
-    values.reserve(9 * stress.size());
-    for (const auto &s : stress)
+    values.reserve(9 * f.stress.size());
+    for (const auto &s : f.stress)
       for (unsigned int i = 0; i < 3; ++i)
         for (unsigned int j = 0; j < 3; ++j)
           values.push_back(i < dim && j < dim ? s[i][j] : 0.);
     field.values = std::move(values);
-    DEM::write_particles_vtu<dim>(dir_ + "/" + p, a.particles, {field});
-    DEM::write_bonds_vtu<dim>(dir_ + "/" + b, a.particles, a.bonds);
-    DEM::write_cracks_vtu<dim>(dir_ + "/" + c, a.particles, a.bonds, a.materials(), crack_types);
-    add_existing(a.time(), a.step_number());
+    DEM::write_particles_vtu<dim>(dir_ + "/" + frame_name("particles", f.step, label), f.particles, {field});
+    DEM::write_bonds_vtu<dim>(dir_ + "/" + frame_name("bonds", f.step, label), f.particles, f.bonds, materials_,
+                              thickness_);
+    DEM::write_cracks_vtu<dim>(dir_ + "/" + frame_name("cracks", f.step, label), f.particles, f.bonds, materials_,
+                               f.crack_types);
+    DEM::write_contacts_vtu<dim>(dir_ + "/" + frame_name("contacts", f.step, label), f.particles, f.contacts);
+    add_existing(f.time, f.step, label);
   }
 
   // ----------------------------------------------------------------- ETA

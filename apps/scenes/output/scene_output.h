@@ -174,7 +174,8 @@ namespace Scenes
   /**
    * A time series: named columns (SI units in the names, e.g. "time_s") and
    * rows of numbers.  write() produces DIR/statistics.csv (one row per record)
-   * and DIR/results.h5 with one dataset per column in the group /statistics.
+   * and DIR/results.h5 with one dataset per column in the group /statistics,
+   * each with its unit as the string attribute "units" (units_of()).
    */
   class TimeSeries
   {
@@ -200,6 +201,10 @@ namespace Scenes
     {
       return rows_[i];
     }
+    /** The SI unit of a column from its name's last part: _s s, _m m, _N N, _J J, _Pa Pa,
+     *  _m_s m/s; otherwise "1" (a count, a ratio, a strain). */
+    static std::string
+    units_of(const std::string &name);
     /** Index of column @p name. @throws if there is none. */
     std::size_t
     column_index(const std::string &name) const;
@@ -219,30 +224,59 @@ namespace Scenes
     std::vector<std::vector<double>> rows_;
   };
 
+  /** What a VTU frame shows of an assembly, captured at one step (to write it later:
+   *  the frame at the failure load is known only once the load has fallen). */
+  template <int dim>
+  struct FrameData
+  {
+    double                              time = 0.;
+    std::uint64_t                       step = 0;
+    DEM::ParticleStore<dim>             particles;
+    DEM::BondStore<dim>                 bonds;
+    std::vector<dealii::Tensor<2, dim>> stress; ///< Love–Weber, per particle
+    std::vector<DEM::ContactForce<dim>> contacts;
+    std::vector<int>                    crack_types;
+  };
+
   /**
    * VTU frames of an assembly: particles (with the Love–Weber stress),
-   * bonds and cracks into DIR/vtu/, collected by DIR/particles.pvd,
-   * DIR/bonds.pvd and DIR/cracks.pvd.
+   * bonds (with their forces and damage), cracks and the contact network into
+   * DIR/vtu/, collected by DIR/particles.pvd, DIR/bonds.pvd, DIR/cracks.pvd and
+   * DIR/contacts.pvd in time order.  Frames every N steps are named by their
+   * step (vtu/particles_00012000.vtu); frames of a moment (the first break, the
+   * failure load) by its label (vtu/particles_peak.vtu), written again if the
+   * moment moves (a later, higher peak candidate replaces the file and its
+   * collection entry).
    */
   template <int dim>
   class VtuFrames
   {
   public:
     /** @param[in] dir output directory (vtu/ is created in it) */
-    explicit VtuFrames(const std::string &dir);
-    /** Register an existing frame (after a resume) without writing it. */
+    VtuFrames(const std::string &dir, const std::vector<DEM::Material> &materials, const double thickness);
+    /** Register an existing frame (after a resume) without writing it; @p label empty:
+     *  a frame named by its step. */
     void
-    add_existing(const double time, const std::uint64_t step);
+    add_existing(const double time, const std::uint64_t step, const std::string &label = "");
     /** Write the frame of @p assembly now; @p crack_types as in DEM::write_cracks_vtu. */
     void
     write(const DEM::BondedAssembly<dim> &assembly, const std::vector<int> &crack_types);
-    /** Relative path of a frame file, e.g. vtu/particles_00000100.vtu. */
+    /** Capture what a frame of @p assembly shows now (copies; O(N)). */
+    static FrameData<dim>
+    capture(const DEM::BondedAssembly<dim> &assembly, const std::vector<int> &crack_types);
+    /** Write @p frame under @p label (empty: named by its step). */
+    void
+    write(const FrameData<dim> &frame, const std::string &label = "");
+    /** Relative path of a frame file, e.g. vtu/particles_00000100.vtu, or with a label
+     *  vtu/particles_peak.vtu. */
     static std::string
-    frame_name(const std::string &kind, const std::uint64_t step);
+    frame_name(const std::string &kind, const std::uint64_t step, const std::string &label = "");
 
   private:
     std::string                         dir_;
-    std::unique_ptr<DEM::PvdCollection> particles_, bonds_, cracks_;
+    std::vector<DEM::Material>          materials_;
+    double                              thickness_ = 1.;
+    std::unique_ptr<DEM::PvdCollection> particles_, bonds_, cracks_, contacts_;
   };
 
   /**

@@ -2,6 +2,7 @@
 #include <dem/vtu_writer.h>
 
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cctype>
@@ -115,22 +116,54 @@ namespace
     return {xml.substr(tag_begin, tag_end - tag_begin + 1), data};
   }
 
-  /** Decode a DataArray: check its UInt64 byte-count header, return the values. */
+  /** Decode a DataArray: check its UInt64 byte-count header (uncompressed) or
+   *  its block header and zlib blocks (the file's compressor
+   *  vtkZLibDataCompressor), return the values. */
   template <typename T>
   std::vector<T>
   decode_array(const std::string &xml, const std::string &name)
   {
-    const std::vector<unsigned char> bytes = base64_decode(data_array(xml, name).second);
-    std::uint64_t                    n_bytes = 0;
-    EXPECT_GE(bytes.size(), sizeof(n_bytes)) << name;
-    if (bytes.size() < sizeof(n_bytes))
-      return {};
-    std::memcpy(&n_bytes, bytes.data(), sizeof(n_bytes));
-    EXPECT_EQ(n_bytes, bytes.size() - sizeof(n_bytes)) << name << ": header and data length differ";
-    EXPECT_EQ(n_bytes % sizeof(T), 0u) << name;
-    std::vector<T> values(n_bytes / sizeof(T));
+    const std::string text = data_array(xml, name).second;
+    std::vector<unsigned char> data;
+    if (xml.find("compressor=\"vtkZLibDataCompressor\"") == std::string::npos)
+      {
+        const std::vector<unsigned char> bytes   = base64_decode(text);
+        std::uint64_t                    n_bytes = 0;
+        EXPECT_GE(bytes.size(), sizeof(n_bytes)) << name;
+        if (bytes.size() < sizeof(n_bytes))
+          return {};
+        std::memcpy(&n_bytes, bytes.data(), sizeof(n_bytes));
+        EXPECT_EQ(n_bytes, bytes.size() - sizeof(n_bytes)) << name << ": header and data length differ";
+        data.assign(bytes.begin() + sizeof(n_bytes), bytes.end());
+      }
+    else
+      {
+        // The header is its own base64 stream: 3 + n_blocks UInt64.
+        const std::vector<unsigned char> first = base64_decode(text.substr(0, 32)); // 24 bytes
+        std::uint64_t                    head[3];
+        std::memcpy(head, first.data(), sizeof(head));
+        const std::size_t header_bytes = 8 * (3 + head[0]);
+        const std::size_t header_chars = 4 * ((header_bytes + 2) / 3);
+        const std::vector<unsigned char> header_raw = base64_decode(text.substr(0, header_chars));
+        std::vector<std::uint64_t>       header(3 + head[0]);
+        std::memcpy(header.data(), header_raw.data(), header_bytes);
+        const std::vector<unsigned char> blocks = base64_decode(text.substr(header_chars));
+        std::size_t                      at     = 0;
+        for (std::uint64_t b = 0; b < header[0]; ++b)
+          {
+            uLongf size = b + 1 < header[0] ? header[1] : header[2];
+            std::vector<unsigned char> out(size);
+            EXPECT_EQ(uncompress(out.data(), &size, blocks.data() + at, header[3 + b]), Z_OK) << name << " block " << b;
+            EXPECT_EQ(size, b + 1 < header[0] ? header[1] : header[2]) << name << " block " << b;
+            at += header[3 + b];
+            data.insert(data.end(), out.begin(), out.end());
+          }
+        EXPECT_EQ(at, blocks.size()) << name << ": the compressed sizes do not add up to the data";
+      }
+    EXPECT_EQ(data.size() % sizeof(T), 0u) << name;
+    std::vector<T> values(data.size() / sizeof(T));
     if (!values.empty()) // memcpy from or to the null data() of an empty vector is undefined (UBSan)
-      std::memcpy(values.data(), bytes.data() + sizeof(n_bytes), values.size() * sizeof(T));
+      std::memcpy(values.data(), data.data(), values.size() * sizeof(T));
     return values;
   }
 
@@ -244,6 +277,40 @@ TEST(VtuWriter, ArraysDecodeToTheOriginalBytes)
   EXPECT_NE(data_array(xml, "radius").first.find("type=\"Float64\""), std::string::npos);
   EXPECT_NE(data_array(xml, "id").first.find("type=\"Int64\""), std::string::npos);
   EXPECT_NE(data_array(xml, "normal").first.find("NumberOfComponents=\"3\""), std::string::npos);
+}
+
+TEST(VtuWriter, CompressedArraysOfManyBlocksDecodeToTheUncompressedOnes)
+{
+  const Testing::TemporaryDirectory directory;
+  // 10^4 points: 240 kB of coordinates, 8 blocks of 32 KiB, the last one shorter.
+  VtuGrid                   grid;
+  std::vector<double>       radius;
+  std::vector<std::int64_t> id;
+  std::mt19937_64           random(3);
+  std::uniform_real_distribution<double> u(-1., 1.);
+  for (int i = 0; i < 10000; ++i)
+    {
+      grid.add_point(u(random), u(random), 0.);
+      grid.add_cell(VtkCellType::vertex, {i});
+      radius.push_back(1e-3);
+      id.push_back(i);
+    }
+  grid.point_data = {{"radius", 1, radius}, {"id", 1, id}};
+  write_vtu(directory.file("z.vtu"), grid);
+  write_vtu(directory.file("raw.vtu"), grid, VtuCompression::none);
+  const std::string z = read_file(directory.file("z.vtu")), raw = read_file(directory.file("raw.vtu"));
+  EXPECT_EQ(attribute(z, "compressor"), "vtkZLibDataCompressor");
+  EXPECT_EQ(attribute(raw, "compressor"), "<missing>");
+  for (const std::string name : {"Points", "radius"})
+    EXPECT_EQ(decode_array<double>(z, name), decode_array<double>(raw, name)) << name;
+  for (const std::string name : {"id", "connectivity", "offsets"})
+    EXPECT_EQ(decode_array<std::int64_t>(z, name), decode_array<std::int64_t>(raw, name)) << name;
+  EXPECT_EQ(decode_array<std::int64_t>(z, "id"), id);
+  EXPECT_EQ(decode_array<double>(z, "Points"), grid.points);
+  // Constant radii, counting ids and offsets compress to a small fraction; random
+  // coordinates hardly at all: the file must still be smaller.
+  EXPECT_LT(data_array(z, "radius").second.size(), data_array(raw, "radius").second.size() / 20);
+  EXPECT_LT(z.size(), raw.size());
 }
 
 TEST(VtuWriter, EmptyGridIsValid)
@@ -399,16 +466,28 @@ TYPED_TEST(ParticleOutput, ParticlesAreVerticesWithTheirData)
     }
 }
 
+namespace
+{
+  /** @p n particles of radius 1 mm in a row along x, touching. */
+  template <int dim>
+  ParticleStore<dim>
+  touching_row(const unsigned int n)
+  {
+    ParticleStore<dim> p;
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        Vector<dim> x;
+        x[0] = 2e-3 * i;
+        p.add(x, 1e-3, 2650., 0.02);
+      }
+    return p;
+  }
+} // namespace
+
 TYPED_TEST(ParticleOutput, BondsOutputSkipsBrokenOnes)
 {
-  constexpr int      dim = TestFixture::dim;
-  ParticleStore<dim> p;
-  for (unsigned int i = 0; i < 4; ++i)
-    {
-      Vector<dim> x;
-      x[0] = 2e-3 * i;
-      p.add(x, 1e-3, 2650., 0.02);
-    }
+  constexpr int            dim = TestFixture::dim;
+  const ParticleStore<dim> p   = touching_row<dim>(4);
   BondStore<dim> bonds(3);
   const BondStatus status[3] = {BondStatus::intact, BondStatus::broken, BondStatus::softening};
   for (unsigned int k = 0; k < 3; ++k)
@@ -419,8 +498,22 @@ TYPED_TEST(ParticleOutput, BondsOutputSkipsBrokenOnes)
       bonds[k].state.opening     = 1e-7 * k;
       bonds[k].state.max_opening = 2e-7 * k;
     }
+  // Bond 2 softening at the middle of the softening branch: default bond material
+  // (E = 50 GPa, sigma_c = 20 MPa, beta = 0.1, lambda = 1), R_a = R_b = 1 mm:
+  // u_c = sigma_c (R_a + R_b)/E = 0.8 um, u_f = u_c (1 + 1/beta) = 8.8 um, w = 4.8 um:
+  // T_env = T_max/2 (T_max = sigma_c A: 2D A = 2 R t = 4e-5 m^2 with t = 0.02 m, 800 N;
+  // 3D A = pi R^2, 20 pi N); secant damage 1 - T_env/(k_n w) = 1 - u_c/(2 w) = 11/12.
+  bonds[2].state.opening     = 4.8e-6;
+  bonds[2].state.max_opening = 4.8e-6;
+  bonds[2].state.shear_force[0] = 3.;
+  bonds[2].state.shear_force[1] = -4.;
+  if constexpr (dim == 2)
+    bonds[2].state.moment = 0.25;
+  else
+    bonds[2].state.moment[2] = 0.25;
+  const std::vector<Material> materials(1);
   const std::string filename = this->directory.file("bonds.vtu");
-  write_bonds_vtu(filename, p, bonds);
+  write_bonds_vtu(filename, p, bonds, materials, 0.02);
 
   const std::string xml = read_file(filename);
   EXPECT_EQ(attribute(xml, "NumberOfPoints"), "4");
@@ -429,8 +522,47 @@ TYPED_TEST(ParticleOutput, BondsOutputSkipsBrokenOnes)
   EXPECT_EQ(decode_array<std::int64_t>(xml, "connectivity"), (std::vector<std::int64_t>{0, 1, 2, 3}));
   EXPECT_EQ(decode_array<std::int64_t>(xml, "status"), (std::vector<std::int64_t>{0, 1}));
   EXPECT_EQ(decode_array<std::int64_t>(xml, "bond"), (std::vector<std::int64_t>{0, 2}));
-  EXPECT_EQ(decode_array<double>(xml, "opening"), (std::vector<double>{0., 2e-7}));
-  EXPECT_EQ(decode_array<double>(xml, "max_opening"), (std::vector<double>{0., 4e-7}));
+  EXPECT_EQ(decode_array<std::int64_t>(xml, "id_a"), (std::vector<std::int64_t>{0, 2}));
+  EXPECT_EQ(decode_array<std::int64_t>(xml, "id_b"), (std::vector<std::int64_t>{1, 3}));
+  EXPECT_EQ(decode_array<double>(xml, "opening"), (std::vector<double>{0., 4.8e-6}));
+  EXPECT_EQ(decode_array<double>(xml, "max_opening"), (std::vector<double>{0., 4.8e-6}));
+  const std::vector<double> tension = decode_array<double>(xml, "tension");
+  const std::vector<double> damage  = decode_array<double>(xml, "damage");
+  ASSERT_EQ(tension.size(), 2u);
+  ASSERT_EQ(damage.size(), 2u);
+  EXPECT_EQ(tension[0], 0.);
+  EXPECT_EQ(damage[0], 0.);
+  EXPECT_NEAR(tension[1], dim == 2 ? 400. : 10. * M_PI, 1e-9 * 400.);
+  EXPECT_NEAR(damage[1], 11. / 12., 1e-12);
+  const std::vector<double> shear  = decode_array<double>(xml, "shear_force");
+  const std::vector<double> moment = decode_array<double>(xml, "moment");
+  ASSERT_EQ(shear.size(), 6u);
+  ASSERT_EQ(moment.size(), 6u);
+  EXPECT_EQ(shear[3], 3.);
+  EXPECT_EQ(shear[4], -4.);
+  EXPECT_EQ(moment[5], 0.25);
+}
+
+TYPED_TEST(ParticleOutput, ContactNetworkHasTheContactForces)
+{
+  constexpr int            dim = TestFixture::dim;
+  const ParticleStore<dim> p   = touching_row<dim>(3);
+  std::vector<ContactForce<dim>> contacts(1);
+  contacts[0].a        = 2;
+  contacts[0].b        = 1;
+  contacts[0].normal   = 12.;
+  contacts[0].shear[1] = 5.;
+  const std::string filename = this->directory.file("contacts.vtu");
+  write_contacts_vtu(filename, p, contacts);
+  const std::string xml = read_file(filename);
+  EXPECT_EQ(attribute(xml, "NumberOfPoints"), "3");
+  EXPECT_EQ(attribute(xml, "NumberOfCells"), "1");
+  EXPECT_EQ(decode_array<std::int64_t>(xml, "connectivity"), (std::vector<std::int64_t>{2, 1}));
+  EXPECT_EQ(decode_array<double>(xml, "normal_force"), std::vector<double>{12.});
+  EXPECT_EQ(decode_array<double>(xml, "shear_force"), (std::vector<double>{0., 5., 0.}));
+  EXPECT_EQ(decode_array<double>(xml, "force"), std::vector<double>{13.}); // 5-12-13
+  contacts[0].b = 3;
+  EXPECT_NE(message_of([&] { write_contacts_vtu(filename, p, contacts); }).find("particle 3"), std::string::npos);
 }
 
 namespace
