@@ -67,5 +67,13 @@ if(CARNEIRO_SYSTEM_PYTHON)
     COMMAND ${CARNEIRO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/tests/plot_test.py ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/examples/brazilian_2d ${CMAKE_CURRENT_BINARY_DIR}/examples/uniaxial_2d)
   set_tests_properties(example_brazilian_2d example_uniaxial_2d PROPERTIES FIXTURES_SETUP plot_inputs)
-  set_tests_properties(plot_scripts PROPERTIES FIXTURES_REQUIRED plot_inputs TIMEOUT 120)
+  set_tests_properties(plot_scripts PROPERTIES FIXTURES_REQUIRED plot_inputs TIMEOUT 120 RESOURCE_LOCK example_plots)
+  # The crack pictures (tests/plot_pictures_test.py): 2D, hybrid and 3D example outputs and synthetic ones.
+  add_test(NAME plot_pictures
+    COMMAND ${CARNEIRO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/tests/plot_pictures_test.py ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/examples/brazilian_2d ${CMAKE_CURRENT_BINARY_DIR}/examples/brazilian_hybrid_2d
+            ${CMAKE_CURRENT_BINARY_DIR}/examples/brazilian_3d)
+  set_tests_properties(example_brazilian_hybrid_2d example_brazilian_3d PROPERTIES FIXTURES_SETUP picture_inputs)
+  set_tests_properties(plot_pictures PROPERTIES FIXTURES_REQUIRED "plot_inputs;picture_inputs" TIMEOUT 120
+                                                RESOURCE_LOCK example_plots)
 endif()

@@ -11,6 +11,12 @@ Brazilian test:
   dem_region.png         hybrid disks: the particles kept (DEM-only, overlap shaded by the
                          bridging weight alpha) over the disk, the rest is FE far field, with the
                          bond events of the run (from dem_region.csv)
+  crack_pattern.png      the crack pattern over the final particles coloured by fragment (2D; 3D
+                         projected onto x-y; hybrid: with a DEM-region panel)
+  crack_rose.png         rose diagrams of the crack orientation: tensile/shear, before/after P_f
+  crack_activity.png     cumulative cracks against load and displacement, breaks per displacement
+                         increment, the crack-initiation load (also in crack_activity.json)
+                         (these three: apps/crack_plots.py, whose docstring defines them)
 
 Uniaxial compression, direct tension:
   stress_strain.png      axial stress against the platen (grip) strain and the internal strain,
@@ -31,6 +37,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+import crack_plots  # noqa: E402
 
 
 def read_csv(path):
@@ -138,6 +146,7 @@ def brazilian(directory):
     region_file = os.path.join(directory, "dem_region.csv")
     if os.path.exists(region_file):
         dem_region(region_file, summary, events, os.path.join(out, "dem_region.png"), title)
+    crack_plots.draw_all(directory, summary, events, out, title)
     print("plots written to %s/" % out)
 
 
