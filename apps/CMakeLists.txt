@@ -76,4 +76,8 @@ if(CARNEIRO_SYSTEM_PYTHON)
   set_tests_properties(example_brazilian_hybrid_2d example_brazilian_3d PROPERTIES FIXTURES_SETUP picture_inputs)
   set_tests_properties(plot_pictures PROPERTIES FIXTURES_REQUIRED "plot_inputs;picture_inputs" TIMEOUT 120
                                                 RESOURCE_LOCK example_plots)
+  # The sweep plot on synthetic sweep.csv files (tests/plot_sweep_test.py): seeds as error bars, scenario markers.
+  add_test(NAME plot_sweep_script
+    COMMAND ${CARNEIRO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/tests/plot_sweep_test.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(plot_sweep_script PROPERTIES TIMEOUT 60)
 endif()
