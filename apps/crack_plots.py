@@ -7,8 +7,11 @@
                       softening bond network of the last frame of bonds.pvd; smaller clusters and
                       loose particles light grey), and every broken bond of events.csv as a segment
                       of its bond diameter 2 R_bar through its contact point, across the bond
-                      (perpendicular to the event normal), red tensile, blue shear; 3D: the
-                      particles, contact points and segments projected onto the loading plane x-y.
+                      (perpendicular to its normal), red tensile, blue dashed shear; contact point
+                      and normal those of the bond's two particles in that last frame, as the
+                      cells of cracks.pvd (so the segments stay between the particles drawn after
+                      the disk opens; without VTU frames: the event's); 3D: the particles, contact
+                      points and segments projected onto the loading plane x-y.
                       Hybrid runs (dem_region.csv) get a second panel: the DEM region's particles
                       (DEM only dark, the overlap shaded by the bridging weight alpha) under the
                       same segments.
@@ -64,32 +67,52 @@ def breaks_of(events, kind=None):
     return sorted(sel, key=lambda e: int(e["step"]))
 
 
-def crack_direction(event):
+def crack_direction(nx, ny):
     """Unit vector of the crack trace in the x-y plane: perpendicular to the normal's (nx, ny)."""
-    nx, ny = float(event["nx"]), float(event["ny"])
     length = math.hypot(nx, ny)
     return (1.0, 0.0) if length < 1e-12 else (-ny / length, nx / length)
 
 
 def crack_angle_deg(event):
     """Orientation of the crack trace from the x axis, folded to [0, 180)."""
-    tx, ty = crack_direction(event)
+    tx, ty = crack_direction(float(event["nx"]), float(event["ny"]))
     return math.degrees(math.atan2(ty, tx)) % 180.0
 
 
-def crack_segments(breaks):
-    """One segment (mm) per break: through the contact point, length 2 R_bar, along the crack trace."""
+def contact_in_frame(event, frame, index):
+    """(x, y, nx, ny) of the bond's contact point and normal between its two particles in a particle
+    frame, as the cracks frame places them; None if a particle is not in the frame."""
+    ia, ib = index.get(int(event["id_a"])), index.get(int(event["id_b"]))
+    if ia is None or ib is None:
+        return None
+    pa, pb = frame["points"][ia], frame["points"][ib]
+    ra, rb = frame["point_data"]["radius"][ia], frame["point_data"]["radius"][ib]
+    distance = float(np.linalg.norm(pb - pa))
+    if distance == 0.0:
+        return None
+    n = (pb - pa) / distance
+    centre = pa + (ra + 0.5 * (distance - ra - rb)) * n
+    return centre[0], centre[1], n[0], n[1]
+
+
+def crack_segments(breaks, frame=None):
+    """One segment (mm) per break, length 2 R_bar, along the crack trace: through the contact point
+    in the particle frame given (the last one: the segments sit between the particles drawn), else
+    (no frame, or a particle missing from it) at the event's contact point and normal."""
+    index = {} if frame is None else {int(i): k for k, i in enumerate(frame["point_data"]["id"])}
     segments = []
     for e in breaks:
-        x, y, r = 1e3 * float(e["x_m"]), 1e3 * float(e["y_m"]), 1e3 * float(e["bond_radius_m"])
-        tx, ty = crack_direction(e)
-        segments.append([(x - r * tx, y - r * ty), (x + r * tx, y + r * ty)])
+        place = contact_in_frame(e, frame, index) if frame is not None else None
+        x, y, nx, ny = place or (float(e["x_m"]), float(e["y_m"]), float(e["nx"]), float(e["ny"]))
+        r = float(e["bond_radius_m"])
+        tx, ty = crack_direction(nx, ny)
+        segments.append([(1e3 * (x - r * tx), 1e3 * (y - r * ty)), (1e3 * (x + r * tx), 1e3 * (y + r * ty))])
     return segments
 
 
 def components(n_points, pairs):
     """Union-find over the bond lines: the component root of each point."""
-    parent = np.arange(n_points)
+    parent = list(range(n_points))  # a list: element access in the loop is much faster than numpy's
 
     def root(i):
         while parent[i] != i:
@@ -118,10 +141,14 @@ def fragment_colour(i):
     return matplotlib.colors.hsv_to_rgb(((0.6 + 0.618034 * i) % 1.0, 0.45, 0.95)).tolist() + [1.0]
 
 
-def disk_axes(ax, summary):
+def disk_axes(ax, summary, particles=None):
+    """The disk outline; the limits also hold the particles of the frame (the opened disk)."""
     radius = 0.5e3 * summary["diameter_m"]
     ax.add_patch(plt.Circle((0, 0), radius, fill=False, color="grey", lw=0.8))
     ax.set_aspect("equal")
+    if particles is not None and len(particles["points"]):
+        extent = np.abs(particles["points"][:, :2]).max(axis=1) + particles["point_data"]["radius"]
+        radius = max(radius, 1e3 * extent.max() / 1.06)
     ax.set_xlim(-1.08 * radius, 1.08 * radius)
     ax.set_ylim(-1.08 * radius, 1.08 * radius)
     ax.set_xlabel("x (mm)")
@@ -135,10 +162,8 @@ def draw_circles(ax, xy, radius, colours, gid):
                                      gid=gid))
 
 
-def draw_particles(ax, directory):
+def draw_particles(ax, particles, bonds):
     """The last particle frame by fragment; returns the fragment count (None without VTU)."""
-    particles = vtu_read.last_frame(directory, "particles")
-    bonds = vtu_read.last_frame(directory, "bonds")
     if particles is None or bonds is None:
         ax.text(0.02, 0.02, "no VTU frames: particles not drawn", transform=ax.transAxes, fontsize=8)
         return None
@@ -151,10 +176,10 @@ def draw_particles(ax, directory):
     return n_fragments
 
 
-def draw_segments(ax, events):
+def draw_segments(ax, events, particles):
     for kind, (colour, label) in BREAK_STYLES.items():
         sel = breaks_of(events, kind)
-        ax.add_collection(LineCollection(crack_segments(sel), colors=colour, linewidths=1.4,
+        ax.add_collection(LineCollection(crack_segments(sel, particles), colors=colour, linewidths=1.4,
                                          linestyles="solid" if kind == "break_tensile" else "dashed",
                                          label="%s (%d)" % (label, len(sel))))
     if not breaks_of(events):
@@ -177,9 +202,10 @@ def crack_pattern(directory, summary, events, out, title):
     hybrid = os.path.exists(region)
     fig, axes = plt.subplots(1, 2 if hybrid else 1, figsize=(13 if hybrid else 7, 6.8), squeeze=False)
     ax = axes[0][0]
-    disk_axes(ax, summary)
-    n_fragments = draw_particles(ax, directory)
-    draw_segments(ax, events)
+    particles = vtu_read.last_frame(directory, "particles")
+    disk_axes(ax, summary, particles)
+    n_fragments = draw_particles(ax, particles, vtu_read.last_frame(directory, "bonds"))
+    draw_segments(ax, events, particles)
     ax.legend(loc="upper right", fontsize=7)
     sub = "crack pattern" + ("" if n_fragments is None else ", %d fragments (>= %d particles, coloured)" % (
         n_fragments, FRAGMENT_MIN_PARTICLES))
@@ -187,9 +213,9 @@ def crack_pattern(directory, summary, events, out, title):
         sub += " (projected onto the loading plane x-y)"
     ax.set_title(sub, fontsize=9)
     if hybrid:
-        disk_axes(axes[0][1], summary)
+        disk_axes(axes[0][1], summary, particles)
         axes[0][1].set_title(draw_region(axes[0][1], region), fontsize=9)
-        draw_segments(axes[0][1], events)
+        draw_segments(axes[0][1], events, particles)
         axes[0][1].legend(loc="upper right", fontsize=7)
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()

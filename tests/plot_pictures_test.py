@@ -7,8 +7,9 @@ usage: plot_pictures_test.py SOURCE_DIR BRAZILIAN_2D HYBRID_2D BRAZILIAN_3D
 On each finished example output (figures kept: plt.close intercepted):
 - crack_pattern: one segment per break of each type in events.csv, and as many crack cells of that
   type in the last cracks frame, of the same bonds (particle id pairs through the first bonds and
-  particles frames); each segment through its contact point, 2 R_bar long, perpendicular to the
-  normal (x-y projection); the particle circles are the last frame's (centre, radius) and their
+  particles frames); each segment is its bond's crack cell (2D: the same end points; 3D: through
+  the polygon's centre, perpendicular to the cell normal projected on x-y), 2 R_bar long
+  (without VTU frames: through the event's contact point, perpendicular to its normal); the particle circles are the last frame's (centre, radius) and their
   colours partition them as the connected components (of >= 5 particles) of the last bonds frame,
   found here by breadth-first search; hybrid: the region panel's circles are dem_region.csv's;
 - crack_rose: each bar is the count of breaks in its 10 degree bin of the crack-trace angle, by
@@ -56,6 +57,7 @@ def savefig(fig, path, *args, **kwargs):
 
 matplotlib.figure.Figure.savefig = savefig
 plt.close = lambda fig=None: None
+plt.rcParams["figure.max_open_warning"] = 0  # the figures are kept on purpose
 errors = []
 
 
@@ -114,7 +116,29 @@ def labelled(ax, prefix, kind):
     return [c for c in ax.collections if isinstance(c, kind) and str(c.get_label()).startswith(prefix)]
 
 
-def check_segments(ax, events, name):
+def crack_cells_by_pair(directory):
+    """{particle id pair: (centre mm (x, y), normal (nx, ny), cell points mm)} of the last cracks frame,
+    None without VTU frames; the bond -> id pair map from the first bonds and particles frames."""
+    if not os.path.exists(os.path.join(directory, "cracks.pvd")):
+        return None
+    ids = vtu_read.read_vtu(vtu_read.read_pvd(os.path.join(directory, "particles.pvd"))[0][1])["point_data"]["id"]
+    first = vtu_read.read_vtu(vtu_read.read_pvd(os.path.join(directory, "bonds.pvd"))[0][1])
+    ends = first["connectivity"].reshape(-1, 2)
+    pair_of = {int(b): frozenset((int(ids[ends[i][0]]), int(ids[ends[i][1]])))
+               for i, b in enumerate(first["cell_data"]["bond"])}
+    cracks = vtu_read.last_frame(directory, "cracks")
+    out, start = {}, 0
+    for c, end in enumerate(cracks["offsets"]):
+        pts = 1e3 * cracks["points"][cracks["connectivity"][start:int(end)]][:, :2]
+        start = int(end)
+        out[pair_of[int(cracks["cell_data"]["bond"][c])]] = (pts.mean(axis=0), cracks["cell_data"]["normal"][c][:2],
+                                                             pts)
+    return out
+
+
+def check_segments(ax, events, name, cells=None):
+    """Drawn segments against the crack cells of the last frame (same bond), or without VTU frames
+    against the event: midpoint, length 2 R_bar, perpendicular to the normal."""
     from matplotlib.collections import LineCollection
     for kind, prefix in (("break_tensile", "tensile break"), ("break_shear", "shear break")):
         sel = [e for e in events if e["type"] == kind]
@@ -125,27 +149,32 @@ def check_segments(ax, events, name):
             continue
         for s, e in zip(segs, sorted(sel, key=lambda e: int(e["step"]))):
             mid, vec = (s[0] + s[1]) / 2, s[1] - s[0]
+            want_mid = np.array([1e3 * float(e["x_m"]), 1e3 * float(e["y_m"])])
             n = np.array([float(e["nx"]), float(e["ny"])])
-            ok = (np.allclose(mid, [1e3 * float(e["x_m"]), 1e3 * float(e["y_m"])], atol=1e-9)
+            cell = cells.get(frozenset((int(e["id_a"]), int(e["id_b"])))) if cells is not None else None
+            if cells is not None and cell is None:
+                errors.append(f"{name}: no crack cell for event {e}")
+                break
+            if cell is not None:
+                want_mid, n = cell[0], cell[1]
+                if len(cell[2]) == 2 and not (np.allclose(s, cell[2], atol=1e-9) or np.allclose(s, cell[2][::-1],
+                                                                                              atol=1e-9)):
+                    errors.append(f"{name}: segment {s.tolist()}, crack cell {cell[2].tolist()}")
+                    break
+            ok = (np.allclose(mid, want_mid, atol=1e-9)
                   and math.isclose(np.linalg.norm(vec), 2e3 * float(e["bond_radius_m"]), rel_tol=1e-9)
                   and abs(vec @ n) <= 1e-9 * np.linalg.norm(vec) * max(np.linalg.norm(n), 1))
             if not ok:
-                errors.append(f"{name}: segment {s.tolist()} does not fit event {e}")
+                errors.append(f"{name}: segment {s.tolist()} does not fit event {e} / crack cell {cell}")
                 break
 
 
 def check_cracks_frame(directory, events, name):
     """The last cracks frame has the breaks of events.csv (by type and by particle id pair)."""
-    pv = vtu_read.read_pvd(os.path.join(directory, "particles.pvd"))
-    bv = vtu_read.read_pvd(os.path.join(directory, "bonds.pvd"))
-    ids = vtu_read.read_vtu(pv[0][1])["point_data"]["id"]
-    first = vtu_read.read_vtu(bv[0][1])
-    ends = first["connectivity"].reshape(-1, 2)
-    pair_of = {int(b): frozenset((int(ids[ends[i][0]]), int(ids[ends[i][1]])))
-               for i, b in enumerate(first["cell_data"]["bond"])}
     cracks = vtu_read.last_frame(directory, "cracks")
+    pairs = list(crack_cells_by_pair(directory))
     for code, kind in ((1, "break_tensile"), (2, "break_shear")):
-        cells = {pair_of[int(b)] for b, t in zip(cracks["cell_data"]["bond"], cracks["cell_data"]["type"]) if t == code}
+        cells = {p for p, t in zip(pairs, cracks["cell_data"]["type"]) if t == code}
         ev = {frozenset((int(e["id_a"]), int(e["id_b"]))) for e in events if e["type"] == kind}
         check(cells == ev, f"{name}: {kind}: {len(cells)} crack cells in the last frame, {len(ev)} events, "
                            f"{len(cells ^ ev)} bonds differ")
@@ -239,13 +268,14 @@ def check_run(directory, name, vtu=True):
     if len(figures) < 3 or "crack_pattern.png" not in figures:
         return None, None
     pattern = figures["crack_pattern.png"]
-    check_segments(pattern.axes[0], events, name)
+    cells = crack_cells_by_pair(directory) if vtu else None
+    check_segments(pattern.axes[0], events, name, cells)
     n_fragments = check_fragments(pattern.axes[0], directory, name) if vtu else None
     if vtu:
         check_cracks_frame(directory, events, name)
     if os.path.exists(os.path.join(directory, "dem_region.csv")):
         check_region(pattern.axes[1], directory, name)
-        check_segments(pattern.axes[1], events, name + " region panel")
+        check_segments(pattern.axes[1], events, name + " region panel", cells)
     check_rose(figures["crack_rose.png"], events, summary, name)
     return n_fragments, check_activity(figures["crack_activity.png"], directory, events, summary, name)
 
@@ -296,9 +326,10 @@ def synthetic_run(directory, events, dimension=3, vtu=None):
     """A minimal Brazilian output directory; vtu = (points, radius, bonds, compress) adds one frame each."""
     os.makedirs(directory, exist_ok=True)
     with open(os.path.join(directory, "statistics.csv"), "w") as f:
-        f.write("step,time_s,platen_displacement_m,load_top_N,load_bottom_N,bonds_softening,bonds_broken\n")
+        f.write("step,time_s,platen_displacement_m,load_top_N,load_bottom_N,bonds_softening,bonds_broken,"
+                "boundary_work_J\n")
         for i in range(11):
-            f.write(f"{100 * i},{1e-5 * i},{1e-6 * i},{100. * i},{100. * i},0,0\n")
+            f.write(f"{100 * i},{1e-5 * i},{1e-6 * i},{100. * i},{100. * i},0,0,{1e-4 * i * i}\n")
     with open(os.path.join(directory, "events.csv"), "w") as f:
         f.write(",".join(EVENT_COLUMNS) + "\n")
         for e in events:
