@@ -296,10 +296,13 @@ def cumulative(ax, events, key, scale, record):
               ("softening onsets", sorted([e for e in events if e["type"] == "soft_onset"],
                                           key=lambda e: int(e["step"])), "tab:orange")]
     for label, sel, colour in series:
+        count = "%d" % len(sel)
         if key == "load_N":  # the loading branch: after P_f the load falls and the curve would fold back
+            count = "%d up to P_f, %d in all" % (sum(1 for e in sel if int(e["step"]) <= record["peak_step"]),
+                                                 len(sel))
             sel = [e for e in sel if int(e["step"]) <= record["peak_step"]]
         ax.step([scale * float(e[key]) for e in sel], range(1, len(sel) + 1), where="post", color=colour,
-                label="%s (%d)" % (label, len(sel)), ls=":" if label == "softening onsets" else "-")
+                label="%s (%s)" % (label, count), ls=":" if label == "softening onsets" else "-")
     at = record["crack_initiation_load_N" if key == "load_N" else "crack_initiation_platen_displacement_m"]
     if at is not None:
         ax.axvline(scale * at, color="tab:green", lw=1.2, label="crack initiation %.4g kN (%.0f %% of P_f)" % (
