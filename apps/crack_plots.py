@@ -260,7 +260,8 @@ def crack_rose(summary, events, out, title):
 def crack_initiation(breaks, peak_displacement, n_prepeak):
     """The crack-initiation break of the module docstring's rule: (index into breaks or None, w, k)."""
     w = INITIATION_WINDOW_FRACTION * peak_displacement
-    k = max(INITIATION_MIN_FURTHER, math.ceil(2 * INITIATION_WINDOW_FRACTION * n_prepeak))
+    # rounded first: 2 * 0.05 * 30 is 3.0000000000000004 in binary floating point
+    k = max(INITIATION_MIN_FURTHER, math.ceil(round(2 * INITIATION_WINDOW_FRACTION * n_prepeak, 9)))
     d = [float(e["platen_displacement_m"]) for e in breaks]
     for i in range(len(d)):
         j = i + k

@@ -94,8 +94,10 @@ def read_vtu(path):
 
     cells = arrays("Cells")
     points = arrays("Points")
-    n_points = int(piece.get("NumberOfPoints"))
-    return {"points": next(iter(points.values())).reshape(n_points, -1) if points else np.zeros((0, 3)),
+    points = next(iter(points.values())) if points else np.zeros((0, 3))
+    if len(points) != int(piece.get("NumberOfPoints")):
+        raise ValueError("%s: %d points, NumberOfPoints says %s" % (path, len(points), piece.get("NumberOfPoints")))
+    return {"points": points,
             "point_data": arrays("PointData"), "cell_data": arrays("CellData"),
             "connectivity": cells.get("connectivity", np.zeros(0, np.int64)),
             "offsets": cells.get("offsets", np.zeros(0, np.int64)),

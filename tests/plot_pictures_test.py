@@ -18,7 +18,8 @@ On each finished example output (figures kept: plt.close intercepted):
   initiation load is the one recomputed here (a sliding window over the break displacements), and
   the marker is drawn at it; the rate bars sum to the breaks.
 Synthetic cases: a 3D output directory with zlib-compressed VTU frames (two clusters and a loose
-particle: 2 fragments), one with no events and no VTU (every picture written, initiation null),
+particle: 2 fragments), one with no events and no VTU (every picture written, initiation null), a
+2D one with uncompressed frames and softening onsets but no break ('no cracks', 1 fragment),
 isolated early breaks then a burst (the initiation is the burst's first break), and the VTU
 reader on uncompressed and compressed arrays (several blocks, a partial last one).
 """
@@ -100,7 +101,7 @@ def initiation_here(events, summary):
     d = [float(e["platen_displacement_m"]) for e in br]
     n_pre = sum(1 for e in br if int(e["step"]) <= summary["peak_step"])
     w = 0.05 * summary["platen_displacement_at_peak_m"]
-    k = max(3, math.ceil(0.1 * n_pre))
+    k = max(3, -(-n_pre // 10))  # ceil(n_pre / 10) in integers
     for i, di in enumerate(d):
         if bisect.bisect_right(d, di + w) - (i + 1) >= k:
             return float(br[i]["load_N"]), k
@@ -287,7 +288,7 @@ def b64_array(values, dtype, compress, block=64):
         return base64.b64encode(np.uint64(len(raw)).tobytes() + raw).decode()
     blocks = [raw[i:i + block] for i in range(0, len(raw), block)]
     packed = [zlib.compress(b) for b in blocks]
-    last = len(blocks[-1]) if blocks else 0
+    last = len(raw) % block  # as VTK writes it: 0 when the last block is full
     header = np.array([len(blocks), block, last] + [len(p) for p in packed], dtype=np.uint64)
     return base64.b64encode(header.tobytes()).decode() + base64.b64encode(b"".join(packed)).decode()
 
@@ -360,16 +361,18 @@ def event(step, kind, x, y, n, d, load=500., radius=2e-4):
 
 def test_reader(tmp):
     rng = np.random.default_rng(7)
-    points = rng.normal(size=(37, 3))
-    values = rng.normal(size=37)
-    for compress in (False, True):
-        path = os.path.join(tmp, "reader_%d.vtu" % compress)
-        open(path, "w").write(vtu_text(points, {"radius": (values, "Float64", "<f8", 1)}, {},
-                                       [[i] for i in range(37)], 1, compress))
-        grid = vtu_read.read_vtu(path)
-        check(np.array_equal(grid["points"], points) and np.array_equal(grid["point_data"]["radius"], values)
-              and list(grid["connectivity"]) == list(range(37)) and list(grid["offsets"]) == list(range(1, 38)),
-              f"VTU reader, compressed {compress}: arrays differ from those written")
+    for n in (37, 8, 0):  # partial last blocks; one full 64-byte block per Float64 array; empty arrays
+        points, values = rng.normal(size=(n, 3)), rng.normal(size=n)
+        for compress in (False, True):
+            path = os.path.join(tmp, "reader_%d.vtu" % compress)
+            open(path, "w").write(vtu_text(points, {"radius": (values, "Float64", "<f8", 1),
+                                                    "id": (range(n), "Int32", "<i4", 1)}, {},
+                                           [[i] for i in range(n)], 1, compress))
+            grid = vtu_read.read_vtu(path)
+            check(np.array_equal(grid["points"], points) and np.array_equal(grid["point_data"]["radius"], values)
+                  and list(grid["point_data"]["id"]) == list(range(n))
+                  and list(grid["connectivity"]) == list(range(n)) and list(grid["offsets"]) == list(range(1, n + 1)),
+                  f"VTU reader, {n} points, compressed {compress}: arrays differ from those written")
     # a real frame (as the scene writes it), rewritten compressed here, reads the same
     frame = vtu_read.last_frame(sys.argv[2], "particles")
     path = os.path.join(tmp, "reader_real.vtu")
@@ -411,6 +414,24 @@ def test_no_events(tmp):
     check("no cracks" in texts, "no events: no 'no cracks' note")
 
 
+def test_no_breaks(tmp):
+    # 2D, uncompressed frames: a chain of 6 bonded particles, softening onsets but no break
+    points = np.array([[1e-3 * i, 0.0, 0.0] for i in range(6)])
+    evs = [event(100 + i, "soft_onset", 1e-3 * i, 0., (1, 0, 0), 1e-6 * i) for i in range(3)]
+    directory = os.path.join(tmp, "no_breaks")
+    synthetic_run(directory, evs, 2, (points, np.full(6, 5e-4), [[i, i + 1] for i in range(5)], False))
+    figures.clear()
+    plot_results.main(directory)
+    pattern = figures["crack_pattern.png"].axes[0]
+    check("no cracks" in [t.get_text() for t in pattern.texts], "no breaks: crack_pattern.png has no 'no cracks' note")
+    check(check_fragments(pattern, directory, "no breaks") == 1, "no breaks: the chain is not one fragment")
+    check_segments(pattern, evs, "no breaks")
+    check_rose(figures["crack_rose.png"], evs, json.load(open(os.path.join(directory, "summary.json"))), "no breaks")
+    check_activity(figures["crack_activity.png"], directory, evs, json.load(open(os.path.join(directory,
+                                                                                              "summary.json"))),
+                   "no breaks")
+
+
 def test_burst(tmp):
     # d_peak = 10 um, w = 0.5 um; 3 isolated breaks (one pair 0.3 um apart), then a burst of 6 in 0.25 um
     d = [1.0, 3.0, 3.3, 8.0, 8.05, 8.10, 8.15, 8.20, 8.25, 9.5]
@@ -433,6 +454,7 @@ with tempfile.TemporaryDirectory() as tmp:
     test_reader(tmp)
     test_synthetic_3d(tmp)
     test_no_events(tmp)
+    test_no_breaks(tmp)
     test_burst(tmp)
 
 if errors:
