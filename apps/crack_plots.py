@@ -18,7 +18,8 @@
   crack_rose.png      half rose diagrams (polar histograms over [0, 180) degrees, 10 degree bins) of
                       the crack orientation: the angle of the crack trace in the x-y plane (the
                       direction perpendicular to the event normal (nx, ny)) from the x axis, folded
-                      to [0, 180); 90 degrees is a crack along the load axis y. Tensile and shear
+                      to [0, 180); 90 degrees is a crack along the load axis y (3D: a normal along
+                      z, whose trace is undefined, counts as 0). Tensile and shear
                       breaks (rows), before and after the failure load (columns: event step <=
                       summary.json peak_step, or later).
   crack_activity.png  cumulative breaks (tensile, shear, all) and softening onsets against the load of
@@ -99,10 +100,11 @@ def crack_segments(breaks, frame=None):
     """One segment (mm) per break, length 2 R_bar, along the crack trace: through the contact point
     in the particle frame given (the last one: the segments sit between the particles drawn), else
     (no frame, or a particle missing from it) at the event's contact point and normal."""
-    index = {} if frame is None else {int(i): k for k, i in enumerate(frame["point_data"]["id"])}
+    ids = [] if frame is None else frame["point_data"].get("id", [])
+    index = {int(i): k for k, i in enumerate(ids)}
     segments = []
     for e in breaks:
-        place = contact_in_frame(e, frame, index) if frame is not None else None
+        place = contact_in_frame(e, frame, index) if index else None
         x, y, nx, ny = place or (float(e["x_m"]), float(e["y_m"]), float(e["nx"]), float(e["ny"]))
         r = float(e["bond_radius_m"])
         tx, ty = crack_direction(nx, ny)
