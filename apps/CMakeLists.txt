@@ -86,4 +86,15 @@ if(CARNEIRO_SYSTEM_PYTHON)
     COMMAND ${CARNEIRO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/tests/output_record_test.py
             ${CMAKE_CURRENT_BINARY_DIR}/examples/brazilian_2d 100)
   set_tests_properties(output_record PROPERTIES FIXTURES_REQUIRED plot_inputs TIMEOUT 120)
+  # the ETA's forecast of the run's steps against the steps it took, on every Brazilian example
+  set(_eta_examples brazilian_2d brazilian_isrm_2d brazilian_3d brazilian_hybrid_2d brazilian_hybrid_3d
+                    brazilian_fe_platens_2d)
+  set(_eta_dirs "")
+  foreach(_e ${_eta_examples})
+    set_property(TEST example_${_e} APPEND PROPERTY FIXTURES_SETUP eta_inputs)
+    list(APPEND _eta_dirs ${CMAKE_CURRENT_BINARY_DIR}/examples/${_e})
+  endforeach()
+  add_test(NAME eta_forecast COMMAND ${CARNEIRO_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/tests/eta_forecast_test.py
+                                     ${_eta_dirs})
+  set_tests_properties(eta_forecast PROPERTIES FIXTURES_REQUIRED eta_inputs TIMEOUT 60)
 endif()

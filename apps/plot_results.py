@@ -8,6 +8,10 @@ Brazilian test:
   crack_map.png          bond events at their contact points, coloured by type
                          (softening onset, tensile break, shear break) and by time
   energy.png             energy budget: boundary work, stored, kinetic, dissipated terms
+  stress_vs_hondros.png  the stress in the central measurement circle over sigma0 = 2P/(pi D t)
+                         against the load (loading branch) with the Hondros circle mean, and the
+                         stresses along both diameters at 50, 90 and 100 % of P_f against Hondros
+                         (stress_during_loading.csv)
   dem_region.png         hybrid disks: the particles kept (DEM-only, overlap shaded by the
                          bridging weight alpha) over the disk, the rest is FE far field, with the
                          bond events of the run (from dem_region.csv)
@@ -147,7 +151,69 @@ def brazilian(directory):
     if os.path.exists(region_file):
         dem_region(region_file, summary, events, os.path.join(out, "dem_region.png"), title)
     crack_plots.draw_all(directory, summary, events, out, title)
+    stress_against_hondros(directory, stats, summary, os.path.join(out, "stress_vs_hondros.png"), title)
     print("plots written to %s/" % out)
+
+
+def stress_against_hondros(directory, stats, summary, png, title):
+    """The question the program exists for: is 2P/(pi D t) the tensile stress at the centre?
+    Left: sigma_xx/sigma0 and sigma_yy/sigma0 in the central measurement circle against P/P_f on
+    the loading branch (statistics.csv), with the Hondros means over the same circle at P_f (the
+    measured contact half-angle) and the point-load values +1 and -3.  Middle and right: the
+    stresses in the circles along the loaded and the horizontal diameter at 50, 90 and 100 % of
+    P_f (stress_during_loading.csv) against the Hondros circle means (lines)."""
+    path = os.path.join(directory, "stress_during_loading.csv")
+    if "centre_sigma_xx_Pa" not in stats[0] or not os.path.exists(path):
+        return
+    rows = read_csv(path)
+    pf = summary["peak_load_N"]
+    area = 3.141592653589793 * summary["diameter_m"] * summary["thickness_m"]
+    branch = [r for r in stats if float(r["step"]) <= summary["peak_step"] and float(r["load_N"]) > 0.02 * pf]
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.8))
+    ax = axes[0]
+    x = [float(r["load_N"]) / pf for r in branch]
+    s0 = [2. * float(r["load_N"]) / area for r in branch]
+    ax.plot(x, [float(r["centre_sigma_xx_Pa"]) / s for r, s in zip(branch, s0)], color="tab:red",
+            label="sigma_xx / sigma0 (measured)")
+    ax.plot(x, [float(r["centre_sigma_yy_Pa"]) / s for r, s in zip(branch, s0)], color="tab:blue",
+            label="sigma_yy / sigma0 (measured)")
+    hondros = summary.get("hondros_centre_stress_over_sigma0_at_peak") or [None, None]
+    for value, colour in zip(hondros, ("tab:red", "tab:blue")):
+        if value is not None:
+            ax.axhline(value, color=colour, ls="--", lw=1)
+    for value in (1., -3.):
+        ax.axhline(value, color="grey", ls=":", lw=0.8)
+    ax.set_xlabel("P / P_f (loading branch)")
+    ax.set_ylabel("centre stress / sigma0 (tension +)")
+    ax.set_title("centre circle R_m = %.2g mm; dashed: Hondros at P_f (alpha %.3g rad), dotted: point load" % (
+        1e3 * summary["stress_measurement_radius_m"], summary.get("contact_half_angle_at_peak_rad") or 0.),
+        fontsize=8)
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    colours = {"50": "tab:green", "90": "tab:orange", "100": "k"}
+    for ax, diameter in zip(axes[1:], ("loaded", "horizontal")):
+        for percent, colour in colours.items():
+            sel = sorted((r for r in rows if r["diameter"] == diameter and r["percent_of_failure_load"] == percent),
+                         key=lambda r: float(r["rho"]))
+            if not sel:
+                continue
+            s0 = float(sel[0]["sigma0_Pa"])
+            rho = [float(r["rho"]) for r in sel]
+            for comp, marker in (("xx", "o"), ("yy", "s")):
+                ax.plot(rho, [float(r["sigma_%s_Pa" % comp]) / s0 for r in sel], marker, color=colour, ms=4,
+                        mfc="none" if comp == "yy" else colour, ls="none",
+                        label="%s %% P_f sigma_%s" % (percent, comp))
+                ax.plot(rho, [float(r["hondros_%s_Pa" % comp]) / s0 for r in sel], "-" if comp == "xx" else "--",
+                        color=colour, lw=0.8)
+        ax.set_xlabel("rho = position / R along the %s diameter" % diameter)
+        ax.set_title("%s diameter: markers measured, lines Hondros (solid xx, dashed yy)" % diameter, fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[1].set_ylabel("stress / sigma0")
+    axes[2].legend(fontsize=6, ncol=2)
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(png, dpi=120)
+    plt.close(fig)
 
 
 def dem_region(path, summary, events, png, title):

@@ -337,6 +337,14 @@ namespace DEM
      *  contact network output; O(candidate pairs). */
     std::vector<ContactForce<dim>>
     contact_forces() const;
+    /** Touching particle–wall contacts: contact point x + (R + g/2) n (n from the
+     *  particle toward the wall, g < 0 the gap) and normal force K_n |g|. */
+    std::vector<WallContactPoint<dim>>
+    wall_contacts() const;
+    /** average_stress() for many circles (spheres) of one @p radius at once, in one
+     *  pass over the contacts and bonds: O(pairs x circles) arithmetic, one memory pass. */
+    std::vector<dealii::Tensor<2, dim>>
+    average_stresses(const std::vector<Vector<dim>> &centers, const double radius) const;
     /** Per-particle (Love–Weber) stress, symmetric part, Pa (PHYSICS.md §4.2). */
     std::vector<dealii::Tensor<2, dim>>
     particle_stress() const;

@@ -136,23 +136,53 @@ namespace DEM
   }
 
   template <int dim>
-  dealii::Tensor<2, dim>
-  BondedAssembly<dim>::average_stress(const Vector<dim> &center, const double radius) const
+  std::vector<WallContactPoint<dim>>
+  BondedAssembly<dim>::wall_contacts() const
   {
-    dealii::Tensor<2, dim> s;
+    std::vector<WallContactPoint<dim>> out;
+    const double                       inf = std::numeric_limits<double>::infinity();
+    for (const auto &c : wall_candidates_)
+      {
+        double      gap;
+        Vector<dim> nrm;
+        const auto  i = c.particle;
+        if (!walls[c.wall].gap_and_normal(particles.position[i], particles.radius[i], gap, nrm) || gap >= 0.)
+          continue;
+        const auto s = contact_stiffness<dim>(materials_[particles.material[i]].contact, particles.radius[i], inf,
+                                              settings_.thickness);
+        out.push_back({c.wall, i, particles.position[i] + (particles.radius[i] + 0.5 * gap) * nrm, -s.normal * gap});
+      }
+    return out;
+  }
+
+  template <int dim>
+  std::vector<dealii::Tensor<2, dim>>
+  BondedAssembly<dim>::average_stresses(const std::vector<Vector<dim>> &centers, const double radius) const
+  {
+    std::vector<dealii::Tensor<2, dim>> s(centers.size());
+    const double                        r2 = radius * radius;
     auto add = [&](const std::uint32_t a, const std::uint32_t b, const Vector<dim> &f) {
       const Vector<dim> L  = particles.position[b] - particles.position[a];
       const double      d  = L.norm();
       const double      g  = d - particles.radius[a] - particles.radius[b];
       const Vector<dim> xc = particles.position[a] + (particles.radius[a] + 0.5 * g) / d * L;
-      if ((xc - center).norm_square() <= radius * radius)
-        s -= dealii::outer_product(f, L);
+      for (std::size_t k = 0; k < centers.size(); ++k)
+        if ((xc - centers[k]).norm_square() <= r2)
+          s[k] -= dealii::outer_product(f, L);
     };
     for_each_pair_force(add);
     const double volume =
       dim == 2 ? M_PI * radius * radius * settings_.thickness : 4. / 3. * M_PI * radius * radius * radius;
-    s /= volume;
-    return 0.5 * (s + dealii::transpose(s));
+    for (auto &t : s)
+      t = 0.5 * (t + dealii::transpose(t)) / volume;
+    return s;
+  }
+
+  template <int dim>
+  dealii::Tensor<2, dim>
+  BondedAssembly<dim>::average_stress(const Vector<dim> &center, const double radius) const
+  {
+    return average_stresses({center}, radius)[0];
   }
 
   template <int dim>
@@ -203,6 +233,12 @@ namespace DEM
   template dealii::Tensor<2, 2> BondedAssembly<2>::average_stress(const Vector<2> &, const double) const;
   template dealii::Tensor<2, 3> BondedAssembly<3>::average_stress(const Vector<3> &, const double) const;
   template std::vector<ContactForce<2>> BondedAssembly<2>::contact_forces() const;
+  template std::vector<WallContactPoint<2>> BondedAssembly<2>::wall_contacts() const;
+  template std::vector<WallContactPoint<3>> BondedAssembly<3>::wall_contacts() const;
+  template std::vector<dealii::Tensor<2, 2>>
+  BondedAssembly<2>::average_stresses(const std::vector<Vector<2>> &, const double) const;
+  template std::vector<dealii::Tensor<2, 3>>
+  BondedAssembly<3>::average_stresses(const std::vector<Vector<3>> &, const double) const;
   template std::vector<ContactForce<3>> BondedAssembly<3>::contact_forces() const;
   template std::vector<dealii::Tensor<2, 2>> BondedAssembly<2>::particle_stress() const;
   template std::vector<dealii::Tensor<2, 3>> BondedAssembly<3>::particle_stress() const;

@@ -59,6 +59,15 @@ namespace DEM
     Vector<dim>   shear;        ///< shear force on b, N
   };
 
+  /** One touching particle–wall contact (BondedAssembly::wall_contacts()). */
+  template <int dim>
+  struct WallContactPoint
+  {
+    std::uint32_t wall = 0, particle = 0; ///< indices
+    Vector<dim>   point;                  ///< contact point, m
+    double        normal = 0.;            ///< normal force, compression positive, N
+  };
+
   /** What one contact does in one step. */
   template <int dim>
   struct PointContactResponse

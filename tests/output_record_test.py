@@ -18,7 +18,14 @@ Checks, on a finished run (the brazilian_2d example):
   independently of the writer): particle diameter = 2 radius; bond damage 0
   for intact bonds and within [0, 1] for softening ones, tension at most the
   bond strength sigma_c A_bar (from the run's parameters.prm); contact normal
-  forces positive.
+  forces positive;
+- stress_during_loading.csv: at 50 and 90 % the first statistics row of the loading
+  branch at or above that fraction of P_f, at 100 % the last row before the peak; 9
+  circles on each diameter, the centre on both and equal to statistics.csv's centre
+  columns; sigma0 = 2P/(pi D t); the Hondros circle mean of sigma_xx + sigma_yy at the
+  centre is -2 sigma0 for any contact angle (the first invariant is harmonic: its circle
+  mean is its centre value); the summary's centre ratio is the 100 % row's; the picture's
+  centre curve is statistics.csv over sigma0.
 """
 import base64
 import csv
@@ -62,7 +69,8 @@ UNITS = {"step": "1", "time_s": "s", "displacement_top_m": "m", "displacement_bo
          "nominal_stress_Pa": "Pa", "bonds_intact": "1", "bonds_softening": "1", "bonds_broken": "1",
          "kinetic_J": "J", "stored_J": "J", "boundary_work_J": "J", "dissipated_J": "J",
          "dissipated_local_damping_J": "J", "dissipated_viscous_J": "J", "dissipated_friction_J": "J",
-         "dissipated_bond_damage_J": "J", "energy_balance_error": "1"}
+         "dissipated_bond_damage_J": "J", "energy_balance_error": "1", "centre_sigma_xx_Pa": "Pa",
+         "centre_sigma_yy_Pa": "Pa", "contact_half_width_m": "m"}
 
 
 def units(dataset):
@@ -181,6 +189,70 @@ check(max(tension) <= bound * (1. + 1e-9), "a bond carries %g N, above the stren
 contacts = open(os.path.join(out, "vtu", "contacts_peak.vtu")).read()
 normal = decode(contacts, "normal_force", "d")
 check(len(normal) > 0 and min(normal) > 0., "contact normal forces not all compressive (> 0)")
+
+
+# --- the stresses against Hondros during the loading ------------------------------------
+profiles = rows("stress_during_loading.csv")
+pf, area = summary["peak_load_N"], math.pi * summary["diameter_m"] * summary["thickness_m"]
+by_step = {int(r["step"]): r for r in stats}
+branch = [r for r in stats if int(r["step"]) <= summary["peak_step"]]
+for percent in ("50", "90", "100"):
+    sel = [r for r in profiles if r["percent_of_failure_load"] == percent]
+    check(len(sel) == 18, "stress_during_loading.csv: %d rows at %s %%, expected 9 on each diameter" % (len(sel), percent))
+    if not sel:
+        continue
+    step, load = int(sel[0]["step"]), float(sel[0]["load_N"])
+    check(step in by_step and close(float(by_step[step]["load_N"]), load),
+          "%s %%: step %d is not a statistics row with that load" % (percent, step))
+    if percent == "100":
+        check(step == int(branch[-1]["step"]), "100 %%: step %d is not the last row before the peak" % step)
+    else:
+        f = int(percent) / 100.
+        first = next(r for r in branch if float(r["load_N"]) >= f * pf)
+        check(int(first["step"]) == step, "%s %%: step %d, but the first row at or above %.0f %% of P_f is %s" %
+              (percent, step, 100 * f, first["step"]))
+    s0 = float(sel[0]["sigma0_Pa"])
+    check(close(s0, 2. * load / area), "%s %%: sigma0 %g is not 2P/(pi D t)" % (percent, s0))
+    centre = [r for r in sel if float(r["rho"]) == 0.]
+    check(len(centre) == 2, "%s %%: the centre is not on both diameters" % percent)
+    if centre and step in by_step:
+        c = centre[0]
+        check(close(float(c["sigma_xx_Pa"]), float(by_step[step]["centre_sigma_xx_Pa"])) and
+              close(float(c["sigma_yy_Pa"]), float(by_step[step]["centre_sigma_yy_Pa"])),
+              "%s %%: the centre circle differs from statistics.csv" % percent)
+        # Hondros: the first invariant is harmonic, so its mean over the centre circle is its centre
+        # value, sigma0 (sin 2a/a - 1) - sigma0 (sin 2a/a + 1) = -2 sigma0 for every contact angle a
+        trace = (float(c["hondros_xx_Pa"]) + float(c["hondros_yy_Pa"])) / s0
+        check(abs(trace + 2.) < 1e-6, "%s %%: Hondros circle mean of the first invariant %.9g sigma0, not -2" %
+              (percent, trace))
+        if percent == "100":
+            ratio = summary["centre_stress_over_sigma0_at_peak"]
+            check(close(ratio[0], float(c["sigma_xx_Pa"]) / s0) and close(ratio[1], float(c["sigma_yy_Pa"]) / s0),
+                  "summary centre_stress_over_sigma0_at_peak differs from the CSV")
+
+# the picture draws those numbers (the centre curves are statistics.csv over sigma0)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "apps"))
+import matplotlib  # noqa: E402
+
+matplotlib.use("Agg")
+import matplotlib.figure  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import plot_results  # noqa: E402
+
+kept = []
+plt.close = lambda fig=None: kept.append(fig) if isinstance(fig, matplotlib.figure.Figure) else None
+import tempfile  # noqa: E402
+
+with tempfile.TemporaryDirectory() as tmp:
+    plot_results.stress_against_hondros(out, stats, summary, os.path.join(tmp, "s.png"), "")
+    check(os.path.exists(os.path.join(tmp, "s.png")), "stress_vs_hondros.png not written")
+check(len(kept) == 1, "the stress picture made %d figures" % len(kept))
+if kept:
+    line = kept[0].axes[0].lines[0]
+    shown = [r for r in branch if float(r["load_N"]) > 0.02 * pf]
+    expected = [float(r["centre_sigma_xx_Pa"]) / (2. * float(r["load_N"]) / area) for r in shown]
+    check(len(line.get_ydata()) == len(expected) and all(close(a, b) for a, b in zip(line.get_ydata(), expected)),
+          "the centre sigma_xx curve is not statistics.csv over sigma0")
 
 if errors:
     print("\n".join(errors))

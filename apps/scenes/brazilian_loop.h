@@ -60,6 +60,11 @@ namespace Scenes
     /** step of the last capture of the frame at the failure load (a new maximum, at most one
      *  capture per Output/Statistics interval), + 1; 0: none */
     std::uint64_t       peak_frame_capture = 0;
+    /** the stresses against Hondros during the loading: per statistics row, (sigma_xx, sigma_yy)
+     *  in each measurement circle of StressProbe (the centre, then the loaded and the horizontal
+     *  diameter), Pa */
+    std::vector<double> stress_rows;
+    double              stress_centre_z = 0.; ///< 3D: the mid-plane of the cylinder, m
 
     // --- this process only ---
     bool                              resumed     = false;
@@ -72,7 +77,15 @@ namespace Scenes
     CsvWriter                         events; ///< events.csv (opened on rank 0 only: the others write nothing)
     std::chrono::steady_clock::time_point t_run;
     double                            last_print = 0.;
-    std::unique_ptr<EtaEstimate>      eta;
+    std::unique_ptr<StepForecast>     forecast;
+    /** where the stresses are measured during the loading (open_outputs()) */
+    struct StressProbe
+    {
+      double                        radius = 0.;   ///< of the measurement circles, m
+      std::vector<DEM::Vector<dim>> points;        ///< their centres
+      std::vector<double>           rho;           ///< position along its diameter over R
+      std::vector<int>              axis;          ///< 0 centre, 1 loaded diameter, 2 horizontal
+    } probe;
     double time_stepping = 0., time_statistics = 0., time_vtu = 0., time_checkpoint = 0.;
 
     // --- this step (advance()) ---
@@ -114,6 +127,7 @@ namespace Scenes
       f("packing_floater_fraction", s.result.packing.floater_fraction);
       f("peak_contact_load", s.result.peak_contact_load);
       f("peak_frame_capture", s.peak_frame_capture);
+      f("stress_centre_z", s.stress_centre_z);
     }
 
     /** The columns of a statistics row, by name: f(name, member) for each. */
@@ -141,6 +155,10 @@ namespace Scenes
       f("balance_error", r.balance_error);
       f("contact_load_top", r.contact_load_top);
       f("contact_load_bottom", r.contact_load_bottom);
+      f("forecast_steps", r.forecast_steps);
+      f("centre_sigma_xx", r.centre_sigma_xx);
+      f("centre_sigma_yy", r.centre_sigma_yy);
+      f("contact_half_width", r.contact_half_width);
     }
   };
 } // namespace Scenes

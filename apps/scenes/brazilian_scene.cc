@@ -438,6 +438,7 @@ namespace Scenes
     loop.event_annotation = DEM::state_array(x, "event_annotation", 2 * loop.n_events_done);
     loop.frames           = DEM::state_array(x, "frames");
     loop.moment_frames    = DEM::state_array(x, "moment_frames");
+    loop.stress_rows      = DEM::state_array(x, "stress_rows");
     top_    = 0;
     bottom_ = 1;
     // the FE parts: rebuilt from the parameters, their state from the checkpoint
@@ -483,6 +484,7 @@ namespace Scenes
     x["frames"]           = loop.frames;
     write_moment_frame(loop, 1); // a resumed run has the frame at the peak so far
     x["moment_frames"]    = loop.moment_frames;
+    x["stress_rows"]      = loop.stress_rows;
     if (platens_)
       platens_->save_state(x);
     if (hybrid_)
@@ -551,8 +553,53 @@ namespace Scenes
       write_event(loop.events, a.events()[k], loop.event_annotation[2 * k], loop.event_annotation[2 * k + 1]);
     loop.events.flush(); // the loading stage has begun: the file shows it
 
+    // the stresses against Hondros: circles of 3 mean diameters (at most R/4; 3D: spheres at most
+    // t/2 across, in the mid-plane) at the centre and at 8 more points on each diameter, to
+    // 1 - R_m/R - 0.02 of the radius (inside the disk)
+    {
+      const double R = 0.5 * prm_.diameter;
+      double       rm = std::min(6. * mean_radius, 0.25 * R);
+      if (dim == 3)
+        rm = std::min(rm, 0.5 * prm_.thickness);
+      if (!loop.resumed && dim == 3)
+        {
+          double zmin = 1e300, zmax = -1e300;
+          for (const auto &x : a.particles.position)
+            {
+              zmin = std::min(zmin, x[dim - 1]);
+              zmax = std::max(zmax, x[dim - 1]);
+            }
+          loop.stress_centre_z = 0.5 * (zmin + zmax);
+        }
+      auto &probe    = loop.probe;
+      probe.radius   = rm;
+      const double q = 1. - rm / R - 0.02;
+      auto add = [&](const int axis, const double rho) {
+        DEM::Vector<dim> x;
+        if (axis == 1)
+          x[1] = rho * R;
+        else if (axis == 2)
+          x[0] = rho * R;
+        if (dim == 3)
+          x[dim - 1] = loop.stress_centre_z;
+        probe.points.push_back(x);
+        probe.rho.push_back(rho);
+        probe.axis.push_back(axis);
+      };
+      add(0, 0.);
+      for (const int axis : {1, 2})
+        for (int k = -4; k <= 4; ++k)
+          if (k != 0)
+            add(axis, q * k / 4.);
+    }
+
     loop.t_run = std::chrono::steady_clock::now();
-    loop.eta   = std::make_unique<EtaEstimate>(prm_.max_platen_strain * prm_.diameter);
+    // the steps after the peak over those before it: 14-41 % in the example scenes with rigid
+    // platens, 66 % with FE platens (the contact load decays slowly after the split)
+    const double post_peak_fraction = fe_platens() ? 0.6 : 0.2;
+    loop.forecast = std::make_unique<StepForecast>(
+      StepForecast::expected_peak(prm_.diameter, prm_.thickness, a.materials().front().bond.tensile_strength),
+      post_peak_fraction, prm_.max_platen_strain * prm_.diameter, static_cast<double>(prm_.max_steps));
     if (!loop.resumed)
       write_frame(loop);
   }
@@ -614,6 +661,30 @@ namespace Scenes
       {
         r.contact_load_top    = platens_->contact_load(true);
         r.contact_load_bottom = platens_->contact_load(false);
+      }
+    {
+      const auto sigma = a.average_stresses(loop.probe.points, loop.probe.radius);
+      for (const auto &t : sigma)
+        loop.stress_rows.insert(loop.stress_rows.end(), {t[0][0], t[1][1]});
+      r.centre_sigma_xx = sigma.front()[0][0];
+      r.centre_sigma_yy = sigma.front()[1][1];
+      double xmin = 1e300, xmax = -1e300;
+      for (const auto &c : a.wall_contacts())
+        if (c.wall == top_)
+          {
+            xmin = std::min(xmin, a.particles.position[c.particle][0] - a.particles.radius[c.particle]);
+            xmax = std::max(xmax, a.particles.position[c.particle][0] + a.particles.radius[c.particle]);
+          }
+      r.contact_half_width = xmax > xmin ? 0.5 * (xmax - xmin) : 0.;
+    }
+    if (loop.forecast)
+      {
+        const auto  &rows     = loop.result.records;
+        const double previous = rows.empty() ? -1. : static_cast<double>(rows.back().step);
+        r.forecast_steps      = loop.forecast->total_steps(
+          static_cast<double>(r.step), 0.5 * (pl[2] + pl[3]), loop.peak, static_cast<double>(loop.peak_step),
+          loop.failure_declared, prm_.stop_load_fraction * loop.peak, pl[0] + pl[1], previous,
+          rows.empty() ? 0. : 0.5 * (rows.back().load_top + rows.back().load_bottom));
       }
     r.balance_error = balance_error();
     loop.result.records.push_back(r);
@@ -725,13 +796,15 @@ namespace Scenes
     if (!prm_.quiet && seconds_since(loop.t_run) - loop.last_print > 2.)
       {
         loop.last_print        = seconds_since(loop.t_run);
-        const double remaining = loop.eta->update(loop.wall_time_before + loop.last_print, // whole run
-                                                  loop.disp, loop.load, loop.peak,
-                                                  loop.peak > 0. ? prm_.stop_load_fraction * loop.peak : 0.);
+        const auto  &rows      = loop.result.records;
+        const double done      = static_cast<double>(a.step_number() - loop.result.resumed_from_step);
+        const double forecast = rows.empty() ? -1. : rows.back().forecast_steps;
         std::cout << "  t = " << std::setprecision(4) << a.time() << " s, displacement " << loop.disp * 1e6
                   << " um, load " << loop.load << " N (peak " << loop.peak << " N), broken bonds "
                   << loop.broken_now << ", wall " << std::setprecision(3) << loop.last_print << " s, "
-                  << EtaEstimate::format(remaining) << std::endl;
+                  << loop.forecast->format(forecast, static_cast<double>(a.step_number()),
+                                           done > 0. ? loop.last_print / done : 0.)
+                  << std::endl;
       }
   }
 

@@ -165,6 +165,13 @@ namespace Scenes
     /** FE platens: loads from the sum of the contact forces (the back-face
      *  reaction is in load_top/load_bottom), N; 0 for rigid platens. */
     double        contact_load_top = 0., contact_load_bottom = 0.;
+    /** StepForecast of the total steps of the loading stage at this row (-1: none yet). */
+    double        forecast_steps = -1.;
+    /** Average stress in the central measurement circle (sphere), Pa, tension positive. */
+    double        centre_sigma_xx = 0., centre_sigma_yy = 0.;
+    /** Half-width of the top platen's contact: half the x-extent of the particles touching
+     *  it, m (0: none, or FE platens). */
+    double        contact_half_width = 0.;
   };
 
   struct BrazilianResult
@@ -267,6 +274,11 @@ namespace Scenes
     /** statistics.csv, results.h5, then summary.json (rank 0; brazilian_scene_results.cc). */
     void
     write_results(Loop &loop) const;
+    /** stress_during_loading.csv: the stresses in the measurement circles at 50, 90 and 100 %
+     *  of P_f against the Hondros circle means; returns the contact half-angle and the centre
+     *  (sigma_xx, sigma_yy)/sigma0 measured and by Hondros at P_f (NaN: none). */
+    std::array<double, 5>
+    write_stress_during_loading(const Loop &loop) const;
 
     /** One row of statistics at the platen state @p pl (and the spin watch). */
     void

@@ -9,6 +9,7 @@
  * state comes from brazilian_loop.h.
  */
 #include <apps/scenes/brazilian_loop.h>
+#include <fem/analytical/hondros.h>
 #include <apps/scenes/output/failure_classifier.h>
 #include <apps/scenes/packing_scene.h> // add_imported_overlap_summary
 #include <apps/scenes/output/scene_output.h>
@@ -26,6 +27,73 @@
 
 namespace Scenes
 {
+  template <int dim>
+  std::array<double, 5>
+  BrazilianScene<dim>::write_stress_during_loading(const Loop &loop) const
+  {
+    // rows of the loading branch (up to the step of P_f): the first at or above 50 % and 90 % of
+    // P_f, and the last one before it (100 %)
+    const auto        &rows  = loop.result.records;
+    const auto        &probe = loop.probe;
+    const std::size_t  n     = probe.points.size();
+    const double       Pf    = loop.peak, R = 0.5 * prm_.diameter, t = prm_.thickness;
+    std::array<double, 5> at_peak{{NAN, NAN, NAN, NAN, NAN}};
+    if (!(Pf > 0.) || loop.stress_rows.size() != 2 * n * rows.size())
+      return at_peak;
+    std::array<std::ptrdiff_t, 3> pick{{-1, -1, -1}};
+    const double                  fractions[3] = {0.5, 0.9, 1.};
+    for (std::size_t k = 0; k < rows.size() && rows[k].step <= loop.peak_step; ++k)
+      {
+        const double load = 0.5 * (rows[k].load_top + rows[k].load_bottom);
+        for (unsigned int m = 0; m < 2; ++m)
+          if (pick[m] < 0 && load >= fractions[m] * Pf)
+            pick[m] = static_cast<std::ptrdiff_t>(k);
+        pick[2] = static_cast<std::ptrdiff_t>(k);
+      }
+    double mean_radius = 0.;
+    for (const double r : assembly_.particles.radius)
+      mean_radius += r / assembly_.particles.size();
+    CsvWriter out;
+    if (DEM::is_output_rank())
+      out.open(prm_.output_directory + "/stress_during_loading.csv",
+               {"percent_of_failure_load", "step", "load_N", "sigma0_Pa", "half_angle_rad", "diameter", "rho",
+                "sigma_xx_Pa", "sigma_yy_Pa", "hondros_xx_Pa", "hondros_yy_Pa"});
+    for (unsigned int m = 0; m < 3; ++m)
+      {
+        if (pick[m] < 0)
+          continue;
+        const auto  &r    = rows[pick[m]];
+        const double load = 0.5 * (r.load_top + r.load_bottom);
+        if (!(load > 0.))
+          continue;
+        // the contact half-angle: measured at the top platen; FE platens: one particle wide
+        const double b     = r.contact_half_width > 0. ? r.contact_half_width : mean_radius;
+        const double alpha = std::asin(std::min(b / R, 0.99));
+        const auto   h     = FEM::Analytical::Hondros::from_load(R, t, alpha, load);
+        const double s0    = 2. * load / (M_PI * prm_.diameter * t);
+        for (std::size_t i = 0; i < n; ++i)
+          {
+            const double rho = probe.rho[i];
+            const dealii::Point<2> centre(probe.axis[i] == 2 ? rho * R : 0., probe.axis[i] == 1 ? rho * R : 0.);
+            const auto   ref = FEM::Analytical::circle_average_stress(h, centre, probe.radius);
+            const double sxx = loop.stress_rows[2 * (n * pick[m] + i)], syy = loop.stress_rows[2 * (n * pick[m] + i) + 1];
+            // the centre belongs to both diameters
+            for (const int axis : {1, 2})
+              if (probe.axis[i] == axis || probe.axis[i] == 0)
+                {
+                  if (DEM::is_output_rank())
+                    out << std::lround(100. * fractions[m]) << r.step << load << s0 << alpha
+                        << (axis == 1 ? "loaded" : "horizontal") << rho << sxx << syy << ref.transverse << ref.axial;
+                  if (DEM::is_output_rank())
+                    out.end_row();
+                }
+            if (m == 2 && i == 0)
+              at_peak = {alpha, sxx / s0, syy / s0, ref.transverse / s0, ref.axial / s0};
+          }
+      }
+    return at_peak;
+  }
+
   template <int dim>
   void
   BrazilianScene<dim>::finish(Loop &loop)
@@ -180,7 +248,8 @@ namespace Scenes
                          "load_top_N", "load_bottom_N", "load_N", "nominal_stress_Pa", "bonds_intact",
                          "bonds_softening", "bonds_broken", "kinetic_J", "stored_J", "boundary_work_J",
                          "dissipated_J", "dissipated_local_damping_J", "dissipated_viscous_J",
-                         "dissipated_friction_J", "dissipated_bond_damage_J", "energy_balance_error"});
+                         "dissipated_friction_J", "dissipated_bond_damage_J", "energy_balance_error",
+                         "centre_sigma_xx_Pa", "centre_sigma_yy_Pa", "contact_half_width_m"});
       for (const auto &r : result.records)
         {
           const double load = 0.5 * (r.load_top + r.load_bottom);
@@ -189,7 +258,7 @@ namespace Scenes
                           2. * load / (M_PI * D * t), static_cast<double>(r.intact),
                           static_cast<double>(r.softening), static_cast<double>(r.broken), r.kinetic, r.stored,
                           r.boundary_work, r.dissipated, r.local_damping, r.viscous, r.friction, r.bond_damage,
-                          r.balance_error});
+                          r.balance_error, r.centre_sigma_xx, r.centre_sigma_yy, r.contact_half_width});
         }
       series.write(dir, dim, {{"diameter_m", D}, {"thickness_m", t}}, [&](DEM::internal::hdf5::Writer &out) {
         const hid_t                   e = out.create_group("events");
@@ -227,6 +296,8 @@ namespace Scenes
       });
     }
 
+    const auto against_hondros = write_stress_during_loading(loop);
+
     // summary.json (last: its presence means the run finished)
     {
       JsonSummary s;
@@ -243,12 +314,34 @@ namespace Scenes
       s.add("time_step_s", result.time_step);
       s.add("steps", result.steps);
       s.add("resumed_from_step", result.resumed_from_step);
+      // the ETA's forecast of the total steps (StepForecast) at the rows nearest 25, 50 and 75 %
+      // of the run, against the steps it took (tests/eta_forecast_test.py: within 2x)
+      {
+        std::vector<double> forecast;
+        for (const double f : {0.25, 0.5, 0.75})
+          {
+            double best = -1., distance = 1e300;
+            for (const auto &r : result.records)
+              if (r.forecast_steps >= 0. && std::abs(r.step - f * result.steps) < distance)
+                {
+                  distance = std::abs(r.step - f * result.steps);
+                  best     = r.forecast_steps;
+                }
+            forecast.push_back(best);
+          }
+        s.add("eta_forecast_total_steps_at_25_50_75_percent", forecast);
+      }
       s.add("wall_time_s", result.wall_time);
       s.add("genesis_wall_time_s", result.genesis_wall_time);
       s.add("peak_load_N", result.peak_load);
       s.add("nominal_strength_Pa", result.nominal_strength);
       s.add("platen_displacement_at_peak_m", result.displacement_at_peak);
       s.add("peak_step", static_cast<std::size_t>(loop.peak_step)); // the step of P_f
+      // the centre of the disk against Hondros at the failure load (stress_during_loading.csv)
+      s.add("stress_measurement_radius_m", loop.probe.radius);
+      s.add("contact_half_angle_at_peak_rad", against_hondros[0]);
+      s.add("centre_stress_over_sigma0_at_peak", std::vector<double>{against_hondros[1], against_hondros[2]});
+      s.add("hondros_centre_stress_over_sigma0_at_peak", std::vector<double>{against_hondros[3], against_hondros[4]});
       // the VTU frames of the moments (vtu/*_peak.vtu, vtu/*_first_break.vtu): their steps, -1 if none
       for (const auto &[label, key] : {std::pair{0., "vtu_first_break_step"}, std::pair{1., "vtu_peak_step"}})
         {

@@ -413,4 +413,33 @@ namespace FEM::Analytical
     return load / (M_PI * elastic.youngs_modulus * thickness) *
            (4. - M_PI + M_PI * elastic.poisson_ratio);
   }
+  DiameterStress
+  circle_average_stress(const Hondros &hondros, const dealii::Point<2> &centre, const double radius)
+  {
+    AssertThrow(radius > 0. && centre.norm() + radius < hondros.radius(),
+                dealii::ExcMessage("Hondros circle average: the circle of radius " + std::to_string(radius) +
+                                   " m around a point " + std::to_string(centre.norm()) +
+                                   " m from the centre leaves the disk of radius " +
+                                   std::to_string(hondros.radius()) + " m; choose a smaller measurement circle."));
+    // Gauss–Legendre on [0, 1] (8 points)
+    static constexpr double x[8] = {0.0198550717512319, 0.1016667612931866, 0.2372337950418355, 0.4082826787521751,
+                                    0.5917173212478249, 0.7627662049581645, 0.8983332387068134, 0.9801449282487681};
+    static constexpr double w[8] = {0.0506142681451881, 0.1111905172266872, 0.1568533229389436, 0.1813418916891810,
+                                    0.1813418916891810, 0.1568533229389436, 0.1111905172266872, 0.0506142681451881};
+    constexpr unsigned int  n_angles = 32;
+    double                  sxx = 0., syy = 0., weight = 0.;
+    for (unsigned int i = 0; i < 8; ++i)
+      for (unsigned int k = 0; k < n_angles; ++k)
+        {
+          const double r  = radius * x[i];
+          const double th = 2. * M_PI * (k + 0.5) / n_angles;
+          const auto   s  = hondros.stress(centre + dealii::Point<2>(r * std::cos(th), r * std::sin(th)));
+          const double wk = w[i] * x[i]; // area element r dr dtheta, up to constants
+          sxx += wk * s[0][0];
+          syy += wk * s[1][1];
+          weight += wk;
+        }
+    return {sxx / weight, syy / weight};
+  }
+
 } // namespace FEM::Analytical

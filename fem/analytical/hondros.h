@@ -245,6 +245,18 @@ namespace FEM::Analytical
                     const dealii::Point<2> &point);
 
   /**
+   * Mean of the Hondros stress over the circle of @p radius around @p centre, as a
+   * particle model measures it (the average stress in a measurement circle): Gauss–
+   * Legendre in r (8 points, weight r) times 32 equal angles (exact for the
+   * trigonometric terms up to order 31 of the series); the circle must lie inside
+   * the disk.  For a circle much smaller than R it tends to the point value.
+   * @return (sigma_xx, sigma_yy), Pa, tension positive
+   * @throws dealii::ExceptionBase if the circle leaves the disk
+   */
+  DiameterStress
+  circle_average_stress(const Hondros &hondros, const dealii::Point<2> &centre, const double radius);
+
+  /**
    * Horizontal-diameter extension of the point-loaded disk,
    * Delta D_h = P/(pi E' t) (4 - pi + pi nu') (PHYSICS.md §5.7), with (E', nu')
    * from in_plane_elasticity(). Independent of the radius.

@@ -302,6 +302,52 @@ namespace Scenes
     return o.str();
   }
 
+  double
+  StepForecast::total_steps(const double step, const double load, const double peak, const double peak_step,
+                            bool failed, const double stop_load, const double displacement,
+                            const double previous_step, const double previous_load) const
+  {
+    double total = -1.;
+    // past the maximum: the failure was declared, or the load has fallen 10 % below the maximum
+    // (a disk whose crack never spans, or one whose halves keep some load)
+    failed = failed || (step > peak_step && load <= 0.9 * peak);
+    if (!failed && peak > 0. && peak_step > 0.)
+      {
+        const double rate    = peak / peak_step; // load per step on the way to the maximum so far
+        const double target  = std::max(expected_, 1.05 * peak);
+        const double to_peak = std::max(0., (target - load) / rate);
+        total                = (step + to_peak) * (1. + post_);
+      }
+    else if (failed)
+      {
+        const double fall =
+          previous_step >= 0. && step > previous_step ? (previous_load - load) / (step - previous_step) : 0.;
+        total             = step + (fall > 0. ? std::max(0., load - stop_load) / fall : post_ * peak_step);
+      }
+    if (total >= 0. && displacement > 0. && step > 0.)
+      total = std::min(total, step * limit_ / displacement);
+    return total >= 0. ? std::max(total, step) : total;
+  }
+
+  std::string
+  StepForecast::format(const double total_steps, const double step, const double seconds_per_step) const
+  {
+    const double remaining_steps = total_steps < 0. ? -1. : std::min(total_steps, max_steps_) - step;
+    const double seconds = remaining_steps * seconds_per_step;
+    if (remaining_steps < 0. || !std::isfinite(seconds))
+      return "ETA unknown";
+    const long         s = std::lround(seconds);
+    std::ostringstream o;
+    o << "ETA ~ ";
+    if (s >= 3600)
+      o << s / 3600 << " h " << (s % 3600) / 60 << " min";
+    else if (s >= 60)
+      o << s / 60 << " min " << s % 60 << " s";
+    else
+      o << s << " s";
+    return o.str();
+  }
+
   std::string
   checkpoint_file(const std::string &dir)
   {

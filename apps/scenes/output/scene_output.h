@@ -317,6 +317,63 @@ namespace Scenes
   };
 
   /**
+   * Forecast of the number of steps of a Brazilian run, for the ETA of its progress
+   * line (steps, not wall time: the forecast is deterministic and testable; it
+   * depends only on the statistics rows, so a resumed run forecasts the same).
+   * Before the failure: the load rises to a target, the larger of the expected
+   * failure load (expected_peak(): the bond strength taken as the tensile
+   * strength of the disk) and 1.05 times the maximum so far, at the mean rate so
+   * far (the maximum over its step), then a post-peak part, a fixed fraction (given) of
+   * the steps to the peak.  After the failure is declared: the load falls to the
+   * stop load at the rate since the previous row (also once the load has fallen
+   * 10 % below the maximum: a crack that never spans).  Either way at most the
+   * steps to the displacement limit (at the mean displacement rate); the ETA
+   * also caps it at Loading/Maximum steps, the recorded forecast does not (it
+   * would differ between a run and its resume with another limit).
+   */
+  class StepForecast
+  {
+  public:
+    /** @param expected_peak failure load expected, N (> 0; 0: the running trend only)
+     *  @param post_peak_fraction steps after the peak over the steps to it
+     *  @param displacement_limit platen displacement at which the run stops, m
+     *  @param max_steps the run's step limit */
+    StepForecast(const double expected_peak, const double post_peak_fraction, const double displacement_limit,
+                 const double max_steps)
+      : expected_(expected_peak)
+      , post_(post_peak_fraction)
+      , limit_(displacement_limit)
+      , max_steps_(max_steps)
+    {}
+    /** The Brazilian disk's failure load if its tensile strength were the bond strength
+     *  sigma_c: P = pi D t sigma_c / 2, N (the example scenes: sigma_B/sigma_c 0.8-1.1). */
+    static double
+    expected_peak(const double diameter, const double thickness, const double bond_strength)
+    {
+      return 0.5 * 3.14159265358979323846 * diameter * thickness * bond_strength;
+    }
+    /**
+     * The forecast total number of steps of the loading stage (-1: none yet).
+     * @param step steps so far; @param load the load now, N; @param peak the maximum so
+     * far, N, reached at @p peak_step; @param failed the failure has been declared;
+     * @param stop_load the run stops when the load falls below it after the failure, N;
+     * @param displacement platen displacement now, m; @param previous_step and
+     * @param previous_load those of the previous statistics row (-1: none)
+     */
+    double
+    total_steps(const double step, const double load, const double peak, const double peak_step, bool failed,
+                const double stop_load, const double displacement, const double previous_step,
+                const double previous_load) const;
+    /** "ETA ~ 1 min 20 s" from the forecast @p total_steps (capped at Loading/Maximum steps), the
+     *  steps so far and the wall time per step, or "ETA unknown". */
+    std::string
+    format(const double total_steps, const double step, const double seconds_per_step) const;
+
+  private:
+    double expected_, post_, limit_, max_steps_;
+  };
+
+  /**
    * @name Checkpoints of a scene's loading loop (DESIGN.md §7)
    * A checkpoint is DEM::BondedAssembly::save_state() plus the scene's own
    * loop state as named arrays; `--resume DIR` reads DIR/checkpoint.h5.

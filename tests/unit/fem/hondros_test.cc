@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -503,4 +504,34 @@ TEST(Hondros, DiametralDeformationPointLoadLimit)
                         disk(0.0625).loaded_diameter_shortening(E, nu, PlaneModel::plane_stress)) /
                        (unit * std::log(2.));
   EXPECT_NEAR(slope, 4. / M_PI, 5e-4);
+}
+
+// The mean over a measurement circle (what a particle model measures): a small circle gives the
+// point value; the first invariant sigma_xx + sigma_yy is harmonic in plane elasticity, so its mean
+// over any circle inside the disk equals its value at the centre (mean-value property), which
+// checks the quadrature independently of the series; the individual components are not harmonic
+// and their means differ from the point values.
+TEST(Hondros, CircleAverageObeysTheMeanValuePropertyOfTheFirstInvariant)
+{
+  const double R = 0.025, t = 0.01, alpha = 0.15, P = 1e4;
+  const auto   h = FEM::Analytical::Hondros::from_load(R, t, alpha, P);
+  const auto   c = h.centre_stress();
+  const auto   tiny = FEM::Analytical::circle_average_stress(h, dealii::Point<2>(), 1e-4 * R);
+  EXPECT_NEAR(tiny.transverse / c.transverse, 1., 1e-6);
+  EXPECT_NEAR(tiny.axial / c.axial, 1., 1e-6);
+  for (const auto &[x, y, r] : {std::array<double, 3>{0., 0., 0.3}, std::array<double, 3>{0.3, 0.2, 0.3},
+                                std::array<double, 3>{0., 0.55, 0.25}})
+    {
+      const dealii::Point<2> centre(x * R, y * R);
+      const auto             mean  = FEM::Analytical::circle_average_stress(h, centre, r * R);
+      const auto             point = h.stress(centre);
+      EXPECT_NEAR(mean.transverse + mean.axial, point[0][0] + point[1][1], 1e-9 * h.arc_pressure())
+        << "circle at (" << x << ", " << y << ") R, radius " << r << " R";
+    }
+  // the components alone are not harmonic: over a 0.3 R circle the mean of sigma_yy differs from
+  // its centre value (by more than the quadrature error above)
+  const auto mean = FEM::Analytical::circle_average_stress(h, dealii::Point<2>(), 0.3 * R);
+  EXPECT_GT(std::abs(mean.axial - c.axial), 1e-3 * std::abs(c.axial));
+  EXPECT_THROW(FEM::Analytical::circle_average_stress(h, dealii::Point<2>(0., 0.8 * R), 0.3 * R),
+               dealii::ExceptionBase);
 }
