@@ -247,6 +247,12 @@ if(TARGET carneiro)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_record_test.sh $<TARGET_FILE:carneiro>
             ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/run_record_test ${CARNEIRO_TEST_PYTHON})
   set_tests_properties(run_record PROPERTIES TIMEOUT 300 ENVIRONMENT "OMP_NUM_THREADS=1")
+  # Softening onset = peripheral at beta = 1e4 gives the brittle UCS and UTS within 2 % (issue 19;
+  # six small calibration runs, about 20 s)
+  add_test(NAME peripheral_onset_brittle_limit
+    COMMAND ${CARNEIRO_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/peripheral_limit_test.py $<TARGET_FILE:carneiro>
+            ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/peripheral_limit_test)
+  set_tests_properties(peripheral_onset_brittle_limit PROPERTIES TIMEOUT 300 ENVIRONMENT "OMP_NUM_THREADS=1")
 endif()
 
 # Every bounded entry refuses a value just above its upper bound (about 15 s).

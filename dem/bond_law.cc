@@ -111,7 +111,9 @@ namespace DEM
     inline double
     bending_scale(const BondMaterial &material, const BondGeometry &geometry, const double umax)
     {
-      if (material.bending_softening == BendingSoftening::elastic || !(umax > geometry.opening_at_onset))
+      if ((material.bending_softening == BendingSoftening::elastic &&
+           material.softening_onset == SofteningOnset::normal) ||
+          !(umax > geometry.opening_at_onset))
         return 1.;
       return envelope_tension(material, geometry, umax) / (geometry.k_normal * umax);
     }
@@ -164,6 +166,20 @@ namespace DEM
       response.broke      = true;
       response.break_type = type;
       response.dissipated = dissipated;
+    }
+    /** The shear check (PHYSICS.md §1.5), also while softening; no twist term in 2D (J = 0):
+     *  breaks the bond, dissipating @p damage and what it stores, and returns true if it fails. */
+    template <int dim>
+    inline bool
+    shear_break(const BondMaterial &material, const BondGeometry &geometry, const MomentParts &parts,
+                const double damage, BondState<dim> &state, BondResponse<dim> &response)
+    {
+      const double twist_stress =
+        geometry.polar > 0. ? material.moment_factor * std::abs(parts.twist) * geometry.radius / geometry.polar : 0.;
+      if (state.shear_force.norm() / geometry.area + twist_stress < material.shear_strength)
+        return false;
+      break_bond(BondEventType::break_shear, damage + bond_energy(material, geometry, state, parts), state, response);
+      return true;
     }
   } // namespace
 
@@ -249,6 +265,65 @@ namespace DEM
   }
 
 
+  namespace
+  {
+    /**
+     * SofteningOnset::peripheral (PHYSICS.md §2.4): the largest peripheral stretch
+     * s = u + beta_m R_bar |M_b|/k_b (k_b = k_bar_n I, so k_bar_n s is the peripheral stress of
+     * the elastic bond) is stored as max_opening and drives one secant damage
+     * D = 1 - T_env(s_max)/(k_l s_max) of the normal force and the bending moment, which are
+     * accumulated elastically and transmitted times 1 - D (normal_tension() with umax = s_max,
+     * bending_scale()).  A rise of D at the new configuration dissipates (D_new - D_old) times
+     * the undamaged energy Y = k_l u+^2/2 + |M_b|^2/(2 k_b), which for pure opening has the rate of
+     * the closed form of damage_energy() (both d/dw = (T_max + beta k_l u_c)/2); s_max >= u_f breaks
+     * the bond, releasing what it stored.
+     */
+    template <int dim>
+    BondResponse<dim>
+    evaluate_peripheral(const BondMaterial &material, const BondGeometry &geometry,
+                        const BondKinematics<dim> &kinematics, BondState<dim> &state)
+    {
+      BondResponse<dim> response;
+      const double      old_scale = bending_scale(material, geometry, state.max_opening);
+      state.opening += kinematics.normal_increment;
+      state.shear_force -= geometry.k_shear * kinematics.shear_increment;
+      increment_moment(geometry, kinematics.normal, kinematics.rotation_increment, state.moment);
+      const MomentParts parts   = split_moment(state.moment, kinematics.normal);
+      const double      stretch = state.opening + material.moment_factor * geometry.radius * parts.bending /
+                                                   geometry.k_bending;
+      if (stretch > state.max_opening)
+        {
+          state.max_opening = stretch;
+          if (state.status == BondStatus::intact && stretch > geometry.opening_at_onset)
+            {
+              state.status        = BondStatus::softening;
+              response.soft_onset = true;
+            }
+        }
+      const double u_plus    = std::max(0., state.opening);
+      const double undamaged = 0.5 * geometry.k_normal * u_plus * u_plus + spring_energy(parts.bending, geometry.k_bending);
+      if (state.max_opening >= geometry.opening_at_break)
+        {
+          const double rest = 0.5 * std::min(0., state.opening) * std::min(0., state.opening) * geometry.k_normal;
+          break_bond(BondEventType::break_tensile,
+                     old_scale * undamaged + rest +
+                       shear_and_moment_energy(geometry, state.shear_force.norm_square(), {0., parts.twist}),
+                     state, response);
+          return response;
+        }
+      const double scale  = bending_scale(material, geometry, state.max_opening);
+      const double damage = std::max(0., old_scale - scale) * undamaged;
+      if (shear_break(material, geometry, parts, damage, state, response))
+        return response;
+      const double tension = normal_tension(material, geometry, state.opening, state.max_opening);
+      response.tension     = tension;
+      response.force       = -tension * kinematics.normal + state.shear_force;
+      response.moment      = scale < 1. ? scale_bending(state.moment, kinematics.normal, scale) : state.moment;
+      response.dissipated  = damage;
+      return response;
+    }
+  } // namespace
+
   template <int dim>
   BondResponse<dim>
   evaluate_bond(const BondMaterial &        material,
@@ -259,6 +334,8 @@ namespace DEM
     BondResponse<dim> response;
     if (state.status == BondStatus::broken)
       return response;
+    if (material.softening_onset == SofteningOnset::peripheral && !material.brittle())
+      return evaluate_peripheral(material, geometry, kinematics, state);
 
     // --- normal part (PHYSICS.md §2.5), normal opening alone drives softening
     const double old_max_opening = state.max_opening;
@@ -312,14 +389,8 @@ namespace DEM
       }
 
     // --- shear check, also while softening; no twist term in 2D (J = 0)
-    const double twist_stress =
-      geometry.polar > 0. ? material.moment_factor * std::abs(parts.twist) * geometry.radius / geometry.polar : 0.;
-    if (state.shear_force.norm() / geometry.area + twist_stress >= material.shear_strength)
-      {
-        break_bond(BondEventType::break_shear, damage + bond_energy(material, geometry, state, parts), state,
-                   response);
-        return response;
-      }
+    if (shear_break(material, geometry, parts, damage, state, response))
+      return response;
 
     // tension-positive T pulls B back toward A
     response.tension    = tension;

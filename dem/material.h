@@ -35,6 +35,18 @@ namespace DEM
     scaled   ///< the bending stiffness is scaled by the normal secant ratio 1 - D = T_env(u_max)/(k_l u_max)
   };
 
+  /** What starts and drives the softening of a bond (PHYSICS.md §2.4). */
+  enum class SofteningOnset
+  {
+    /** paper-literal (Ma & Huang 2018): the normal opening u alone (default) */
+    normal,
+    /** the peripheral stretch s = u + beta_m R_bar |M_b|/(k_bar_n I), whose elastic stress k_bar_n s is
+     *  the peripheral stress T/A + beta_m |M_b| R_bar/I of the brittle check (PHYSICS.md §1.5): onset at
+     *  s = u_c, break at s = u_f, the normal force and the bending moment both scaled by 1 - D(s_max)
+     *  (secant unloading only); beta -> infinity is the brittle bond */
+    peripheral
+  };
+
   /** Parallel bond with the Ma & Huang (2018) softening normal law (PHYSICS.md §1.3–2). */
   struct BondMaterial
   {
@@ -52,6 +64,7 @@ namespace DEM
     double moment_factor      = 1.;    ///< beta_bar_m in the peripheral stresses, -
     UnloadingRule unloading   = UnloadingRule::secant;
     BendingSoftening bending_softening = BendingSoftening::elastic;
+    SofteningOnset   softening_onset   = SofteningOnset::normal;
 
     bool
     brittle() const

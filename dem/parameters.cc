@@ -48,10 +48,19 @@ namespace DEM
                       "Bending moment of a softening bond: elastic (paper-literal, unchanged until the bond "
                       "breaks) or scaled (the bending moment is scaled by the same secant ratio 1 - D as the "
                       "normal force, so a softened bond loses its bending capacity with its tensile one).");
+    prm.declare_entry("Softening onset", "normal", Selection("normal|peripheral"),
+                      "What starts and drives the softening: normal (paper-literal, Ma & Huang 2018: the normal "
+                      "opening u alone, so a bond under a platen carries any moment until it breaks in shear, and "
+                      "a large Softening coefficient is not the brittle bond) or peripheral (the peripheral stretch "
+                      "u + beta_m R_bar |M_b|/(k_bar_n I), whose stress is the brittle check's T/A + beta_m |M_b| "
+                      "R_bar/I: onset, softening and break follow it, the normal force and the bending moment "
+                      "soften together, and Softening coefficient -> infinity gives the brittle bond; needs "
+                      "Unloading = secant).");
     prm.declare_entry("Moment contribution factor", "1", Double(0., 1.),
                       "beta_bar_m: weight of the bending/twisting moments in the peripheral bond stresses: the "
-                      "bending term in the tensile check of brittle bonds (Brittle = true; a softening bond's onset "
-                      "follows the normal opening alone), the twisting term in the 3D shear check.");
+                      "bending term in the tensile check of brittle bonds (Brittle = true) and in the peripheral stretch "
+                      "(Softening onset = peripheral; with normal, a softening bond's onset follows the normal opening "
+                      "alone), the twisting term in the 3D shear check.");
     prm.leave_subsection();
     prm.leave_subsection();
   }
@@ -92,8 +101,15 @@ namespace DEM
     m.bond.bending_softening =
       prm.get("Bending softening") == "scaled" ? BendingSoftening::scaled : BendingSoftening::elastic;
     m.bond.moment_factor = prm.get_double("Moment contribution factor");
+    m.bond.softening_onset =
+      prm.get("Softening onset") == "peripheral" ? SofteningOnset::peripheral : SofteningOnset::normal;
     prm.leave_subsection();
     prm.leave_subsection();
+    AssertThrow(m.bond.softening_onset == SofteningOnset::normal || m.bond.unloading == UnloadingRule::secant,
+                dealii::ExcMessage("Material/Bond/Softening onset = peripheral with Material/Bond/Unloading = "
+                                   "elastic: the peripheral stretch softens the normal force and the bending "
+                                   "moment by one secant damage; set Unloading = secant, or Softening onset = "
+                                   "normal."));
 
     AssertThrow(m.bond.tensile_strength > 0.,
                 dealii::ExcMessage("Material/Bond/Tensile strength = " + str(m.bond.tensile_strength) +

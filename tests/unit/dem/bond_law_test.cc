@@ -632,6 +632,38 @@ TYPED_TEST(BondLaw, ScaledBendingFollowsTheNormalSecant)
     }
 }
 
+namespace
+{
+  /** Pull with bending: also tallies the work of the transmitted moment (trapezoid over the
+   *  rotation increments); check() holds work = stored + dissipated within 2e-3. */
+  template <int dim>
+  struct BendPull
+  {
+    explicit BendPull(const BondMaterial &m)
+      : pull(m)
+    {}
+    BondResponse<dim>
+    step(const double du, const double dtheta)
+    {
+      const AngularVector<dim> d = bending_rotation<dim>(dtheta);
+      const auto               r = pull.step(du, Vector<dim>(), d);
+      moment_work -= 0.5 * angular_dot(moment + r.moment, d);
+      moment = r.moment;
+      return r;
+    }
+    void
+    check(const char *stage) const
+    {
+      const double work = pull.normal_work + moment_work;
+      EXPECT_NEAR(pull.energy() + pull.dissipated, work, 2e-3 * work) << stage;
+      EXPECT_GE(pull.min_dissipated, 0.) << stage;
+    }
+    Pull<dim>          pull;
+    double             moment_work = 0.;
+    AngularVector<dim> moment{};
+  };
+} // namespace
+
 // Energy of the scaled option along a mixed path (bend, open into softening,
 // bend further, open to removal): the work of the normal force and of the
 // transmitted moment equals stored plus dissipated energy at every stage, and
@@ -641,23 +673,12 @@ TYPED_TEST(BondLaw, ScaledBendingConservesEnergy)
   constexpr int dim = TypeParam::value;
   BondMaterial  m     = test_material();
   m.bending_softening = BendingSoftening::scaled;
-  Pull<dim>          p(m);
-  double             moment_work = 0.;
-  AngularVector<dim> moment{};
-  auto               step = [&](const double du, const double dtheta) {
-    const AngularVector<dim> d = bending_rotation<dim>(dtheta);
-    const auto               r = p.step(du, Vector<dim>(), d);
-    moment_work -= 0.5 * angular_dot(moment + r.moment, d);
-    moment = r.moment;
-    return r;
-  };
+  BendPull<dim>      b(m);
+  auto &             p    = b.pull;
+  auto               step = [&](const double du, const double dtheta) { return b.step(du, dtheta); };
   const unsigned int n    = 4000;
   const double       dth  = 1e-2 / n; // bending energy comparable to the normal work
-  auto               check = [&](const char *stage) {
-    const double work = p.normal_work + moment_work;
-    EXPECT_NEAR(p.energy() + p.dissipated, work, 2e-3 * work) << stage;
-    EXPECT_GE(p.min_dissipated, 0.) << stage;
-  };
+  auto               check = [&](const char *stage) { b.check(stage); };
   for (unsigned int i = 0; i < n; ++i)
     step(0., dth);
   check("bent, intact");
@@ -673,6 +694,110 @@ TYPED_TEST(BondLaw, ScaledBendingConservesEnergy)
     broke = step(u_f / n, 0.).broke;
   ASSERT_TRUE(broke);
   EXPECT_EQ(p.energy(), 0.);
-  const double work = p.normal_work + moment_work;
+  const double work = p.normal_work + b.moment_work;
+  EXPECT_NEAR(p.dissipated, work, 2e-3 * work);
+}
+
+namespace
+{
+  BondMaterial
+  peripheral_material(const double beta)
+  {
+    BondMaterial m    = test_material();
+    m.softening       = beta;
+    m.softening_onset = SofteningOnset::peripheral;
+    return m;
+  }
+} // namespace
+
+// Softening onset = peripheral (PHYSICS.md §2.4): the peripheral stretch u + beta_m R |M_b|/k_b
+// (k_bar_n times it is the brittle check's T/A + beta_m |M_b| R/I) starts the softening: half the
+// strength in opening and 0.55 of it in bending soften the bond where the paper-literal onset
+// (BendingBreakInBrittleLimit) leaves it intact; the force and the moment are then both scaled by
+// the secant 1 - D of the stretch.
+TYPED_TEST(BondLaw, PeripheralOnsetFollowsThePeripheralStress)
+{
+  constexpr int dim     = TypeParam::value;
+  const double  theta_b = 8e-4; // bending alone at sigma_c (BendingBreakInBrittleLimit)
+  Pull<dim>     p(peripheral_material(0.1));
+  p.step(0.5 * u_c);
+  auto r = p.step(0., Vector<dim>(), bending_rotation<dim>(0.45 * theta_b)); // 0.95 sigma_c
+  EXPECT_EQ(p.state.status, BondStatus::intact);
+  EXPECT_FALSE(r.soft_onset);
+  r = p.step(0., Vector<dim>(), bending_rotation<dim>(0.1 * theta_b)); // 1.05 sigma_c: stretch 1.05 u_c
+  EXPECT_TRUE(r.soft_onset);
+  EXPECT_FALSE(r.broke);
+  EXPECT_EQ(p.state.status, BondStatus::softening);
+  EXPECT_NEAR(p.state.max_opening, 1.05 * u_c, 1e-9 * u_c);
+  // 1 - D at s = 1.05 u_c with beta = 0.1: T_env/(k_l s) = (1 - 0.1 0.05)/1.05
+  const double scale = (1. - 0.1 * 0.05) / 1.05;
+  EXPECT_NEAR(r.tension, scale * p.geometry.k_normal * 0.5 * u_c, 1e-9 * p.geometry.max_tension);
+  EXPECT_NEAR(angular_norm(r.moment), scale * 0.55 * theta_b * p.geometry.k_bending,
+              1e-9 * theta_b * p.geometry.k_bending);
+  // opening alone to 0.5 u_c more: the stretch 1.55 u_c
+  p.step(0.5 * u_c);
+  EXPECT_NEAR(p.state.max_opening, 1.55 * u_c, 1e-9 * u_c);
+}
+
+// beta -> infinity of the peripheral mode is the brittle bond: beta = 1e4 breaks (in tension) at the
+// step where the brittle bond breaks, on the same opening-and-bending path, and not before.
+TYPED_TEST(BondLaw, PeripheralLimitIsTheBrittleBond)
+{
+  constexpr int dim     = TypeParam::value;
+  const double  theta_b = 8e-4;
+  for (const bool brittle : {true, false})
+    {
+      Pull<dim> p(brittle ? brittle_material() : peripheral_material(1e4));
+      EXPECT_FALSE(p.step(0.5 * u_c).broke);
+      bool broke = false;
+      int  at    = -1;
+      for (int k = 1; k <= 60 && !broke; ++k)
+        {
+          const auto r = p.step(0., Vector<dim>(), bending_rotation<dim>(0.011 * theta_b));
+          broke        = r.broke;
+          if (broke)
+            {
+              at = k;
+              EXPECT_EQ(r.break_type, BondEventType::break_tensile);
+            }
+        }
+      // 0.5 + 0.011 k >= 1 first at k = 46 (brittle, and 1.0001 for the 1e-4 u_c long softening branch of
+      // beta = 1e4)
+      EXPECT_EQ(at, 46) << (brittle ? "brittle" : "peripheral, beta = 1e4");
+    }
+}
+
+// Energy of the peripheral mode along a mixed path (bend, open into softening, bend further while
+// softening, open to removal): the work of the normal force and of the transmitted moment equals
+// stored plus dissipated energy at every stage (the damage is dissipated at the new configuration:
+// first order in the increment, hence the 2e-3 of n = 4000 steps), the dissipation is never
+// negative, and all the work is dissipated once the bond is removed.
+TYPED_TEST(BondLaw, PeripheralConservesEnergy)
+{
+  constexpr int      dim = TypeParam::value;
+  BendPull<dim>      b(peripheral_material(0.1));
+  auto &             p       = b.pull;
+  const double       theta_b = 8e-4;
+  auto               step    = [&](const double du, const double dtheta) { return b.step(du, dtheta); };
+  const unsigned int n       = 4000;
+  auto               check   = [&](const char *stage) { b.check(stage); };
+  for (unsigned int i = 0; i < n; ++i)
+    step(0., 0.3 * theta_b / n);
+  check("bent, intact");
+  EXPECT_EQ(p.dissipated, 0.);
+  for (unsigned int i = 0; i < n; ++i)
+    step(0.9 * u_c / n, 0.);
+  check("opened into softening");
+  EXPECT_EQ(p.state.status, BondStatus::softening);
+  EXPECT_GT(p.dissipated, 0.);
+  for (unsigned int i = 0; i < n; ++i)
+    step(0., 2. * theta_b / n);
+  check("bent further while softening");
+  bool broke = false;
+  for (unsigned int i = 0; i < 4 * n && !broke; ++i)
+    broke = step(u_f / n, 0.).broke;
+  ASSERT_TRUE(broke);
+  EXPECT_EQ(p.energy(), 0.);
+  const double work = p.normal_work + b.moment_work;
   EXPECT_NEAR(p.dissipated, work, 2e-3 * work);
 }
