@@ -668,13 +668,20 @@ namespace Scenes
         loop.stress_rows.insert(loop.stress_rows.end(), {t[0][0], t[1][1]});
       r.centre_sigma_xx = sigma.front()[0][0];
       r.centre_sigma_yy = sigma.front()[1][1];
+      // the contact half-width: half the x-extent of the particles touching the top platen (rigid: its
+      // wall; FE platens: its facets)
       double xmin = 1e300, xmax = -1e300;
+      auto   touch = [&](const std::uint32_t i) {
+        xmin = std::min(xmin, a.particles.position[i][0] - a.particles.radius[i]);
+        xmax = std::max(xmax, a.particles.position[i][0] + a.particles.radius[i]);
+      };
       for (const auto &c : a.wall_contacts())
         if (c.wall == top_)
-          {
-            xmin = std::min(xmin, a.particles.position[c.particle][0] - a.particles.radius[c.particle]);
-            xmax = std::max(xmax, a.particles.position[c.particle][0] + a.particles.radius[c.particle]);
-          }
+          touch(c.particle);
+      if (platens_)
+        for (const auto &c : platens_->contact(true).contacts())
+          if (c.normal_force < 0.)
+            touch(c.particle);
       r.contact_half_width = xmax > xmin ? 0.5 * (xmax - xmin) : 0.;
     }
     if (loop.forecast)

@@ -170,7 +170,7 @@ namespace Scenes
     /** Average stress in the central measurement circle (sphere), Pa, tension positive. */
     double        centre_sigma_xx = 0., centre_sigma_yy = 0.;
     /** Half-width of the top platen's contact: half the x-extent of the particles touching
-     *  it, m (0: none, or FE platens). */
+     *  it (rigid wall or FE platen facets), m (0: none). */
     double        contact_half_width = 0.;
   };
 

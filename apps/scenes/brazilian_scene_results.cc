@@ -66,7 +66,7 @@ namespace Scenes
         const double load = 0.5 * (r.load_top + r.load_bottom);
         if (!(load > 0.))
           continue;
-        // the contact half-angle: measured at the top platen; FE platens: one particle wide
+        // the contact half-angle: measured at the top platen (none touching: one particle wide)
         const double b     = r.contact_half_width > 0. ? r.contact_half_width : mean_radius;
         const double alpha = std::asin(std::min(b / R, 0.99));
         const auto   h     = FEM::Analytical::Hondros::from_load(R, t, alpha, load);
