@@ -193,8 +193,9 @@ def stress_against_hondros(directory, stats, summary, png, title):
     colours = {"50": "tab:green", "90": "tab:orange", "100": "k"}
     for ax, diameter in zip(axes[1:], ("loaded", "horizontal")):
         for percent, colour in colours.items():
-            sel = sorted((r for r in rows if r["diameter"] == diameter and r["percent_of_failure_load"] == percent),
-                         key=lambda r: float(r["rho"]))
+            # hybrid disks: only the circles inside the DEM-only region measure the stress
+            sel = sorted((r for r in rows if r["diameter"] == diameter and r["percent_of_failure_load"] == percent
+                          and r.get("dem_only", "1") == "1"), key=lambda r: float(r["rho"]))
             if not sel:
                 continue
             s0 = float(sel[0]["sigma0_Pa"])

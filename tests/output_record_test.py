@@ -211,6 +211,7 @@ for percent in ("50", "90", "100"):
         first = next(r for r in branch if float(r["load_N"]) >= f * pf)
         check(int(first["step"]) == step, "%s %%: step %d, but the first row at or above %.0f %% of P_f is %s" %
               (percent, step, 100 * f, first["step"]))
+    check(all(r["dem_only"] == "1" for r in sel), "%s %%: a circle of an all-particle disk is not DEM-only" % percent)
     s0 = float(sel[0]["sigma0_Pa"])
     check(close(s0, 2. * load / area), "%s %%: sigma0 %g is not 2P/(pi D t)" % (percent, s0))
     centre = [r for r in sel if float(r["rho"]) == 0.]

@@ -85,6 +85,9 @@ namespace Scenes
       std::vector<DEM::Vector<dim>> points;        ///< their centres
       std::vector<double>           rho;           ///< position along its diameter over R
       std::vector<int>              axis;          ///< 0 centre, 1 loaded diameter, 2 horizontal
+      /** the circle lies in the DEM-only region (always, unless the disk is hybrid: then a
+       *  circle reaching into the overlap or the far field measures weighted particles only) */
+      std::vector<int>              dem_only;
     } probe;
     double time_stepping = 0., time_statistics = 0., time_vtu = 0., time_checkpoint = 0.;
 

@@ -585,6 +585,16 @@ namespace Scenes
         probe.points.push_back(x);
         probe.rho.push_back(rho);
         probe.axis.push_back(axis);
+        bool inside = true;
+        if (hybrid_)
+          for (int k = 0; k < 5; ++k)
+            {
+              dealii::Point<dim> y(x);
+              if (k > 0)
+                y[(k - 1) / 2] += (k % 2 ? 1. : -1.) * rm;
+              inside = inside && hybrid_->region().alpha(y) >= 1.;
+            }
+        probe.dem_only.push_back(inside ? 1 : 0);
       };
       add(0, 0.);
       for (const int axis : {1, 2})

@@ -57,7 +57,7 @@ namespace Scenes
     if (DEM::is_output_rank())
       out.open(prm_.output_directory + "/stress_during_loading.csv",
                {"percent_of_failure_load", "step", "load_N", "sigma0_Pa", "half_angle_rad", "diameter", "rho",
-                "sigma_xx_Pa", "sigma_yy_Pa", "hondros_xx_Pa", "hondros_yy_Pa"});
+                "sigma_xx_Pa", "sigma_yy_Pa", "hondros_xx_Pa", "hondros_yy_Pa", "dem_only"});
     for (unsigned int m = 0; m < 3; ++m)
       {
         if (pick[m] < 0)
@@ -83,7 +83,8 @@ namespace Scenes
                 {
                   if (DEM::is_output_rank())
                     out << std::lround(100. * fractions[m]) << r.step << load << s0 << alpha
-                        << (axis == 1 ? "loaded" : "horizontal") << rho << sxx << syy << ref.transverse << ref.axial;
+                        << (axis == 1 ? "loaded" : "horizontal") << rho << sxx << syy << ref.transverse << ref.axial
+                        << probe.dem_only[i];
                   if (DEM::is_output_rank())
                     out.end_row();
                 }
