@@ -9,7 +9,7 @@ classifier_at_labelling; --verdicts FILE.csv (columns run,verdict) compares a
 new classifier's verdicts instead (e.g. recomputed from DATA_DIR/RUN/events.csv).
 Rows without a verdict are listed apart.  Prints the confusion table
 (rows: label, columns: verdict), the agreement and the disagreements.
-Exit status 0 always (a report, not a test).
+Exit status 0 (a report, not a test); 1 for a usage error.
 """
 import csv
 import os
