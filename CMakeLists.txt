@@ -363,6 +363,12 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/benchmarks/fe_ranks_benchmark.cc)
   target_link_libraries(fe_ranks_benchmark PRIVATE carneiro_coupling)
 endif()
 
+# the failure-scenario classifier on the labelled runs (tests/data/failure_scenarios, issue 19)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/benchmarks/classify_labelled_runs.cc)
+  add_executable(classify_labelled_runs tests/benchmarks/classify_labelled_runs.cc)
+  target_link_libraries(classify_labelled_runs PRIVATE carneiro_scenes)
+endif()
+
 # --- example scenes run by ctest ------------------------------------------------
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/CMakeLists.txt)
   add_subdirectory(apps)

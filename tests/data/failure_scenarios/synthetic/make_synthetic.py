@@ -10,6 +10,8 @@ import json
 import os
 
 R = 0.025
+D50 = 1.33e-3  # mean particle diameter the sets are drawn for (the default packing's): breaks of one
+               # crack lie within the classifier's link distance 1.5 d50 of each other
 DT = 5e-8
 SPEED = 0.0125
 PEAK_LOAD = 30000.0
@@ -18,16 +20,18 @@ HEADER = ("step,time_s,type,x_m,y_m,nx,ny,bond_radius_m,id_a,id_b,"
 
 
 def centre_out(step0, step1, y_from, y_to, n, x=0.0004):
-    """n breaks along the load axis from y_from to y_to (in units of R)."""
+    """Breaks along the load axis from y_from to y_to (in units of R), at least n and at most
+    0.8 d50 apart along the axis (with the +-x zigzag: within 1.5 d50 of the next one)."""
+    n = max(n, int(abs(y_to - y_from) * R / (0.8 * D50)) + 2)
     return [(step0 + (step1 - step0) * i // max(n - 1, 1),
              x * (-1) ** i, R * (y_from + (y_to - y_from) * i / max(n - 1, 1)))
             for i in range(n)]
 
 
 def crush(step0, step1, side, n):
-    """n breaks scattered within 0.15 R of the contact point (0, side R)."""
+    """n breaks scattered within 0.15 R of the contact point (0, side R), neighbours within 1.5 d50."""
     return [(step0 + (step1 - step0) * i // max(n - 1, 1),
-             R * 0.1 * ((i % 3) - 1), side * R * (0.97 - 0.04 * (i % 4)))
+             0.7 * D50 * ((i % 3) - 1), side * (R - 0.5 * D50 - 0.7 * D50 * (i % 4)))
             for i in range(n)]
 
 
@@ -77,7 +81,7 @@ def write(name, peak, span, breaks):
     summary = {"scene": "brazilian", "dimension": 2, "platens": "rigid flat",
                "synthetic": True, "diameter_m": 2 * R, "thickness_m": 0.025,
                "time_step_s": DT, "steps": last + 1, "peak_step": peak,
-               "peak_load_N": PEAK_LOAD, "crack_span_step": span,
+               "peak_load_N": PEAK_LOAD, "crack_span_step": span, "d50_m": D50,
                "failure_step": span, "failed": span > 0}
     with open(os.path.join(folder, "summary.json"), "w") as f:
         json.dump(summary, f, indent=2)
