@@ -367,6 +367,12 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/benchmarks/classify_labelled_runs.cc)
   add_executable(classify_labelled_runs tests/benchmarks/classify_labelled_runs.cc)
   target_link_libraries(classify_labelled_runs PRIVATE carneiro_scenes)
+  # Regression check: the verdict of every labelled run as in verdicts_expected.csv, exactly; the
+  # agreement with the labels (design / held-out / synthetic) is printed, not asserted (~1 s).
+  add_test(NAME failure_classifier_labelled_runs
+    COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/failure_verdicts_test.py $<TARGET_FILE:classify_labelled_runs>
+            ${CMAKE_CURRENT_SOURCE_DIR}/tests/data/failure_scenarios)
+  set_tests_properties(failure_classifier_labelled_runs PROPERTIES TIMEOUT 120)
 endif()
 
 # --- example scenes run by ctest ------------------------------------------------

@@ -1,14 +1,18 @@
 #!/usr/bin/env python3
 """Agreement of a failure-scenario classifier with the hand labels.
 
-Usage: failure_labels_report.py DATA_DIR [--verdicts FILE.csv] [--kind real|synthetic|all]
+Usage: failure_labels_report.py DATA_DIR [--verdicts FILE.csv] [--kind real|synthetic|all] [--split]
 
 DATA_DIR holds labels.csv (run,dimension,platens,label,reason,
 classifier_at_labelling,kind).  By default the verdict compared is the stored
 classifier_at_labelling; --verdicts FILE.csv (columns run,verdict) compares a
 new classifier's verdicts instead (e.g. recomputed from DATA_DIR/RUN/events.csv).
 Rows without a verdict are listed apart.  Prints the confusion table
-(rows: label, columns: verdict), the agreement and the disagreements.
+(rows: label, columns: verdict), the agreement and the disagreements; --split
+adds the agreement per subset: design (the odd-numbered real runs r01, r03, ...,
+which a classifier change may be tuned on), held-out (the even-numbered real
+runs, only scored) and synthetic (BENCHMARKS.md "Failure classifier against the
+labelled runs").
 Exit status 0 (a report, not a test); 1 for a usage error.
 """
 import csv
@@ -27,6 +31,13 @@ def option(name, default):
     if name in sys.argv:
         return sys.argv[sys.argv.index(name) + 1]
     return default
+
+
+def subset(run):
+    """design: odd-numbered real runs; held-out: even-numbered ones; synthetic: the hand-made sets."""
+    if run.startswith("synthetic/"):
+        return "synthetic"
+    return "design" if int(run[1:3]) % 2 == 1 else "held-out"
 
 
 def main():
@@ -61,6 +72,12 @@ def main():
     for r in judged:
         if r["label"] != verdicts[r["run"]]:
             print(f"  disagree: {r['run']}: label {r['label']}, verdict {verdicts[r['run']]}")
+    if "--split" in sys.argv:
+        for name in ("design", "held-out", "synthetic"):
+            rows = [r for r in judged if subset(r["run"]) == name]
+            if rows:
+                hits = sum(r["label"] == verdicts[r["run"]] for r in rows)
+                print(f"  {name}: {hits} / {len(rows)}")
     if missing:
         print("no verdict: " + ", ".join(missing))
     return 0

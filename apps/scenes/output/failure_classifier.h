@@ -26,6 +26,11 @@
  *   time order) minus that of the first fifth; \f$\ge0.2\f$ is centre to platens,
  *   \f$\le-0.2\f$ platens to centre, anything between is unclear;
  * - input domain: events within \f$1.05R\f$ of the centre.
+ *
+ * Agreement with the hand-labelled runs of tests/data/failure_scenarios, and why the revised
+ * nucleus of PHYSICS.md §4.5 item 3 (macro-crack, contact layer left out) is not used here:
+ * BENCHMARKS.md "Failure classifier against the labelled runs". The ctest
+ * failure_classifier_labelled_runs pins the verdict of every labelled run.
  */
 #pragma once
 
