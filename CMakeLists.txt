@@ -206,6 +206,10 @@ if(TARGET carneiro)
   carneiro_resume_test(resume_after_interrupt_hybrid_automatic resume_hybrid_small.prm 40000 peak breaks>=1
     "set:DEM region/Shape=automatic" "set:DEM region/Threshold=1.2" "set:DEM region/Crushed zone=2"
     "set:DEM region/Margin=1" "set:Far field/Stop on damage=true")
+  # a growing DEM region (DEM region/Growth): stopped at step 50000, after its first growth event
+  # (step 47420), resumed; it grows again after the resume (step 58924)
+  carneiro_resume_test(resume_after_interrupt_hybrid_growth resume_hybrid_growth_small.prm 50000 peak
+    summary:hybrid_growth_events>=1)
   # every other checkpointing scene, stopped by the step limit after a break (and the peak where
   # it comes early enough), resumed and compared with the uninterrupted run (CPU, user + sys:
   # ISRM 12 s, uniaxial 11 s, 3D 32 s and 3D hybrid 28 s (3D genesis dominates), FE jaw 16 s, mesh 16 s)
@@ -282,6 +286,13 @@ if(TARGET carneiro)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/hybrid_fe_platens_test.sh $<TARGET_FILE:carneiro>
             ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/hybrid_fe_platens_test)
   set_tests_properties(hybrid_fe_platens PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 600)
+  # DEM region/Growth: a region the damage outgrows stops the run without growth, and grows ahead of
+  # the damage with it (no overlap event before P_f, P_f within 2 % of the all-particle disk's);
+  # 1 and 2 threads identical (three runs of the 50 mm hybrid example, about 60 s)
+  add_test(NAME hybrid_growth
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/hybrid_growth_test.sh $<TARGET_FILE:carneiro>
+            ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/hybrid_growth_test)
+  set_tests_properties(hybrid_growth PROPERTIES TIMEOUT 600)
   # DEM region/Shape = automatic: the region kept, its area, its trial load, its picture
   add_test(NAME hybrid_automatic_region
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/automatic_region_test.sh $<TARGET_FILE:carneiro>

@@ -123,7 +123,10 @@ namespace Coupling
     // set_bridging_weights rescales by new/old: start from the unweighted masses
     dem.set_bridging_weights({});
     dem.set_bridging_weights(w);
-    dem.initialize(); // forces of the current step with the weights
+    if (settings.keep_dem_history)
+      dem.initialize_keeping_history(); // a grown region: forces of the current state, history kept
+    else
+      dem.initialize(); // forces of the current step with the weights
 
     // --- overlap particles and their shape-function rows
     // --------------------------
@@ -646,6 +649,22 @@ namespace Coupling
 
   template <int dim>
   void
+  BridgingZone<dim>::reset_references()
+  {
+    auto &m = *impl;
+    AssertThrow(m.initialized, dealii::ExcMessage("BridgingZone::reset_references(): call initialize() first."));
+    for (std::size_t k = 0; k < m.particles.size(); ++k)
+      m.reference_position[k] = m.dem.particles.position[m.particles[k]];
+    for (auto &c : m.components)
+      {
+        m.fe.read_displacements(c.fe_dofs, c.fe_values);
+        for (std::size_t j = 0; j < c.fe_dofs.size(); ++j)
+          c.reference[j] = c.fe_values[j];
+      }
+  }
+
+  template <int dim>
+  void
   BridgingZone<dim>::save_state(DEM::StateArrays &state, const std::string &prefix) const
   {
     // per damage event: time, position, broke
@@ -656,6 +675,15 @@ namespace Coupling
         d.push_back(e.time);
         DEM::append<dim>(d, e.position);
         d.push_back(e.broke ? 1. : 0.);
+      }
+    std::vector<double> &x = state[prefix + "reference_position"];
+    x.clear();
+    for (const auto &p : impl->reference_position)
+      DEM::append<dim>(x, p);
+    for (unsigned int comp = 0; comp < impl->components.size(); ++comp)
+      {
+        const auto &r = impl->components[comp].reference;
+        state[prefix + "fe_reference_" + std::to_string(comp)].assign(r.data(), r.data() + r.size());
       }
   }
 
@@ -677,6 +705,28 @@ namespace Coupling
         impl->damage.push_back(e);
       }
     impl->events_seen = impl->dem.events().size(); // the log covers every event so far
+    // the references (checkpoints written before they were stored have none: then those of initialize())
+    const auto it = state.find(prefix + "reference_position");
+    if (it != state.end())
+      {
+        const auto &x = it->second;
+        AssertThrow(x.size() == dim * impl->reference_position.size(),
+                    dealii::ExcMessage("The checkpoint's array '" + prefix + "reference_position' has " +
+                                       std::to_string(x.size() / dim) + " particles, the rebuilt overlap " +
+                                       std::to_string(impl->reference_position.size()) +
+                                       ": the DEM region differs from the run's."));
+        const double *q = x.data();
+        for (auto &p : impl->reference_position)
+          DEM::take<dim>(q, p);
+        for (unsigned int comp = 0; comp < impl->components.size(); ++comp)
+          {
+            auto       &r = impl->components[comp].reference;
+            const auto &v = DEM::state_array(state, prefix + "fe_reference_" + std::to_string(comp),
+                                             static_cast<std::size_t>(r.size()));
+            for (Eigen::Index j = 0; j < r.size(); ++j)
+              r[j] = v[j];
+          }
+      }
   }
 
   template class BridgingZone<2>;

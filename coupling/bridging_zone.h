@@ -109,6 +109,11 @@ namespace Coupling
       BridgingConstraint constraint = BridgingConstraint::weak;
       /** Stop (throw) when a bond in the overlap softens or breaks. */
       bool stop_on_damage = true;
+      /** initialize() in the middle of a run (a grown DEM region): the DEM
+       *  keeps its contact history and advances nothing
+       *  (DEM::BondedAssembly::initialize_keeping_history()); the
+       *  constraint then ties the displacements from now on. */
+      bool keep_dem_history = false;
     };
 
     /** A bond event inside the overlap. */
@@ -159,6 +164,13 @@ namespace Coupling
     void
     project_displacements();
 
+    /** Take the particle positions and FE displacements now as the
+     *  constraint's references (after a grown region's far field took over
+     *  the displaced state of the one it replaces: the constraint then ties
+     *  the displacements from now on, and they are compatible now). */
+    void
+    reset_references();
+
     /** Max over components of |G v| / (sum |G| |v|) for the velocities now. */
     double
     velocity_mismatch() const;
@@ -197,10 +209,14 @@ namespace Coupling
     timings() const;
 
     /** Checkpoint: add the state the zone carries between steps besides the
-     *  DEM's and the FE's own (the damage log; the constraint forces for the
-     *  local damping are in both solids' states) as arrays @p prefix + "...".
+     *  DEM's and the FE's own (the damage log, and the reference
+     *  displacements of the constraint: the particle positions and FE
+     *  displacements at initialize(); the constraint forces for the local
+     *  damping are in both solids' states) as arrays @p prefix + "...".
      *  The constraint system is not written: a resumed run rebuilds it with
-     *  initialize() on the reference configuration. */
+     *  initialize() on the reference configuration, and load_state() puts
+     *  the references back (an FE rebuilt for a resume starts at u = 0, the
+     *  zone of a grown region was initialised on a displaced one). */
     void
     save_state(DEM::StateArrays &state, const std::string &prefix) const;
     /** Restore what save_state() wrote under @p prefix (after initialize()). */

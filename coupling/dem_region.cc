@@ -123,8 +123,9 @@ namespace Coupling
       }
     else if (shape == Shape::automatic)
       s << "The automatic DEM region does not reach (" << p[0] << ", " << p[1]
-        << ") m: lower 'DEM region/Threshold', raise 'DEM region/Strength ratio' toward the packing's UCS/UTS "
-           "or 'DEM region/Margin'.";
+        << ") m: set 'DEM region/Growth = true' (the region then grows ahead of the damage; if it is on "
+           "already, raise 'DEM region/Growth trigger distance'), or lower 'DEM region/Threshold', raise "
+           "'DEM region/Strength ratio' toward the packing's UCS/UTS or 'DEM region/Margin'.";
     else if (shape == Shape::disk)
       s << "Enlarge 'DEM region/Zone radius' to at least " << std::hypot(p[0], p[1]) + margin << " m (now "
         << zone_radius << " m).";

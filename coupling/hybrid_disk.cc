@@ -153,9 +153,19 @@ namespace Coupling
                                    "elastic stresses approach the strength, with crushed zones under the platens) or "
                                    "band (a band along the loaded diameter joined to crushed zones)."));
     // calibration -> cut -> far-field mesh weighted by 1 - alpha -> bridging zone (coupling/hybrid_setup.h)
-    FEM::DiskMeshParameters mesh;
-    mesh.half_angle           = M_PI / 4.; // arcs are not loaded: no local refinement, no hanging nodes
-    mesh.min_elements_per_arc = 1;
+    const FEM::DiskMeshParameters mesh = hybrid_disk_mesh();
+    diameter_           = diameter;
+    thickness_          = thickness;
+    porosity_           = porosity;
+    local_damping_      = local_damping;
+    stop_on_damage_now_ = prm_.stop_on_damage;
+    if (prm_.growth.enabled)
+      {
+        AssertThrow(prm_.region.shape == DemRegion::Shape::automatic,
+                    dealii::ExcMessage("DEM region/Growth = true grows the automatic region; set DEM region/Shape = "
+                                       "automatic (a band or a disk does not grow), or Growth = false."));
+        prm_.growth.validate();
+      }
     const auto        t0 = std::chrono::steady_clock::now();
     auto &            P  = a.particles;
     HybridSetupRecord record;
@@ -177,12 +187,26 @@ namespace Coupling
         record.mean_particle_diameter = setup[1];
         record.calibration_particles  = static_cast<std::size_t>(setup[5]);
         record.measured = unflatten(DEM::state_array(*checkpoint, "hybrid_measured", elastic_constants_size));
+        load_growth(*checkpoint);
+        record.growth_discs = growth_discs_;
       }
     else
       {
         all_ids     = P.id;
         all_mass    = P.mass;
         all_inertia = P.inertia;
+        if (prm_.growth.enabled) // the whole packing: the dormant particles come from it
+          {
+            whole_.position = P.position;
+            whole_.radius   = P.radius;
+            whole_.mass     = P.mass;
+            whole_.inertia  = P.inertia;
+            whole_.material = P.material;
+            whole_.id       = P.id;
+            whole_.fixed    = P.fixed;
+            whole_.bonds.assign(a.bonds.begin(), a.bonds.end());
+            whole_.active.assign(P.size(), -1);
+          }
       }
     auto far = make_hybrid_far_field<dim>(prm_, a, diameter, thickness, porosity, local_damping, mesh, {},
                                           calibration_specimen, checkpoint ? &record : nullptr);
@@ -202,6 +226,8 @@ namespace Coupling
             DEM::append<dim>(reference_, P.position[i]);
             reference_.push_back(all_mass[j]);
             reference_.push_back(all_inertia[j]);
+            if (prm_.growth.enabled)
+              whole_.active[j] = static_cast<std::int64_t>(i);
           }
       }
     measured_ = far.measured;
@@ -218,6 +244,7 @@ namespace Coupling
     fe_       = std::move(far.solid);
     zone_     = std::move(far.zone);
     reset_energy_accounting();
+    find_growth_probe();
   }
 
   template <int dim>
@@ -242,6 +269,7 @@ namespace Coupling
     state["hybrid_reference"] = reference_;
     fe_->save_state(state, "far_field.");
     zone_->save_state(state, "bridging.");
+    save_growth(state);
   }
 
   template <int dim>
@@ -260,6 +288,7 @@ namespace Coupling
   void
   HybridDisk<dim>::relax_damage_watch()
   {
+    stop_on_damage_now_ = false;
     zone_->set_stop_on_damage(false);
   }
 
@@ -267,6 +296,7 @@ namespace Coupling
   void
   HybridDisk<dim>::arm_damage_watch()
   {
+    stop_on_damage_now_ = prm_.stop_on_damage;
     zone_->set_stop_on_damage(prm_.stop_on_damage);
   }
 
@@ -312,6 +342,7 @@ namespace Coupling
   HybridDisk<dim>::step(const std::function<void(double)> &forces)
   {
     zone_->step(forces);
+    check_growth();
   }
 
   template <int dim>
@@ -385,6 +416,36 @@ namespace Coupling
     s["overlap_fe_cells_across"] = overlap_cells_across_;
     s["overlap_resolution_warning"] = resolution_warning_;
     s["hybrid_setup_wall_time_s"] = setup_seconds_;
+    s["hybrid_growth"] = prm_.growth.enabled;
+    if (prm_.growth.enabled)
+      {
+        s["hybrid_growth_events"] = growth_.size();
+        s["hybrid_active_particles"] = dem_.particles.size();
+        s["hybrid_active_fraction"] = n_all_ > 0 ? double(dem_.particles.size()) / double(n_all_) : 0.;
+        double worst_energy = 0., worst_momentum = 0., seconds = 0.;
+        std::size_t activated = 0;
+        nlohmann::ordered_json log = nlohmann::ordered_json::array();
+        for (const auto &e : growth_)
+          {
+            const double ratio = e.region_energy > 0. ? std::abs(e.energy_change) / e.region_energy : 0.;
+            worst_energy       = std::max(worst_energy, ratio);
+            worst_momentum     = std::max(worst_momentum, e.momentum_change);
+            seconds += e.seconds;
+            activated += e.activated;
+            log.push_back({{"step", e.step}, {"time_s", e.time}, {"discs", e.discs},
+                           {"bond_triggers", e.bond_triggers}, {"activated", e.activated},
+                           {"new_bonds", e.new_bonds}, {"active_after", e.active_after},
+                           {"energy_change_J", e.energy_change}, {"region_energy_J", e.region_energy},
+                           {"momentum_change_before_correction", e.momentum_change},
+                           {"correction_kinetic_change_J", e.corrected_kinetic_change}});
+          }
+        s["hybrid_growth_activated_particles"] = activated;
+        s["hybrid_growth_max_energy_change_over_region_energy"] = worst_energy;
+        s["hybrid_growth_max_momentum_change_before_correction"] = worst_momentum;
+        s["hybrid_growth_wall_time_s"] = seconds;
+        s["hybrid_growth_region_area_fraction"] = region_.map->area_fraction(0.5 * diameter_);
+        s["hybrid_growth_log"] = log;
+      }
     return s;
   }
 
@@ -411,7 +472,10 @@ namespace Coupling
   std::array<double, 3>
   HybridDisk<dim>::timings() const
   {
-    return zone_->timings();
+    auto t = zone_->timings();
+    for (int k = 0; k < 3; ++k)
+      t[k] += timings_before_[k];
+    return t;
   }
 
   template class HybridDisk<2>;

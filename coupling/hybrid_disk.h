@@ -26,9 +26,12 @@
 
 #include <dem/assembly.h>
 
+#include <array>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace DEM
 {
@@ -37,6 +40,49 @@ namespace DEM
 
 namespace Coupling
 {
+  /** DEM region/Growth...: the region grown ahead of the damage during the run. */
+  struct GrowthParameters
+  {
+    bool enabled = false; ///< DEM region/Growth
+    /** A bond event (softening onset or break) within this distance of the
+     *  DEM-only region's edge grows the region, mean particle diameters. */
+    double trigger_distance = 3.;
+    /** Radius of the disc added around each trigger, mean particle diameters
+     *  (> trigger distance + 1: the grown edge is then farther from the event
+     *  than the trigger distance). */
+    double radius = 8.;
+    /** The FE cells just outside the DEM-only region (within the overlap
+     *  and the trigger distance beyond it) grow the region where the
+     *  criterion index of the automatic region (coupling/automatic_region.h)
+     *  of their current stress reaches this, in (0, 10]: 1 is the estimated
+     *  first-onset strength T0 in tension. */
+    double threshold = 1.;
+    /** Steps between the FE checks (the bond events are checked every step). */
+    unsigned int check_interval = 200;
+
+    /** @throws dealii::ExceptionBase naming the entry ("DEM region/Growth ..."),
+     *  its value and the range. */
+    void
+    validate() const;
+  };
+
+  /** One growth event of the DEM region (HybridDisk::growth_events()). */
+  struct GrowthEvent
+  {
+    std::uint64_t step = 0;
+    double        time = 0.;            ///< s
+    std::size_t   discs = 0;            ///< discs added (triggers)
+    std::size_t   bond_triggers = 0;    ///< of which from bond events
+    std::size_t   activated = 0;        ///< dormant particles activated
+    std::size_t   new_bonds = 0;        ///< bonds activated with them
+    std::size_t   active_after = 0;     ///< particles of the DEM after the event
+    double        energy_change = 0.;   ///< of the coupled system, J (before the momentum correction: below)
+    double        region_energy = 0.;   ///< strain + kinetic energy the far field gave up to the DEM, J
+    double        momentum_change = 0.; ///< |dp| / (|p| + m v_ref) before the correction
+    double        corrected_kinetic_change = 0.; ///< kinetic energy change of the momentum correction, J
+    double        seconds = 0.;         ///< wall time of the event
+  };
+
   /** DEM region and Far field subsections of a Brazilian scene. */
   struct HybridParameters
   {
@@ -59,6 +105,7 @@ namespace Coupling
      *  those of the same packing statistics (BENCHMARKS.md). */
     double             calibration_diameter = 40.;
     bool               stop_on_damage = true;
+    GrowthParameters   growth;          ///< region.shape = automatic: growth during the run
 
     bool
     enabled() const
@@ -117,9 +164,60 @@ namespace Coupling
 
     /** One coupled step (DEM, FE, constraint projections, damage watch);
      *  @p forces(dt), if given, adds forces on the particles before their
-     *  second half kick (FE platens: Coupling::FePlatens::advance_with()). */
+     *  second half kick (FE platens: Coupling::FePlatens::advance_with()).
+     *  With DEM region/Growth, then the growth check (check_growth()): the
+     *  particle and bond lists may grow at the end of the step (appended:
+     *  indices of the particles and bonds there before stay valid). */
     void
     step(const std::function<void(double)> &forces = {});
+
+    /**
+     * DEM region/Growth: the bond events since the last check within the
+     * trigger distance of the DEM-only region's edge, and every check
+     * interval the far field's stresses next to it; where either fires, grow
+     * the region by discs (grow()).  Returns true if it grew.
+     */
+    bool
+    check_growth();
+    /**
+     * Grow the DEM region by the discs (x, y, radius) of @p discs (m):
+     * activate the dormant particles the grown region takes from the far
+     * field's current displacement, velocity and spin (their bonds with a
+     * state from the local FE strain: the opening and the shear displacement
+     * of the displacement gradient, their contacts without shear history),
+     * re-weight the particles and the far field (rebuilt on the same mesh
+     * with the new weights, its state taken over), rebuild and factorise
+     * the constraints on the current configuration, and correct the
+     * activated particles' velocities by a rigid motion so that the coupled
+     * system's linear and angular momentum are unchanged.  The energy change
+     * is recorded (growth_events()) and taken into the balance.
+     * @param bond_triggers how many of the discs came from bond events (for the record)
+     */
+    void
+    grow(const std::vector<std::array<double, 3>> &discs, const std::size_t bond_triggers = 0);
+    /** The growth events so far. */
+    const std::vector<GrowthEvent> &
+    growth_events() const
+    {
+      return growth_;
+    }
+    /** Linear (dim components) and angular (1 in 2D, 3 in 3D; about the
+     *  origin) momentum of the coupled system: weighted particles (with
+     *  their spins) and the far field's lumped nodal masses. */
+    std::vector<double>
+    momentum() const;
+    /** The far field (tests, diagnostics). */
+    const FEM::ElasticSolid<dim> &
+    far_field() const
+    {
+      return *fe_;
+    }
+    /** The far field, to set its state (tests). */
+    FEM::ElasticSolid<dim> &
+    far_field()
+    {
+      return *fe_;
+    }
 
     /** After the peak, once the load has fallen by Loading/Failure load drop:
      *  damage in the overlap from now on is recorded but no longer stops the
@@ -228,6 +326,39 @@ namespace Coupling
     void
     build(const double diameter, const double thickness, const double porosity, const double local_damping,
           const DEM::StateArrays *checkpoint, const DEM::BondedAssembly<dim> *calibration_specimen = nullptr);
+    /** reference_ from the particles now (positions) and the whole packing (unweighted masses). */
+    void
+    record_reference();
+    /** Checkpoint of the growth: the whole packing, the discs, the events. */
+    void
+    save_growth(DEM::StateArrays &state) const;
+    /** Read what save_growth() wrote (none: a run without growth). */
+    void
+    load_growth(const DEM::StateArrays &state);
+    /** The FE cell centres within the overlap and the trigger distance beyond the DEM-only region. */
+    void
+    find_growth_probe();
+
+    /** The whole packing as the far field was first built on it (the
+     *  dormant particles are activated from it); empty without growth. */
+    struct WholePacking
+    {
+      std::vector<DEM::Vector<dim>> position;
+      std::vector<double>           radius, mass, inertia;
+      std::vector<std::uint32_t>    material;
+      std::vector<std::uint64_t>    id;
+      std::vector<std::uint8_t>     fixed;
+      std::vector<DEM::Bond<dim>>   bonds;  ///< particle indices of the whole packing, state at the start
+      std::vector<std::int64_t>     active; ///< per particle: its index in the DEM, -1 dormant
+    };
+    WholePacking                              whole_;
+    std::vector<std::array<double, 3>>        growth_discs_; ///< every disc added so far (x, y, r), m
+    std::vector<GrowthEvent>                  growth_;
+    std::size_t                               growth_events_seen_ = 0; ///< DEM events checked
+    std::vector<dealii::Point<dim>>           growth_probe_;  ///< FE cell centres next to the region
+    double                                    diameter_ = 0., thickness_ = 0., porosity_ = 0., local_damping_ = 0.;
+    std::array<double, 3>                     timings_before_{}; ///< of the zones replaced by growth
+    bool                                      stop_on_damage_now_ = true; ///< the watch as armed now
 
     DEM::BondedAssembly<dim> &               dem_;
     HybridParameters                          prm_;

@@ -92,24 +92,37 @@ namespace Coupling
     // 1b. the automatic region: from the elastic stresses at the trial load (coupling/automatic_region.h)
     if (region.shape == DemRegion::Shape::automatic)
       {
-        const auto &bond = a.materials().front().bond;
-        out.automatic    = make_automatic_region(parameters.automatic, parameters.platens, 0.5 * diameter, thickness,
-                                                 mean_d, out.youngs_modulus, out.poisson_ratio, dim == 2,
-                                                 bond.tensile_strength, bond.modulus, region.overlap_width);
+        if (recorded && recorded->base_map)
+          out.automatic = recorded->automatic; // a grown region: the same base
+        else
+          {
+            const auto &bond = a.materials().front().bond;
+            out.automatic = make_automatic_region(parameters.automatic, parameters.platens, 0.5 * diameter, thickness,
+                                                  mean_d, out.youngs_modulus, out.poisson_ratio, dim == 2,
+                                                  bond.tensile_strength, bond.modulus, region.overlap_width);
+          }
         region.map = out.automatic.map;
+      }
+    if (recorded && !recorded->growth_discs.empty())
+      {
+        AssertThrow(region.map, dealii::ExcMessage("Hybrid disk: only DEM region/Shape = automatic can grow."));
+        region.map = std::make_shared<const RegionMap>(*region.map, recorded->growth_discs);
       }
     out.region = region;
 
-    // 2. particles only where alpha > 0
-    std::vector<std::uint8_t> keep(P.size());
-    for (std::size_t i = 0; i < P.size(); ++i)
+    // 2. particles only where alpha > 0 (a resumed or grown region keeps the particles it is given)
+    if (!recorded)
       {
-        dealii::Point<dim> x;
-        for (int d = 0; d < dim; ++d)
-          x[d] = P.position[i][d];
-        keep[i] = region.has_particles(x) ? 1 : 0;
+        std::vector<std::uint8_t> keep(P.size());
+        for (std::size_t i = 0; i < P.size(); ++i)
+          {
+            dealii::Point<dim> x;
+            for (int d = 0; d < dim; ++d)
+              x[d] = P.position[i][d];
+            keep[i] = region.has_particles(x) ? 1 : 0;
+          }
+        keep_particles(a, keep);
       }
-    keep_particles(a, keep);
 
     // 3. the far field: the whole disk, weighted by 1 - alpha (set by the zone)
     FEM::ElasticSolidParameters fp;
@@ -125,6 +138,7 @@ namespace Coupling
     typename BridgingZone<dim>::Settings zs;
     zs.constraint     = parameters.constraint;
     zs.stop_on_damage = parameters.stop_on_damage;
+    zs.keep_dem_history = recorded && recorded->mid_run;
     out.zone          = std::make_unique<BridgingZone<dim>>(
       zs, a, *out.solid, [region](const dealii::Point<dim> &x) { return region.alpha(x); },
       [region](const dealii::Point<dim> &x) { return region.advice(x); });

@@ -25,12 +25,25 @@
 #include <fem/elastic_solid.h>
 #include <fem/meshes.h>
 
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <string>
 
 namespace Coupling
 {
+  /** The far-field disk mesh of a hybrid Brazilian disk (radius, thickness
+   *  and refinements are set by make_hybrid_far_field()): the arcs are not
+   *  loaded, so no local refinement and no hanging nodes. */
+  inline FEM::DiskMeshParameters
+  hybrid_disk_mesh()
+  {
+    FEM::DiskMeshParameters mesh;
+    mesh.half_angle           = M_PI / 4.;
+    mesh.min_elements_per_arc = 1;
+    return mesh;
+  }
+
   /** What make_hybrid_far_field() built. */
   template <int dim>
   struct HybridFarField
@@ -58,6 +71,15 @@ namespace Coupling
     std::size_t      n_particles_all = 0;      ///< particles of the whole disk
     std::size_t      calibration_particles = 0; ///< particles of the calibration specimen
     double           mean_particle_diameter = 0.; ///< of the whole disk, m
+    /** Discs (x, y, r) the DEM region grew by (HybridDisk::grow()), m. */
+    std::vector<std::array<double, 3>> growth_discs;
+    /** The automatic region's map before growth (nullptr: built again). */
+    std::shared_ptr<const RegionMap> base_map;
+    /** The automatic region's record (with base_map). */
+    AutomaticRegion automatic;
+    /** Built in the middle of a run (growth): the DEM keeps its contact
+     *  history (BridgingZone::Settings::keep_dem_history). */
+    bool mid_run = false;
   };
 
   /**
@@ -81,10 +103,11 @@ namespace Coupling
    *            layers thick (the calibration needs a free sphere of several
    *            diameters inside its boundary layer; in 3D the layer is one
    *            mean diameter, the 2D default two)
-   * @param[in] recorded a resumed run (nullptr: a new one): @p assembly is the
-   *            cut disk in the configuration the far field was built on, and
-   *            the constants and sizes of the whole disk are taken from here
-   *            (no calibration)
+   * @param[in] recorded a resumed run or a grown region (nullptr: a new
+   *            one): @p assembly is the cut disk in the configuration the far
+   *            field is built on (every particle is kept), and the constants
+   *            and sizes of the whole disk are taken from here (no
+   *            calibration), the region grown by its discs
    * @throws dealii::ExceptionBase for DEM region entries out of range (named,
    *         DemRegion::check()), a failed calibration, or a singular
    *         multiplier system.

@@ -81,6 +81,62 @@ namespace Coupling
         }
     AssertThrow(any, dealii::ExcMessage("RegionMap: no grid node lies in the region (spacing " +
                                         std::to_string(spacing) + " m); the region is empty or finer than the grid."));
+    transform(f, margin);
+  }
+
+  RegionMap::RegionMap(const RegionMap &base, const std::vector<std::array<double, 3>> &discs)
+    : x0_(base.x0_)
+    , h_(base.h_)
+    , n_(base.n_)
+  {
+    constexpr double  inf = std::numeric_limits<double>::infinity();
+    const std::size_t nn  = std::size_t(n_) * n_;
+    std::vector<double> f(nn);
+    for (std::size_t k = 0; k < nn; ++k)
+      f[k] = base.d_[k] == 0. ? 0. : inf;
+    for (const auto &c : discs)
+      {
+        // the nodes of the disc's bounding box
+        const int i0 = std::max(0, static_cast<int>(std::floor((c[0] - c[2] - x0_) / h_))),
+                  i1 = std::min(static_cast<int>(n_) - 1, static_cast<int>(std::ceil((c[0] + c[2] - x0_) / h_))),
+                  j0 = std::max(0, static_cast<int>(std::floor((c[1] - c[2] - x0_) / h_))),
+                  j1 = std::min(static_cast<int>(n_) - 1, static_cast<int>(std::ceil((c[1] + c[2] - x0_) / h_)));
+        for (int j = j0; j <= j1; ++j)
+          for (int i = i0; i <= i1; ++i)
+            {
+              const double x = x0_ + i * h_ - c[0], y = x0_ + j * h_ - c[1];
+              if (x * x + y * y <= c[2] * c[2])
+                f[std::size_t(j) * n_ + i] = 0.;
+            }
+      }
+    transform(f, 0.);
+  }
+
+  bool
+  RegionMap::contains_disc(const double x, const double y, const double radius) const
+  {
+    const int i0 = static_cast<int>(std::floor((x - radius - x0_) / h_)),
+              i1 = static_cast<int>(std::ceil((x + radius - x0_) / h_)),
+              j0 = static_cast<int>(std::floor((y - radius - x0_) / h_)),
+              j1 = static_cast<int>(std::ceil((y + radius - x0_) / h_));
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i)
+        {
+          const double u = x0_ + i * h_ - x, w = x0_ + j * h_ - y;
+          if (u * u + w * w > radius * radius)
+            continue;
+          if (i < 0 || j < 0 || i >= static_cast<int>(n_) || j >= static_cast<int>(n_))
+            return false; // off the grid: outside
+          if (d_[std::size_t(j) * n_ + i] > 0.)
+            return false;
+        }
+    return true;
+  }
+
+  void
+  RegionMap::transform(const std::vector<double> &f, const double margin)
+  {
+    const std::size_t nn = std::size_t(n_) * n_;
     // separable: columns, then rows, in node units squared
     std::vector<unsigned int> v;
     std::vector<double>       z, column(n_), out(n_);

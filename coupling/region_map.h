@@ -14,6 +14,7 @@
  */
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -33,6 +34,21 @@ namespace Coupling
      */
     RegionMap(const double half_extent, const double spacing, const double margin,
               const std::function<bool(double, double)> &inside);
+
+    /**
+     * The region of @p base (its nodes at distance 0, the margin included)
+     * united with the discs (x, y, r) of @p discs, on the same grid, with no
+     * further margin: the grown DEM region of a hybrid disk (coupling/hybrid_disk.h).
+     * The union is exact on the nodes: a node is inside if it was or if it
+     * lies in a disc, so growing by the same discs in any order, or in
+     * several steps, gives the same map bit for bit.
+     */
+    RegionMap(const RegionMap &base, const std::vector<std::array<double, 3>> &discs);
+
+    /** True if every node within @p radius of (x, y) is inside the region
+     *  (the disc, as the grid samples it, lies in the region). */
+    bool
+    contains_disc(const double x, const double y, const double radius) const;
 
     /** Distance (m) from (x, y) to the region, 0 inside; points outside the
      *  square are measured from its nearest edge point plus the gap. */
@@ -61,6 +77,10 @@ namespace Coupling
     area_fraction_within(const double radius, const double width) const;
 
   private:
+    /** d_ from the node set f (0 inside, +inf outside), minus @p margin. */
+    void
+    transform(const std::vector<double> &f, const double margin);
+
     double              x0_ = 0., h_ = 1.;
     unsigned int        n_  = 0;
     std::vector<double> d_; ///< node distances, row-major d_[j n + i]

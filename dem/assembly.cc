@@ -71,6 +71,32 @@ namespace DEM
 
   template <int dim>
   void
+  BondedAssembly<dim>::initialize_keeping_history()
+  {
+    AssertThrow(contact_reference_overlap_.empty(),
+                dealii::ExcMessage("A particle set that changes during the run (a growing DEM region) cannot carry "
+                                   "the reference overlaps of an imported packing (Packing/Imported overlaps = "
+                                   "stress free); use Imported overlaps = forces, or switch the growth off."));
+    const std::vector<ParticlePair>           old_pairs = neighbors_.pairs();
+    const std::vector<PointContactState<dim>> old_state = contact_state_;
+    std::vector<ParticlePair>                 old_wall_keys, new_wall_keys;
+    for (const auto &c : wall_candidates_)
+      old_wall_keys.emplace_back(c.wall, c.particle);
+    const std::vector<PointContactState<dim>> old_wall_state = wall_state_;
+    const double                              dt             = dt_;
+    dt_ = 0.; // forces of the current state: no increment
+    initialize();
+    contact_state_ = transfer_history(old_pairs, old_state, neighbors_.pairs());
+    for (const auto &c : wall_candidates_)
+      new_wall_keys.emplace_back(c.wall, c.particle);
+    wall_state_ = transfer_history(old_wall_keys, old_wall_state, new_wall_keys);
+    dt_ = 0.;
+    compute_forces(); // with the history
+    dt_ = automatic_dt_ ? stable_time_step() : dt;
+  }
+
+  template <int dim>
+  void
   BondedAssembly<dim>::reset_bond_normals()
   {
     if constexpr (dim == 3)
@@ -324,6 +350,8 @@ namespace DEM
   template BondedAssembly<3>::BondedAssembly(const BondedAssembly<3>::Settings &, const std::vector<Material> &);
   template void BondedAssembly<2>::initialize();
   template void BondedAssembly<3>::initialize();
+  template void BondedAssembly<2>::initialize_keeping_history();
+  template void BondedAssembly<3>::initialize_keeping_history();
   template void BondedAssembly<2>::reset_bond_normals();
   template void BondedAssembly<3>::reset_bond_normals();
   template void BondedAssembly<2>::build_csr(const std::vector<std::uint32_t> &, const std::vector<std::uint32_t> &,

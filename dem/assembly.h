@@ -139,6 +139,21 @@ namespace DEM
     void
     initialize();
 
+    /**
+     * initialize() in the middle of a run whose particle set changed by
+     * appending (a hybrid disk's region growing, coupling/hybrid_disk.h: the
+     * first particles keep their indices, the new ones follow): rebuild the
+     * contact search and evaluate the forces of the current state, keeping
+     * the shear history of every point contact and wall contact whose pair
+     * persists, and without advancing any history (the forces are evaluated
+     * with a zero increment: the velocities of this step were already
+     * integrated).  The time step is recomputed if it is automatic.
+     * @throws dealii::ExceptionBase with reference overlaps
+     *         (set_contact_reference_overlaps()): they are not carried.
+     */
+    void
+    initialize_keeping_history();
+
     /** Bond every pair whose gap is below @p gap_tolerance times the smaller
      *  radius (new bonds carry no force: reference state = now); returns the
      *  number of bonds.  Replaces existing bonds. */

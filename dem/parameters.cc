@@ -146,6 +146,10 @@ namespace DEM
                       "Neighbour-list skin as a fraction of the mean particle radius.");
     prm.declare_entry("Stability check interval", "50", Integer(1, 100000),
                       "Steps between stability checks and time-step updates.");
+    prm.declare_entry("Minimum parallel size", "4096", Integer(0),
+                      "Fewer particles, contacts and bonds than this run on one thread whatever --threads says "
+                      "(threads cost more than they give on small systems); results are bit-identical either "
+                      "way. Tests lower it to make the threads take part.");
     prm.leave_subsection();
   }
 
@@ -160,6 +164,7 @@ namespace DEM
     s.time_step_safety = prm.get_double("Time step safety factor");
     s.skin_fraction    = prm.get_double("Verlet skin");
     s.check_interval   = prm.get_integer("Stability check interval");
+    s.min_parallel_size = static_cast<std::size_t>(prm.get_integer("Minimum parallel size"));
     prm.leave_subsection();
     return s;
   }

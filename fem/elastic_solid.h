@@ -227,6 +227,21 @@ namespace FEM
     dealii::Tensor<1, dim>
     velocity(const dealii::Point<dim> &point) const;
 
+    /** Displacement, velocity and their gradients at a point. */
+    struct FieldSample
+    {
+      dealii::Tensor<1, dim> displacement;          ///< m
+      dealii::Tensor<1, dim> velocity;              ///< m/s
+      dealii::Tensor<2, dim> displacement_gradient; ///< d u_i / d x_j
+      dealii::Tensor<2, dim> velocity_gradient;     ///< d v_i / d x_j, 1/s
+    };
+    /** The fields at @p point (m), averaged over the cells that contain it
+     *  (as stress()), for particles activated from the FE state (a growing
+     *  hybrid region).  One MPI rank only.
+     *  @throws if the point is outside the mesh or on more than one rank. */
+    FieldSample
+    sample(const dealii::Point<dim> &point) const;
+
     /**
      * Stress at @p point, Pa, tension positive: sigma(grad u) evaluated at the
      * point in every active cell that contains it (within 1e-10 in reference
@@ -420,6 +435,20 @@ namespace FEM
      *  missing or the rebuilt solid does not match the one that was saved. */
     void
     load_state(const std::map<std::string, std::vector<double>> &state, const std::string &prefix);
+    /**
+     * Take over the state of the same solid with other weights (a hybrid
+     * disk whose DEM region grew: the solid was rebuilt on the same mesh with
+     * the new weight function, setup(), initialize_dynamics()): restore what
+     * save_state() wrote under @p prefix without the check of the total
+     * mass, set the displacement and velocity of the DoFs constrained now
+     * and not prescribed (the zero-mass DoFs of the grown DEM-only region)
+     * to zero, and evaluate the forces of the current displacement with the
+     * new stiffness (the next half kick uses them).  The energy balance goes
+     * on: its external work takes the change of the strain and kinetic
+     * energy, which is returned (J; the caller accounts for it).
+     */
+    double
+    load_state_reweighted(const std::map<std::string, std::vector<double>> &state, const std::string &prefix);
     //@}
 
     /**

@@ -11,6 +11,7 @@
  */
 #include <fem/elastic_solid_internal.h>
 
+#include <cstdint>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -416,6 +417,42 @@ namespace FEM
   }
 
   template <int dim>
+  double
+  ElasticSolid<dim>::load_state_reweighted(const std::map<std::string, std::vector<double>> &state,
+                                           const std::string                                 &prefix)
+  {
+    Implementation &m = *impl;
+    // the check of the total mass is the only one that fails by design: pass it
+    const auto header = state.find(prefix + "header");
+    AssertThrow(header != state.end() && header->second.size() == header_size,
+                ExcMessage("ElasticSolid::load_state_reweighted(): no FE state '" + prefix + "header'."));
+    const double old_energy = header->second[header_kinetic] + header->second[header_strain];
+    std::map<std::string, std::vector<double>> copy;
+    for (const auto &[name, values] : state)
+      if (name.compare(0, prefix.size(), prefix) == 0)
+        copy[name] = values;
+    copy[prefix + "header"][header_total_mass] = total_mass(m.lumped_mass);
+    load_state(copy, prefix);
+    std::vector<std::uint8_t> prescribed(m.solution.size(), 0);
+    for (const auto &d : m.prescribed)
+      prescribed[d.index] = 1;
+    for (types::global_dof_index i = 0; i < m.solution.size(); ++i)
+      if (m.constraints.is_constrained(i) && !prescribed[i])
+        m.solution[i] = m.velocity[i] = 0.;
+    m.hanging_constraints.distribute(m.solution);
+    m.hanging_constraints.distribute(m.velocity);
+    m.evaluate_forces(m.current_time);
+    m.energy.strain  = 0.5 * (m.solution * m.internal_force);
+    m.energy.kinetic = 0.;
+    for (types::global_dof_index i = 0; i < m.solution.size(); ++i)
+      if (!m.constraints.is_constrained(i))
+        m.energy.kinetic += 0.5 * m.lumped_mass[i] * m.velocity[i] * m.velocity[i];
+    const double change = m.energy.kinetic + m.energy.strain - old_energy;
+    m.energy.external_work += change;
+    return change;
+  }
+
+  template <int dim>
   Tensor<1, dim>
   ElasticSolid<dim>::driven_displacement(const Tensor<1, dim> &velocity, const double ramp_time, const double time)
   {
@@ -496,6 +533,8 @@ namespace FEM
     const;                                                                                                         \
   template void ElasticSolid<dim>::load_state(const std::map<std::string, std::vector<double>> &,                  \
                                               const std::string &);                                                \
+  template double ElasticSolid<dim>::load_state_reweighted(const std::map<std::string, std::vector<double>> &,      \
+                                                          const std::string &);                                    \
   template Tensor<1, dim> ElasticSolid<dim>::driven_displacement(const Tensor<1, dim> &, const double,             \
                                                                  const double);                                    \
   template void ElasticSolid<dim>::drive_boundary(const types::boundary_id, const Tensor<1, dim> &, const double); \

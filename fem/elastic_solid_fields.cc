@@ -198,6 +198,42 @@ namespace FEM
   }
 
   template <int dim>
+  typename ElasticSolid<dim>::FieldSample
+  ElasticSolid<dim>::sample(const Point<dim> &point) const
+  {
+    const Implementation &m = *impl;
+    AssertThrow(m.n_ranks == 1, ExcMessage("ElasticSolid::sample(): one MPI rank only."));
+    const auto cells = m.cells_around(point);
+    std::vector<types::global_dof_index> dofs(m.fe.n_dofs_per_cell());
+    FieldSample                          out;
+    for (const auto &[cell, reference] : cells)
+      {
+        cell->get_dof_indices(dofs);
+        FEValues<dim> fe_values(m.mapping, m.fe, Quadrature<dim>(reference), update_values | update_gradients);
+        fe_values.reinit(cell);
+        for (unsigned int i = 0; i < m.fe.n_dofs_per_cell(); ++i)
+          {
+            const unsigned int c  = m.fe.system_to_component_index(i).first;
+            const double       N  = fe_values.shape_value_component(i, 0, c);
+            const auto         dN = fe_values.shape_grad_component(i, 0, c);
+            out.displacement[c] += m.solution[dofs[i]] * N;
+            out.velocity[c] += m.velocity[dofs[i]] * N;
+            for (unsigned int j = 0; j < dim; ++j)
+              {
+                out.displacement_gradient[c][j] += m.solution[dofs[i]] * dN[j];
+                out.velocity_gradient[c][j] += m.velocity[dofs[i]] * dN[j];
+              }
+          }
+      }
+    const double k = 1. / static_cast<double>(cells.size());
+    out.displacement *= k;
+    out.velocity *= k;
+    out.displacement_gradient *= k;
+    out.velocity_gradient *= k;
+    return out;
+  }
+
+  template <int dim>
   void
   ElasticSolid<dim>::add_point_force(const Point<dim> &point, const Tensor<1, dim> &force)
   {
@@ -595,6 +631,7 @@ namespace FEM
   template Tensor<1, dim>          ElasticSolid<dim>::displacement(const Point<dim> &) const;                       \
   template Tensor<1, dim>          ElasticSolid<dim>::velocity(const Point<dim> &) const;                           \
   template SymmetricTensor<2, dim> ElasticSolid<dim>::stress(const Point<dim> &) const;                             \
+  template typename ElasticSolid<dim>::FieldSample ElasticSolid<dim>::sample(const Point<dim> &) const;            \
   template void ElasticSolid<dim>::add_point_force(const Point<dim> &, const Tensor<1, dim> &);                     \
   template std::vector<std::vector<typename ElasticSolid<dim>::ShapeValue>>                                         \
   ElasticSolid<dim>::shape_function_rows(const std::vector<Point<dim>> &) const;                                    \

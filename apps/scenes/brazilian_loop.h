@@ -49,6 +49,8 @@ namespace Scenes
     double        relaxed_at_peak = 0.;              ///< the peak load when it was relaxed, N
     std::size_t   overlap_events_at_relax = 0;       ///< overlap damage events then
     std::int64_t  span_step = -1, failure_step = -1;
+    /** hybrid: particles of the DEM at the failure load (a growing region: active then) */
+    std::size_t   active_at_peak = 0;
     /** wall time of the loading stage in the processes before this one (a resumed run), s */
     double        wall_time_before = 0.;
     std::vector<double> rim_speed;        ///< per record: rigid-rotation rim speed, m/s
@@ -119,6 +121,7 @@ namespace Scenes
       f("overlap_events_at_relax", s.overlap_events_at_relax);
       f("crack_span_step", s.span_step);
       f("failure_step", s.failure_step);
+      f("active_particles_at_peak", s.active_at_peak);
       f("wall_time", s.wall_time_before); // written as the wall time up to the checkpoint
       f("broken_bonds_at_peak", s.result.broken_at_peak);
       f("genesis_wall_time", s.result.genesis_wall_time);

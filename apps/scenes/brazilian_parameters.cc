@@ -157,6 +157,27 @@ namespace Scenes
       prm.declare_entry("Grid spacing", std::to_string(d.grid_spacing), Double(0.01, 1.),
                         "Shape = automatic: node spacing of the region's map, mean particle diameters, in (0, 1].");
     }
+    {
+      const GrowthParameters g;
+      prm.declare_entry("Growth", "false", Bool(),
+                        "Shape = automatic: grow the DEM region during the run ahead of the damage: the whole "
+                        "packing is kept, the particles outside the region are dormant and are activated from the "
+                        "far field's displacement, velocity and strain where a bond event comes within 'Growth "
+                        "trigger distance' of the region's edge or the far field's stress next to it reaches "
+                        "'Growth threshold' (coupling/hybrid_disk.h). The damage watch stays on.");
+      prm.declare_entry("Growth trigger distance", std::to_string(g.trigger_distance), Double(0., 50.),
+                        "A softening onset or break within this distance of the DEM-only region's edge grows the "
+                        "region, mean particle diameters, in (0, 50].");
+      prm.declare_entry("Growth radius", std::to_string(g.radius), Double(0., 100.),
+                        "Radius of the disc added to the region around each trigger, mean particle diameters (at "
+                        "least the trigger distance + 1, at most 100).");
+      prm.declare_entry("Growth threshold", std::to_string(g.threshold), Double(0., 10.),
+                        "The far-field cells next to the region grow it where the criterion index of 'Threshold' "
+                        "(with the same T0 and strength ratio) of their current stress reaches this, in (0, 10] "
+                        "(1: the estimated first-onset strength).");
+      prm.declare_entry("Growth check interval", std::to_string(g.check_interval), Integer(1),
+                        "Steps between the checks of the far field's stresses (bond events are checked every step).");
+    }
     prm.leave_subsection();
     prm.enter_subsection("Far field");
     prm.declare_entry("Constraint", "weak", Selection("weak|strong"),
@@ -323,6 +344,19 @@ namespace Scenes
     hybrid.automatic.grid_spacing     = prm.get_double("Grid spacing");
     if (hybrid.region.shape == DemRegion::Shape::automatic)
       hybrid.automatic.validate();
+    hybrid.growth.enabled          = prm.get_bool("Growth");
+    hybrid.growth.trigger_distance = prm.get_double("Growth trigger distance");
+    hybrid.growth.radius           = prm.get_double("Growth radius");
+    hybrid.growth.threshold        = prm.get_double("Growth threshold");
+    hybrid.growth.check_interval   = static_cast<unsigned int>(prm.get_integer("Growth check interval"));
+    if (hybrid.growth.enabled)
+      {
+        AssertThrow(hybrid.region.shape == DemRegion::Shape::automatic,
+                    dealii::ExcMessage("DEM region/Growth = true grows the automatic region; set DEM region/Shape = "
+                                       "automatic (a band, a disk or the whole disk does not grow), or Growth = "
+                                       "false."));
+        hybrid.growth.validate();
+      }
     // the contact width of the trial load: the platens' shape and stiffness
     hybrid.platens.jaw_radius_ratio =
       platen_type == PlatenType::jaw || platen_type == PlatenType::fe_jaw ? jaw_radius_ratio : 0.;

@@ -738,6 +738,18 @@ namespace Scenes
     else
       a.step();
     loop.time_stepping += seconds_since(t_step);
+    if (hybrid_ && a.bonds.size() > loop.crack_type.size()) // the DEM region grew: its bonds were appended
+      {
+        loop.crack_type.resize(a.bonds.size(), -1);
+        loop.result.n_particles = a.particles.size(); // the model's size: the active particles
+        loop.result.n_bonds     = a.bonds.size();
+        const auto &g = hybrid_->growth_events().back();
+        if (!prm_.quiet)
+          std::cout << "  DEM region grown at step " << g.step << " (" << g.discs << " discs, " << g.bond_triggers
+                    << " from bond events): +" << g.activated << " particles, " << g.active_after << " of "
+                    << hybrid_->n_particles_all() << " active; energy change " << g.energy_change << " J of "
+                    << g.region_energy << " J given up by the far field" << std::endl;
+      }
     loop.platens      = platen_state();
     const auto &pl    = loop.platens;
     loop.load         = 0.5 * (pl[2] + pl[3]);
@@ -779,6 +791,7 @@ namespace Scenes
         loop.disp_at_peak     = loop.disp;
         loop.peak_step        = a.step_number();
         loop.peak_time        = a.time();
+        loop.active_at_peak   = a.particles.size();
         result.broken_at_peak = loop.broken_now;
         // the frame at the failure load: the state at the newest maximum, captured at most once per
         // statistics interval (a capture costs about one force evaluation: 1 % of the steps)

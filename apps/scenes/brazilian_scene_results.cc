@@ -390,6 +390,11 @@ namespace Scenes
           const auto before = overlap_damage_before_peak(loop);
           s.add("hybrid_overlap_damage_events_before_peak", before);
           s.add("hybrid_overlap_damage_events_after_peak", hybrid_->overlap_damage_times().size() - before);
+          s.add("hybrid_active_particles_at_peak", loop.active_at_peak);
+          s.add("hybrid_active_fraction_at_peak",
+                hybrid_->n_particles_all() > 0 ? double(loop.active_at_peak) / double(hybrid_->n_particles_all()) : 0.);
+          if (!hybrid_->growth_events().empty() && DEM::is_output_rank()) // the grown region, for the pictures
+            hybrid_->write_region_csv(dir + "/dem_region.csv");
         }
       s.add("energy_balance_error", result.energy_balance_error);
       s.write(dir + "/summary.json");

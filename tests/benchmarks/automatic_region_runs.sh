@@ -7,8 +7,9 @@
 # is generated once and saved (OUTDIR/packing_s<seed>.h5; its genesis CPU is reported separately),
 # then every run reads it (Packing/Source = hdf5), as a study reuses one packing:
 #   whole       DEM region/Shape = whole disk
-#   t<T>r<N>[c<C>]  DEM region/Shape = automatic, DEM region/Threshold = T, Far field/Mesh refinements = N
-#               (and DEM region/Crushed zone = C)
+#   t<T>r<N>[c<C>][g]  DEM region/Shape = automatic, DEM region/Threshold = T, Far field/Mesh refinements = N
+#               (and DEM region/Crushed zone = C; a final g: DEM region/Growth = true, the region grown
+#               during the run)
 # Runs go two at a time, each on one core (JOBS), in the order given, so that list the pairs to
 # compare next to each other (default: whole t0.5r4, then t0.7r4 t0.9r4).  Then the region set-ups
 # alone (Loading/Maximum steps = 1) for each threshold, and
@@ -46,9 +47,11 @@ common+=(--set "Packing/Source=hdf5" --set "Packing/File=$packing")
 settings() { # settings RUN: the --set list of a run name
   case $1 in
     whole) echo "DEM region/Shape=whole disk" ;;
-    t*r*) local t=${1#t}; t=${t%%r*}; local r=${1#*r} c=; [ "${r#*c}" != "$r" ] && c=${r#*c}; r=${r%%c*}
+    t*r*) local n=$1 g=; [ "${n%g}" != "$n" ] && { g=1; n=${n%g}; }
+          local t=${n#t}; t=${t%%r*}; local r=${n#*r} c=; [ "${r#*c}" != "$r" ] && c=${r#*c}; r=${r%%c*}
           printf '%s\n' "DEM region/Shape=automatic" "DEM region/Threshold=$t" "Far field/Mesh refinements=$r"
-          [ -n "$c" ] && echo "DEM region/Crushed zone=$c" ;;
+          [ -n "$c" ] && echo "DEM region/Crushed zone=$c"
+          [ -n "$g" ] && echo "DEM region/Growth=true" ;;
     *) echo "unknown run $1" >&2; return 1 ;;
   esac
 }
@@ -87,9 +90,14 @@ if not os.path.exists(os.path.join(d, "summary.json")):
     sys.exit(0)
 s = json.load(open(os.path.join(d, "summary.json")))
 g = s.get
+grown = ""
+if g("hybrid_growth"):
+    grown = ", %d growth events, %d active at P_f (%.3f), growth %.1f s" % (
+        g("hybrid_growth_events"), g("hybrid_active_particles_at_peak"), g("hybrid_active_fraction_at_peak"),
+        g("hybrid_growth_wall_time_s"))
 print("%-8s %5d particles (%s of the packing), P_f %.1f N, scenario %s, overlap damage %s before / %s after P_f, "
-      "CPU %.1f s, %.0f MiB, valid %s" % (os.path.basename(d), g("n_particles"), "%.3f" % g("hybrid_kept_fraction") if g("hybrid") else "all",
+      "CPU %.1f s, %.0f MiB, valid %s%s" % (os.path.basename(d), g("n_particles"), "%.3f" % g("hybrid_kept_fraction") if g("hybrid") else "all",
       g("peak_load_N"), g("failure_scenario"), g("hybrid_overlap_damage_events_before_peak", "-"),
-      g("hybrid_overlap_damage_events_after_peak", "-"), cpu, mem, g("valid")))
+      g("hybrid_overlap_damage_events_after_peak", "-"), cpu, mem, g("valid"), grown))
 EOF
 done
