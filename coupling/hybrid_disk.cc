@@ -294,17 +294,50 @@ namespace Coupling
 
   template <int dim>
   void
+  HybridDisk<dim>::watch_growing_region()
+  {
+    const auto &d = zone_->damage_events();
+    for (std::size_t k = absorbed_.size(); k < d.size(); ++k)
+      {
+        // both particles of the bond DEM-only now: the disc of a mean diameter around its contact point
+        const bool in = region_.map->contains_disc(d[k].position[0], d[k].position[1], mean_diameter_);
+        absorbed_.push_back(in ? 1 : 0);
+        if (!in && stop_on_damage_now_)
+          {
+            std::ostringstream s;
+            s << "Bridging zone: a bond " << (d[k].broke ? "broke" : "started softening") << " inside the overlap at ("
+              << d[k].position << ") m, t = " << d[k].time
+              << " s, and the growing DEM region did not take it in; the elastic FE far field cannot follow damage "
+                 "there, so the results would be wrong. "
+              << region_.advice(d[k].position);
+            AssertThrow(false, dealii::ExcMessage(s.str()));
+          }
+      }
+  }
+
+  template <int dim>
+  std::size_t
+  HybridDisk<dim>::n_absorbed_overlap_events() const
+  {
+    return static_cast<std::size_t>(std::count(absorbed_.begin(), absorbed_.end(), std::uint8_t(1)));
+  }
+
+  template <int dim>
+  void
   HybridDisk<dim>::arm_damage_watch()
   {
     stop_on_damage_now_ = prm_.stop_on_damage;
-    zone_->set_stop_on_damage(prm_.stop_on_damage);
+    zone_->set_stop_on_damage(prm_.stop_on_damage && !prm_.growth.enabled);
   }
 
   template <int dim>
   std::string
   HybridDisk<dim>::overlap_damage_message(const std::size_t first) const
   {
-    const auto &d = zone_->damage_events();
+    std::vector<typename BridgingZone<dim>::DamageEvent> d;
+    for (std::size_t k = 0; k < zone_->damage_events().size(); ++k)
+      if (k >= absorbed_.size() || !absorbed_[k])
+        d.push_back(zone_->damage_events()[k]);
     if (first >= d.size())
       return "";
     std::ostringstream s;
@@ -318,8 +351,10 @@ namespace Coupling
   HybridDisk<dim>::overlap_damage_times() const
   {
     std::vector<double> t;
-    for (const auto &d : zone_->damage_events())
-      t.push_back(d.time);
+    const auto         &d = zone_->damage_events();
+    for (std::size_t k = 0; k < d.size(); ++k)
+      if (k >= absorbed_.size() || !absorbed_[k])
+        t.push_back(d[k].time);
     return t;
   }
 
@@ -342,7 +377,11 @@ namespace Coupling
   HybridDisk<dim>::step(const std::function<void(double)> &forces)
   {
     zone_->step(forces);
-    check_growth();
+    if (prm_.growth.enabled)
+      {
+        check_growth();
+        watch_growing_region();
+      }
   }
 
   template <int dim>
@@ -405,7 +444,7 @@ namespace Coupling
       }
     s["hybrid_multipliers"] = zone_->n_multipliers();
     s["hybrid_redundant_multipliers_dropped"] = zone_->n_redundant_multipliers();
-    s["hybrid_overlap_damage_events"] = zone_->damage_events().size();
+    s["hybrid_overlap_damage_events"] = zone_->damage_events().size() - n_absorbed_overlap_events();
     s["far_field_youngs_modulus_Pa"] = E_;
     s["far_field_poisson_ratio"] = nu_;
     s["measured_youngs_modulus_Pa"] = measured_.youngs_modulus;
@@ -420,6 +459,7 @@ namespace Coupling
     if (prm_.growth.enabled)
       {
         s["hybrid_growth_events"] = growth_.size();
+        s["hybrid_overlap_events_absorbed_by_growth"] = n_absorbed_overlap_events();
         s["hybrid_active_particles"] = dem_.particles.size();
         s["hybrid_active_fraction"] = n_all_ > 0 ? double(dem_.particles.size()) / double(n_all_) : 0.;
         double worst_energy = 0., worst_momentum = 0., seconds = 0.;
@@ -437,7 +477,8 @@ namespace Coupling
                            {"new_bonds", e.new_bonds}, {"active_after", e.active_after},
                            {"energy_change_J", e.energy_change}, {"region_energy_J", e.region_energy},
                            {"momentum_change_before_correction", e.momentum_change},
-                           {"correction_kinetic_change_J", e.corrected_kinetic_change}});
+                           {"correction_kinetic_change_J", e.corrected_kinetic_change},
+                           {"relaxed", e.relaxed}, {"relaxation_release_J", e.relaxation_release}});
           }
         s["hybrid_growth_activated_particles"] = activated;
         s["hybrid_growth_max_energy_change_over_region_energy"] = worst_energy;

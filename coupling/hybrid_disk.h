@@ -59,6 +59,9 @@ namespace Coupling
     double threshold = 1.;
     /** Steps between the FE checks (the bond events are checked every step). */
     unsigned int check_interval = 200;
+    /** Steps of the relaxation of the particles that joined the DEM-only
+     *  region (from the affine strain, with everything else held; 0: none). */
+    unsigned int relaxation_steps = 0;
 
     /** @throws dealii::ExceptionBase naming the entry ("DEM region/Growth ..."),
      *  its value and the range. */
@@ -80,6 +83,8 @@ namespace Coupling
     double        region_energy = 0.;   ///< strain + kinetic energy the far field gave up to the DEM, J
     double        momentum_change = 0.; ///< |dp| / (|p| + m v_ref) before the correction
     double        corrected_kinetic_change = 0.; ///< kinetic energy change of the momentum correction, J
+    std::size_t   relaxed = 0;          ///< particles relaxed (joined the DEM-only region)
+    double        relaxation_release = 0.; ///< energy the relaxation dissipated, J
     double        seconds = 0.;         ///< wall time of the event
   };
 
@@ -230,9 +235,15 @@ namespace Coupling
      *  damage in the overlap meanwhile (Far field/Stop on damage as given). */
     void
     arm_damage_watch();
-    /** Times of the bond events in the overlap so far, s. */
+    /** Times of the bond events in the overlap so far, s (a growing region:
+     *  those it did not grow over at once, see n_absorbed_overlap_events()). */
     std::vector<double>
     overlap_damage_times() const;
+    /** Growth: bond events in the overlap the region grew over at the end of
+     *  their step (they count as DEM-only damage: the far field carried
+     *  their share for one step). */
+    std::size_t
+    n_absorbed_overlap_events() const;
     /** The watch's message for the overlap events from the @p first -th on:
      *  where the first was and what the region must become. */
     std::string
@@ -359,6 +370,15 @@ namespace Coupling
     double                                    diameter_ = 0., thickness_ = 0., porosity_ = 0., local_damping_ = 0.;
     std::array<double, 3>                     timings_before_{}; ///< of the zones replaced by growth
     bool                                      stop_on_damage_now_ = true; ///< the watch as armed now
+    /** Growth: per bond event in the overlap (the zone's damage_events()),
+     *  1 if the region grew over it at the end of its step (the bond is
+     *  DEM-only from then on: the far field carried its share for that one
+     *  step only), 0 if not (the watch's concern). */
+    std::vector<std::uint8_t>                 absorbed_;
+    /** The watch of a growing region (the zone's own stop is off): mark the
+     *  zone's new overlap events absorbed or not, stop on one that is not. */
+    void
+    watch_growing_region();
 
     DEM::BondedAssembly<dim> &               dem_;
     HybridParameters                          prm_;

@@ -50,6 +50,8 @@ namespace Coupling
       fail("Growth threshold", threshold, "(0, 10]");
     if (check_interval < 1)
       fail("Growth check interval", check_interval, "[1, 1e9] steps");
+    if (relaxation_steps > 100000)
+      fail("Growth relaxation steps", relaxation_steps, "[0, 100000]");
   }
 
   namespace
@@ -191,7 +193,7 @@ namespace Coupling
         const double x = e.position[0], y = e.position[1];
         if (covered(x, y) || region_.map->contains_disc(x, y, g))
           continue;
-        discs.push_back({x, y, r});
+        discs.push_back(std::array<double, 3>{{x, y, r}});
       }
     const std::size_t bond_triggers = discs.size();
     if (dem_.step_number() % prm_.growth.check_interval == 0)
@@ -207,7 +209,7 @@ namespace Coupling
             plane[1][1] = s[1][1];
             plane[0][1] = s[0][1];
             if (criterion_index(plane, T0, C0) >= prm_.growth.threshold)
-              discs.push_back({c[0], c[1], r});
+              discs.push_back(std::array<double, 3>{{c[0], c[1], r}});
           }
       }
     if (discs.empty())
@@ -338,6 +340,24 @@ namespace Coupling
       }
     ev.new_bonds = a.bonds.size() - nb_old;
 
+    // 3b. the particles that joined the DEM-only region relax from the affine strain (a random
+    // packing's relaxed state is softer than the affine one), everything else held
+    if (prm_.growth.relaxation_steps > 0 && ev.activated > 0)
+      {
+        a.initialize_keeping_history(); // the activated particles in the contact search
+        std::vector<std::uint8_t> free(P.size(), 0);
+        for (std::size_t i = 0; i < P.size(); ++i)
+          {
+            const dealii::Point<dim> x(P.position[i]);
+            if (grown.alpha(x) >= 1. && (i >= n_old || region_.alpha(x) < 1.))
+              {
+                free[i] = 1;
+                ++ev.relaxed;
+              }
+          }
+        ev.relaxation_release = a.relax(free, prm_.growth.relaxation_steps, 0.9);
+      }
+
     // 4. the far field and the constraints on the grown region, the far field's state taken over
     DEM::StateArrays fe_state, watch;
     fe_->save_state(fe_state, "fe.");
@@ -368,7 +388,7 @@ namespace Coupling
     fe_->load_state_reweighted(fe_state, "fe.");
     zone_->load_state(damage, "z.");
     zone_->reset_references();
-    zone_->set_stop_on_damage(stop_on_damage_now_);
+    zone_->set_stop_on_damage(false); // a growing region: watch_growing_region() stops
     ev.region_energy = fe_energy0 - (fe_->kinetic_energy() + fe_->strain_energy());
 
     // 5. the momentum: a rigid motion of the activated particles restores it
@@ -483,9 +503,11 @@ namespace Coupling
                     {static_cast<double>(e.step), e.time, static_cast<double>(e.discs),
                      static_cast<double>(e.bond_triggers), static_cast<double>(e.activated),
                      static_cast<double>(e.new_bonds), static_cast<double>(e.active_after), e.energy_change,
-                     e.region_energy, e.momentum_change, e.corrected_kinetic_change, e.seconds});
+                     e.region_energy, e.momentum_change, e.corrected_kinetic_change, e.seconds,
+                     static_cast<double>(e.relaxed), e.relaxation_release});
     state["hybrid_growth_seen"] = {static_cast<double>(growth_events_seen_), timings_before_[0], timings_before_[1],
                                    timings_before_[2]};
+    state["hybrid_growth_absorbed"].assign(absorbed_.begin(), absorbed_.end());
     const std::size_t n = whole_.id.size();
     auto             &x = state["hybrid_whole_position"];
     auto             &s = state["hybrid_whole_scalars"];
@@ -522,10 +544,13 @@ namespace Coupling
     const auto &discs = DEM::state_array(state, "hybrid_growth_discs");
     growth_discs_.clear();
     for (std::size_t k = 0; k + 2 < discs.size(); k += 3)
-      growth_discs_.push_back({discs[k], discs[k + 1], discs[k + 2]});
+      growth_discs_.push_back(std::array<double, 3>{{discs[k], discs[k + 1], discs[k + 2]}});
     const auto &events = DEM::state_array(state, "hybrid_growth_events");
     growth_.clear();
-    for (std::size_t k = 0; k + 11 < events.size(); k += 12)
+    constexpr std::size_t record = 14;
+    AssertThrow(events.size() % record == 0,
+                dealii::ExcMessage("The checkpoint's array 'hybrid_growth_events' is damaged."));
+    for (std::size_t k = 0; k + record - 1 < events.size(); k += record)
       {
         GrowthEvent e;
         e.step                     = static_cast<std::uint64_t>(events[k]);
@@ -540,12 +565,16 @@ namespace Coupling
         e.momentum_change          = events[k + 9];
         e.corrected_kinetic_change = events[k + 10];
         e.seconds                  = events[k + 11];
+        e.relaxed                  = static_cast<std::size_t>(events[k + 12]);
+        e.relaxation_release       = events[k + 13];
         growth_.push_back(e);
       }
     const auto &seen    = DEM::state_array(state, "hybrid_growth_seen", 4);
     growth_events_seen_ = static_cast<std::size_t>(seen[0]);
     for (int k = 0; k < 3; ++k)
       timings_before_[k] = seen[1 + k];
+    const auto &absorbed = DEM::state_array(state, "hybrid_growth_absorbed");
+    absorbed_.assign(absorbed.begin(), absorbed.end());
     const auto       &s = DEM::state_array(state, "hybrid_whole_scalars");
     const std::size_t n = s.size() / 7;
     const auto       &x = DEM::state_array(state, "hybrid_whole_position", dim * n);

@@ -137,7 +137,7 @@ namespace Coupling
     out.solid           = std::make_unique<FEM::ElasticSolid<dim>>(fp, MPI_COMM_WORLD);
     typename BridgingZone<dim>::Settings zs;
     zs.constraint     = parameters.constraint;
-    zs.stop_on_damage = parameters.stop_on_damage;
+    zs.stop_on_damage = parameters.stop_on_damage && !parameters.growth.enabled; // growth: HybridDisk watches
     zs.keep_dem_history = recorded && recorded->mid_run;
     out.zone          = std::make_unique<BridgingZone<dim>>(
       zs, a, *out.solid, [region](const dealii::Point<dim> &x) { return region.alpha(x); },

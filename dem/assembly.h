@@ -154,6 +154,23 @@ namespace DEM
     void
     initialize_keeping_history();
 
+    /**
+     * Let the particles with free[i] != 0 relax under their bonds and
+     * contacts while everything else holds still (the other particles and
+     * the walls; a hybrid disk's particles activated from the far field's
+     * affine strain, which a random packing's relaxed state does not have):
+     * @p steps steps of the velocity Verlet scheme from rest with local
+     * damping @p damping, the bond and contact histories following the
+     * motion, the clock not advancing.  The velocities are then put back as
+     * they were (the relaxation moves positions only).  Returns the energy
+     * the relaxation dissipated (counted as local damping) and, in
+     * @p kinetic_left if given, the kinetic energy of the free particles at
+     * its end (dropped when the velocities are put back), J.
+     */
+    double
+    relax(const std::vector<std::uint8_t> &free, const unsigned int steps, const double damping,
+          double *kinetic_left = nullptr);
+
     /** Bond every pair whose gap is below @p gap_tolerance times the smaller
      *  radius (new bonds carry no force: reference state = now); returns the
      *  number of bonds.  Replaces existing bonds. */

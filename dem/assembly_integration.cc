@@ -150,6 +150,53 @@ namespace DEM
       check_stability();
   }
 
+  template <int dim>
+  double
+  BondedAssembly<dim>::relax(const std::vector<std::uint8_t> &free, const unsigned int steps, const double damping,
+                             double *kinetic_left)
+  {
+    const std::size_t n = particles.size();
+    AssertThrow(free.size() == n, dealii::ExcMessage("BondedAssembly::relax(): one flag per particle is needed."));
+    AssertThrow(dt_ > 0. && std::isfinite(dt_), dealii::ExcMessage("BondedAssembly::relax(): call initialize() first."));
+    AssertThrow(damping >= 0. && damping < 1., dealii::ExcMessage("BondedAssembly::relax(): damping in [0, 1)."));
+    const auto   fixed = particles.fixed;
+    const auto   v     = particles.velocity;
+    const auto   w     = particles.angular_velocity;
+    const double alpha = settings_.local_damping, before = energy_.local_damping;
+    std::vector<Vector<dim>> offsets;
+    offsets.swap(damping_offset_); // no constraint forces during the relaxation
+    settings_.local_damping = damping;
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        if (!free[i])
+          particles.fixed[i] = 1;
+        particles.velocity[i]         = Vector<dim>();
+        particles.angular_velocity[i] = AngularVector<dim>{};
+      }
+    for (unsigned int s = 0; s < steps; ++s)
+      {
+        kick(0.5 * dt_); // the held particles have no velocity: no work
+        for (std::size_t i = 0; i < n; ++i)
+          particles.position[i] += dt_ * particles.velocity[i];
+        update_neighbors(false);
+        compute_forces();
+        kick(0.5 * dt_);
+      }
+    if (kinetic_left)
+      {
+        *kinetic_left = 0.;
+        for (std::size_t i = 0; i < n; ++i)
+          *kinetic_left += 0.5 * particles.mass[i] * particles.velocity[i].norm_square() +
+                           0.5 * particles.inertia[i] * angular_dot(particles.angular_velocity[i], particles.angular_velocity[i]);
+      }
+    settings_.local_damping = alpha;
+    offsets.swap(damping_offset_);
+    particles.fixed            = fixed;
+    particles.velocity         = v;
+    particles.angular_velocity = w;
+    return energy_.local_damping - before;
+  }
+
   // explicit instantiations of the members defined here, one by one: a unit
   // with `template class` refers only weakly to the members it does not define,
   // and the link of the LTO archive would then leave out the unit that defines them
@@ -167,4 +214,8 @@ namespace DEM
   template void BondedAssembly<3>::begin_forces();
   template void BondedAssembly<2>::end_step();
   template void BondedAssembly<3>::end_step();
+  template double BondedAssembly<2>::relax(const std::vector<std::uint8_t> &, const unsigned int, const double,
+                                             double *);
+  template double BondedAssembly<3>::relax(const std::vector<std::uint8_t> &, const unsigned int, const double,
+                                             double *);
 } // namespace DEM

@@ -177,6 +177,10 @@ namespace Scenes
                         "(1: the estimated first-onset strength).");
       prm.declare_entry("Growth check interval", std::to_string(g.check_interval), Integer(1),
                         "Steps between the checks of the far field's stresses (bond events are checked every step).");
+      prm.declare_entry("Growth relaxation steps", std::to_string(g.relaxation_steps), Integer(0, 100000),
+                        "Steps of a relaxation of the particles that join the DEM-only region at a growth event "
+                        "(local damping 0.9, everything else held, the clock still): they are activated with the "
+                        "far field's affine strain, which a random packing's relaxed state does not have; 0: none.");
     }
     prm.leave_subsection();
     prm.enter_subsection("Far field");
@@ -349,6 +353,7 @@ namespace Scenes
     hybrid.growth.radius           = prm.get_double("Growth radius");
     hybrid.growth.threshold        = prm.get_double("Growth threshold");
     hybrid.growth.check_interval   = static_cast<unsigned int>(prm.get_integer("Growth check interval"));
+    hybrid.growth.relaxation_steps = static_cast<unsigned int>(prm.get_integer("Growth relaxation steps"));
     if (hybrid.growth.enabled)
       {
         AssertThrow(hybrid.region.shape == DemRegion::Shape::automatic,

@@ -8,8 +8,9 @@
 # then every run reads it (Packing/Source = hdf5), as a study reuses one packing:
 #   whole       DEM region/Shape = whole disk
 #   t<T>r<N>[c<C>][g]  DEM region/Shape = automatic, DEM region/Threshold = T, Far field/Mesh refinements = N
-#               (and DEM region/Crushed zone = C; a final g: DEM region/Growth = true, the region grown
-#               during the run)
+#               (and DEM region/Crushed zone = C; a final g[S]: DEM region/Growth = true, the region grown
+#               during the run, with S steps of relaxation of the activated particles (DEM region/Growth
+#               relaxation steps))
 # Runs go two at a time, each on one core (JOBS), in the order given, so that list the pairs to
 # compare next to each other (default: whole t0.5r4, then t0.7r4 t0.9r4).  Then the region set-ups
 # alone (Loading/Maximum steps = 1) for each threshold, and
@@ -47,11 +48,12 @@ common+=(--set "Packing/Source=hdf5" --set "Packing/File=$packing")
 settings() { # settings RUN: the --set list of a run name
   case $1 in
     whole) echo "DEM region/Shape=whole disk" ;;
-    t*r*) local n=$1 g=; [ "${n%g}" != "$n" ] && { g=1; n=${n%g}; }
+    t*r*) local n=$1 g= relax=; if [[ $n =~ g([0-9]*)$ ]]; then g=1; relax=${BASH_REMATCH[1]}; n=${n%g*}; fi
           local t=${n#t}; t=${t%%r*}; local r=${n#*r} c=; [ "${r#*c}" != "$r" ] && c=${r#*c}; r=${r%%c*}
           printf '%s\n' "DEM region/Shape=automatic" "DEM region/Threshold=$t" "Far field/Mesh refinements=$r"
           [ -n "$c" ] && echo "DEM region/Crushed zone=$c"
-          [ -n "$g" ] && echo "DEM region/Growth=true" ;;
+          [ -n "$g" ] && echo "DEM region/Growth=true"
+          [ -n "$relax" ] && echo "DEM region/Growth relaxation steps=$relax" ;;
     *) echo "unknown run $1" >&2; return 1 ;;
   esac
 }

@@ -705,3 +705,70 @@ TYPED_TEST(AssemblyTest, CheckpointResumesExactly)
   EXPECT_EQ(a.time(), b.time());
   EXPECT_GT(a.bond_counts().softening + a.bond_counts().broken, 0u) << "the test should cross some damage";
 }
+
+// relax(): the free particles of an affinely strained random packing settle
+// into a lower stored energy while the others hold still; the stored energy
+// lost is what the relaxation dissipated (energy conservation: the held
+// particles and the walls do no work), the clock does not advance and the
+// velocities come back as they were.
+TYPED_TEST(AssemblyTest, RelaxMovesOnlyTheFreeParticlesAndConservesEnergy)
+{
+  constexpr int dim = TypeParam::value;
+  auto          a   = small_box<dim>(3);
+  auto         &P   = a.particles;
+  // an affine strain of 2e-5 through the DEM's own integration (every particle prescribed)
+  const auto   X     = P.position;
+  const double T     = 200. * a.time_step();
+  for (std::size_t i = 0; i < P.size(); ++i)
+    {
+      P.fixed[i]       = 1;
+      P.velocity[i]    = Vector<dim>();
+      P.velocity[i][0] = 2e-5 * X[i][0] / T;
+      P.velocity[i][1] = -1e-5 * X[i][1] / T;
+    }
+  for (int k = 0; k < 200; ++k)
+    a.step();
+  for (std::size_t i = 0; i < P.size(); ++i)
+    P.fixed[i] = 0;
+  std::vector<std::uint8_t> free(P.size(), 0);
+  std::size_t               n_free = 0;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (X[i][0] > 0.)
+      {
+        free[i] = 1;
+        ++n_free;
+      }
+  ASSERT_GT(n_free, 10u);
+  const auto   x0 = P.position, v0 = P.velocity;
+  const auto   e0 = a.energy();
+  const double t0 = a.time();
+  const auto   s0 = a.step_number();
+  double       left     = 0.;
+  const double released = a.relax(free, 3000, 0.9, &left);
+  const auto   e1 = a.energy();
+  EXPECT_EQ(a.time(), t0);
+  EXPECT_EQ(a.step_number(), s0);
+  double moved = 0.;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    {
+      if (!free[i])
+        EXPECT_EQ((P.position[i] - x0[i]).norm(), 0.) << "held particle " << i << " moved";
+      else
+        moved = std::max(moved, (P.position[i] - x0[i]).norm());
+      EXPECT_EQ((P.velocity[i] - v0[i]).norm(), 0.) << "velocity of particle " << i << " not restored";
+    }
+  EXPECT_GT(moved, 0.);
+  const double stored0 = e0.stored_bonds + e0.stored_contacts, stored1 = e1.stored_bonds + e1.stored_contacts;
+  const double dissipated = e1.total_dissipated() - e0.total_dissipated();
+  std::cout << dim << "D: " << n_free << " free particles, stored " << stored0 << " -> " << stored1
+            << " J, dissipated " << dissipated << " J (local damping " << released << " J), kinetic energy left "
+            << left << " J\n";
+  EXPECT_LT(stored1, stored0);
+  EXPECT_NEAR(released, e1.local_damping - e0.local_damping, 1e-15);
+  // the energy balance of the relaxation: the stored energy lost is what was dissipated plus what
+  // is still moving at its end, to the balance error the scenes accept (Validity/Maximum energy
+  // error, 1e-2): the relaxation starts far from equilibrium, where the step's accounting of
+  // friction and damping work is least exact (measured 0.7 % in 2D, 0.6 % in 3D; 0.4 % and 1.3 %
+  // without damping)
+  EXPECT_NEAR(stored0 - stored1, dissipated + left, 1e-2 * (stored0 - stored1));
+}
