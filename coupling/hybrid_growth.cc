@@ -237,6 +237,18 @@ namespace Coupling
     const std::vector<double> p0         = momentum();
     const double              E0         = zone_->total_energy() + zone_->dissipated_energy();
     const double              fe_energy0 = fe_->kinetic_energy() + fe_->strain_energy();
+    // the forces added to the particles from outside the DEM in this step (FE platens: their
+    // contact forces), which the next half kick needs and the rebuild's force evaluation does
+    // not give: the step's total minus the DEM's own forces of the current state
+    const std::size_t                     n_before = P.size();
+    std::vector<DEM::Vector<dim>>         external_force = P.force;
+    std::vector<DEM::AngularVector<dim>>  external_torque = P.torque;
+    a.initialize_keeping_history();
+    for (std::size_t i = 0; i < n_before; ++i)
+      {
+        external_force[i] -= P.force[i];
+        external_torque[i] -= P.torque[i];
+      }
 
     // 1. the grown region (the base map united with every disc so far: as a resumed run builds it)
     growth_discs_.insert(growth_discs_.end(), discs.begin(), discs.end());
@@ -472,7 +484,12 @@ namespace Coupling
               kinetic_after += 0.5 * P.inertia[i] * P.angular_velocity[i].norm_square();
           }
         ev.corrected_kinetic_change = kinetic_after - kinetic_before;
-        a.initialize_keeping_history(); // the dashpots see the corrected velocities
+      }
+    a.initialize_keeping_history(); // the dashpots see the corrected velocities
+    for (std::size_t i = 0; i < n_before; ++i)
+      {
+        P.force[i] += external_force[i];
+        P.torque[i] += external_torque[i];
       }
 
     // 6. the energy change goes into the balance's start

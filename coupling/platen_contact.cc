@@ -281,8 +281,13 @@ namespace Coupling
     solid_.surface_state(surface_, node_x_, node_v_);
     if (state_.size() != n)
       {
-        state_.assign(n, State());
-        active_.clear();
+        if (built_ && state_.size() < n)
+          state_.resize(n, State()); // particles appended (a growing hybrid region): the others keep their history
+        else
+          {
+            state_.assign(n, State());
+            active_.clear();
+          }
         built_ = false;
       }
     // rebuild when particles and facet nodes together may have closed the skin

@@ -50,4 +50,22 @@ python3 "$json" --same "$work/grown1/summary.json" "$work/grown2/summary.json" -
   { echo "FAIL: 1 and 2 threads differ (summary.json)"; exit 1; }
 diff "$work/grown1/statistics.csv" "$work/grown2/statistics.csv" > /dev/null || { echo "FAIL: statistics.csv differs"; exit 1; }
 diff "$work/grown1/events.csv" "$work/grown2/events.csv" > /dev/null || { echo "FAIL: events.csv differs"; exit 1; }
+# between FE platens (their contact forces act outside the DEM's own force loop and must survive
+# the rebuild at a growth event): the small disk of tests/resume_hybrid_fe_platens_small.prm grows
+# twice, stays valid (energy balance within Validity/Maximum energy error) and peaks within 2 % of
+# its all-particle disk (2315.05 N, same prm with DEM region/Shape = whole disk)
+"$carneiro" "$src/tests/resume_hybrid_fe_platens_small.prm" --threads 1 --set "DEM region/Shape=automatic" \
+  --set "DEM region/Threshold=2" --set "DEM region/Crushed zone=2" --set "DEM region/Margin=1" \
+  --set "DEM region/Growth=true" --set "Far field/Stop on damage=true" --set "Output/Write VTU=false" \
+  --set "Output/Plots=false" --set "Output/Quiet=true" --output "$work/fe" > "$work/fe.log" 2>&1 ||
+  { echo "FAIL: the grown run between FE platens failed"; cat "$work/fe.log"; exit 1; }
+python3 - "$work/fe/summary.json" <<'PY' || exit 1
+import json, sys
+s = json.load(open(sys.argv[1]))
+whole = 2315.05
+print(f"FE platens: {s['hybrid_growth_events']} growth events, P_f {s['peak_load_N']:.1f} N against {whole} N, "
+      f"energy balance error {s['energy_balance_error']:.2e}, valid {s['valid']}")
+if s["hybrid_growth_events"] < 1 or not s["valid"] or abs(s["peak_load_N"] / whole - 1.) > 0.02:
+    sys.exit("FAIL: the grown run between FE platens did not grow, is not valid or is more than 2 % off")
+PY
 echo ok
