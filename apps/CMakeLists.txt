@@ -44,6 +44,9 @@ carneiro_example(brazilian_hybrid_2d brazilian_hybrid_2d.prm
 # measured on a calibration cylinder): D = 12 mm, t = 4 mm, platens four times as fast: about 12 s.
 carneiro_example(brazilian_hybrid_3d brazilian_hybrid_3d.prm
   "Disk/Diameter=0.012;Disk/Thickness=0.004;Packing/Porosity=0.42;DEM region/Band width=0.003;DEM region/Zone radius=0.0025;Platens/Speed=0.05;Output/VTU interval=0")
+# Hybrid disk with a growing DEM region (automatic region at Threshold 1.5, DEM region/Growth):
+# the whole example, about 20 s.
+carneiro_example(brazilian_growing_2d brazilian_growing_2d.prm "Output/VTU interval=0")
 # Elastic FE flat platens (steel), back faces driven, platens twice as fast: about 25 s.
 carneiro_example(brazilian_fe_platens_2d brazilian_fe_platens_2d.prm "Platens/Speed=0.0125;Output/VTU interval=0")
 
