@@ -22,8 +22,9 @@ import sys
 import tempfile
 
 PERTURBATION = 1e-12
-# summary keys never compared: times of this machine, provenance
-EXCLUDED = ("wall_time", "provenance", "timings")
+# summary keys never compared: times of this machine, provenance, and the steps of the labelled
+# VTU frames (the references are made with Output/Write VTU = false, the example ctests write VTU)
+EXCLUDED = ("wall_time", "provenance", "timings", "vtu_")
 # statistics.csv columns kept, by kind, at 1/4, 1/2, 3/4 of the peak step and at the peak
 COLUMNS = {
     "brazilian": ["load_N", "platen_displacement_m", "bonds_broken", "stored_J"],
