@@ -7,6 +7,11 @@
 # falls to about 0.57 of it (above Stop load fraction = 0.5) and the halves then
 # reload to about 80 kN, which the program used to report as peak_load_N
 # (sigma_B = 40.8 MPa, BTS/UTS = 3.2).
+# Second case, packing seed 8 of the same disk (tests/data/failure_scenarios/r22):
+# the crack crosses the disk at about 101k steps (y from -0.94 to +0.87 R) with a
+# 22 % load drop at 31.8 kN, but intact single-bond ligaments keep its breaks
+# more than the classifier's 1.5 d50 apart, so with that link the span was seen
+# only at step 459k and the reloaded halves' 120 kN (BTS/UTS = 4.8) became P_f.
 # usage: failure_load_test.sh CARNEIRO SOURCE_DIR WORKDIR
 set -euo pipefail
 carneiro=$1 src=$2 work=$3
@@ -15,46 +20,49 @@ common=(--threads 1 --set "Output/Write VTU=false" --set "Output/Quiet=true" --s
         --set "Material/Bond/Shear strength=500e6")
 "$carneiro" "$src/apps/brazilian_2d.prm" --output "$work/disk" "${common[@]}" > "$work/disk.log" 2>&1 ||
   { echo "the Brazilian run failed"; cat "$work/disk.log"; exit 1; }
+"$carneiro" "$src/apps/brazilian_2d.prm" --output "$work/disk_seed8" "${common[@]}" --set "Packing/Seed=8" \
+  > "$work/disk_seed8.log" 2>&1 || { echo "the Brazilian run of seed 8 failed"; cat "$work/disk_seed8.log"; exit 1; }
 # the same bonds in direct tension: the UTS the Brazilian strength is compared with
 "$carneiro" "$src/apps/direct_tension_2d.prm" --output "$work/tension" "${common[@]}" > "$work/tension.log" 2>&1 ||
   { echo "the direct-tension run failed"; cat "$work/tension.log"; exit 1; }
 python3 - "$work" <<'PY'
 import csv, json, math, sys
 work = sys.argv[1]
-s = json.load(open(work + "/disk/summary.json"))
 t = json.load(open(work + "/tension/summary.json"))
 def number(d, k):
     v = d.get(k)
     if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
         sys.exit(f"{k} = {v!r} is not a finite number")
     return v
-P, span, fail = number(s, "peak_load_N"), number(s, "crack_span_step"), number(s, "failure_step")
-rows = [r for r in csv.DictReader(open(work + "/disk/statistics.csv"))]
-load = [(int(float(r["step"])), float(r["load_N"])) for r in rows]
 errors = []
-# 1. a crack spanned the disk, and the load drop after it marked the failure
-if not (0 < span <= fail):
-    errors.append(f"crack_span_step {span}, failure_step {fail}: expected 0 < span <= failure")
-# 2. P_f is the largest load recorded before the failure step (statistics.csv samples the
-#    load every 100 steps independently of the scene's peak tracking; over 100 steps near
-#    the peak the load changes by far less than 1 %, the tolerance)
-before = max(v for k, v in load if k <= fail)
-if not (before <= P * (1 + 1e-12) and P <= before * 1.01):
-    errors.append(f"peak_load_N {P} is not the maximum {before} of the load before the failure step {fail}")
-# 3. the load after the failure exceeds P_f (the halves reload) or falls below the stop fraction:
-#    either way P_f is not the last maximum of the run
-after = [v for k, v in load if k > fail]
-if not after or not (max(after) > P or min(after) < 0.5 * P):
-    errors.append("no reload and no drop after the failure step: the case does not show what it should")
-# 4. sigma_B = 2P/(pi D t) against the direct-tension UTS of the same bonds: a splitting crack
-#    from the centre (Scenario I) is driven by the Hondros centre tension 2P/(pi D t); DEM disks of
-#    this size give BTS/UTS of about 1-1.6 (PHYSICS.md 6; the size and stress-gradient effect raise it
-#    above 1), so 2 is a loose upper bound; the reloaded halves gave 3.2
-ratio = number(s, "nominal_strength_Pa") / number(t, "uts_Pa")
-if not (ratio < 2.0):
-    errors.append(f"BTS/UTS = {ratio:.3f} >= 2: the reported strength is not the splitting load")
-print(f"P_f = {P:.1f} N (sigma_B = {s['nominal_strength_Pa']/1e6:.2f} MPa), span at step {span}, failure at "
-      f"step {fail}, UTS = {t['uts_Pa']/1e6:.2f} MPa, BTS/UTS = {ratio:.3f}, stop: {s['stop_reason']}")
+for disk in ("disk", "disk_seed8"):
+    s = json.load(open(work + "/" + disk + "/summary.json"))
+    P, span, fail = number(s, "peak_load_N"), number(s, "crack_span_step"), number(s, "failure_step")
+    rows = [r for r in csv.DictReader(open(work + "/" + disk + "/statistics.csv"))]
+    load = [(int(float(r["step"])), float(r["load_N"])) for r in rows]
+    # 1. a crack spanned the disk, and the load drop after it marked the failure
+    if not (0 < span <= fail):
+        errors.append(f"{disk}: crack_span_step {span}, failure_step {fail}: expected 0 < span <= failure")
+    # 2. P_f is the largest load recorded before the failure step (statistics.csv samples the
+    #    load every 100 steps independently of the scene's peak tracking; over 100 steps near
+    #    the peak the load changes by far less than 1 %, the tolerance)
+    before = max(v for k, v in load if k <= fail)
+    if not (before <= P * (1 + 1e-12) and P <= before * 1.01):
+        errors.append(f"{disk}: peak_load_N {P} is not the maximum {before} of the load before the failure step {fail}")
+    # 3. the load after the failure exceeds P_f (the halves reload) or falls below the stop fraction:
+    #    either way P_f is not the last maximum of the run
+    after = [v for k, v in load if k > fail]
+    if not after or not (max(after) > P or min(after) < 0.5 * P):
+        errors.append(disk + ": no reload and no drop after the failure step: the case does not show what it should")
+    # 4. sigma_B = 2P/(pi D t) against the direct-tension UTS of the same bonds: a splitting crack
+    #    from the centre (Scenario I) is driven by the Hondros centre tension 2P/(pi D t); DEM disks of
+    #    this size give BTS/UTS of about 1-1.6 (PHYSICS.md 6; the size and stress-gradient effect raise it
+    #    above 1), so 2 is a loose upper bound; the reloaded halves gave 3.2 (seed 1) and 4.8 (seed 8)
+    ratio = number(s, "nominal_strength_Pa") / number(t, "uts_Pa")
+    if not (ratio < 2.0):
+        errors.append(f"{disk}: BTS/UTS = {ratio:.3f} >= 2: the reported strength is not the splitting load")
+    print(f"{disk}: P_f = {P:.1f} N (sigma_B = {s['nominal_strength_Pa']/1e6:.2f} MPa), span at step {span}, failure at "
+          f"step {fail}, UTS = {t['uts_Pa']/1e6:.2f} MPa, BTS/UTS = {ratio:.3f}, stop: {s['stop_reason']}")
 if errors:
     sys.exit("\n".join(errors))
 PY

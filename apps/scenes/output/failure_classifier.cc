@@ -322,11 +322,11 @@ namespace Scenes
 
   struct CrackSpanTracker::Impl
   {
-    Impl(const double R, const double d50, const double b)
+    Impl(const double R, const double d50, const double b, const double link_over_d50)
       : zones(zones_of(R, d50, b))
-      , link_distance2(link_distance_over_d50 * d50 * link_distance_over_d50 * d50)
+      , link_distance2(link_over_d50 * d50 * link_over_d50 * d50)
       , forest(0)
-      , grid(link_distance_over_d50 * d50, 0)
+      , grid(link_over_d50 * d50, 0)
     {}
     Zones               zones;
     double              link_distance2;
@@ -336,14 +336,25 @@ namespace Scenes
     bool                spanned = false;
   };
 
-  CrackSpanTracker::CrackSpanTracker(const double radius, const double d50, const double contact_half_width)
+  double
+  CrackSpanTracker::classifier_link_distance_over_d50()
+  {
+    return link_distance_over_d50;
+  }
+
+  CrackSpanTracker::CrackSpanTracker(const double radius,
+                                     const double d50,
+                                     const double contact_half_width,
+                                     const double link_over_d50)
   {
     AssertThrow(std::isfinite(radius) && radius > 0. && std::isfinite(d50) && d50 > min_d50_over_radius * radius &&
-                  std::isfinite(contact_half_width) && contact_half_width >= 0.,
+                  std::isfinite(contact_half_width) && contact_half_width >= 0. && std::isfinite(link_over_d50) &&
+                  link_over_d50 >= 1. && link_over_d50 <= 10.,
                 dealii::ExcMessage("Crack span tracker: R = " + str(radius) + " m, d50 = " + str(d50) +
-                                   " m, b = " + str(contact_half_width) +
-                                   " m; R > 0, d50 > 1e-8 R and b >= 0 are required."));
-    impl_ = std::make_unique<Impl>(radius, d50, contact_half_width);
+                                   " m, b = " + str(contact_half_width) + " m, link distance " +
+                                   str(link_over_d50) +
+                                   " d50; R > 0, d50 > 1e-8 R, b >= 0 and a link distance in [1, 10] d50 are required."));
+    impl_ = std::make_unique<Impl>(radius, d50, contact_half_width, link_over_d50);
   }
 
   CrackSpanTracker::~CrackSpanTracker() = default;

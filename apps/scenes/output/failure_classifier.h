@@ -103,18 +103,26 @@ namespace Scenes
   /**
    * Follows the breaks of a running test one at a time and tells when a
    * splitting crack spans the disk: the moment classify_failure() reports as
-   * crack_span_time (the same zones and link distance: a connected cluster of
-   * breaks holds a break in P+ or at y > 0.8 R and one in P- or at y < -0.8 R).
-   * The Brazilian scene takes its failure load from it (brazilian_test.cc,
-   * "failure load").  Breaks beyond 1.05 R (fragments thrown out) are ignored,
+   * crack_span_time (the same zones, and by default the same link distance: a
+   * connected cluster of breaks holds a break in P+ or at y > 0.8 R and one in
+   * P- or at y < -0.8 R).  The Brazilian scene takes its failure load from it
+   * with a longer link (brazilian_scene.cc, "Failure load").  Breaks beyond 1.05 R (fragments thrown out) are ignored,
    * as the scene ignores them for the classifier.  Cost O(1) per break.
    */
   class CrackSpanTracker
   {
   public:
     /** @param radius R, m (> 0); @param d50 mean particle diameter, m (> 1e-8 R);
-     *  @param contact_half_width b, m (>= 0; 0 if unknown). @throws otherwise. */
-    CrackSpanTracker(double radius, double d50, double contact_half_width = 0.);
+     *  @param contact_half_width b, m (>= 0; 0 if unknown);
+     *  @param link_over_d50 breaks this close (in d50) belong to one crack, in [1, 10]
+     *  (default: the classifier's 1.5). @throws otherwise. */
+    CrackSpanTracker(double radius,
+                     double d50,
+                     double contact_half_width = 0.,
+                     double link_over_d50      = classifier_link_distance_over_d50());
+    /** The classifier's link distance, 1.5 d50 (PHYSICS.md 4.5 item 3). */
+    static double
+    classifier_link_distance_over_d50();
     ~CrackSpanTracker();
     CrackSpanTracker(const CrackSpanTracker &) = delete;
     CrackSpanTracker &
