@@ -267,12 +267,30 @@ if(TARGET carneiro)
   set_tests_properties(entry_upper_bounds PROPERTIES TIMEOUT 300)
 endif()
 
-# The failure load is the maximum before the splitting crack spans the disk (about 55 s).
+# The failure load is the maximum before the splitting crack spans the disk (two disks, about 80 s).
 if(TARGET carneiro)
   add_test(NAME failure_load_before_the_split
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/failure_load_test.sh $<TARGET_FILE:carneiro>
             ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/failure_load_test)
   set_tests_properties(failure_load_before_the_split PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 900)
+endif()
+
+# A contact failure of a coarse disk does not end the test (Loading/Stop drop displacement; three
+# 25 mm disks, about 10 s).
+if(TARGET carneiro)
+  add_test(NAME stop_rule_contact_failure
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/stop_rule_test.sh $<TARGET_FILE:carneiro>
+            ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/stop_rule_test)
+  set_tests_properties(stop_rule_contact_failure PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 600)
+endif()
+
+# The study of issue 19 at CI size (apps/study.py ma-huang-2018 --quick): the trends, each against
+# the seed-to-seed scatter the same run measures (about 90 s).
+if(TARGET carneiro AND CARNEIRO_TEST_PYTHON)
+  add_test(NAME study_quick
+    COMMAND ${CARNEIRO_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/apps/study.py ma-huang-2018 --quick --fresh
+            --carneiro $<TARGET_FILE:carneiro> --jobs 1 --output ${CMAKE_CURRENT_BINARY_DIR}/study_quick)
+  set_tests_properties(study_quick PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 900)
 endif()
 
 # Hybrid disk: the damage watch stops a run whose DEM band is too narrow, naming the entries.

@@ -42,8 +42,10 @@ carneiro_example(brazilian_hybrid_2d brazilian_hybrid_2d.prm
   "Disk/Diameter=0.04;DEM region/Band width=0.028;DEM region/Zone radius=0.012;Platens/Speed=0.025;Output/VTU interval=0")
 # 3D hybrid cylinder (DEM slab + crushed-zone cylinders, 3D FE far field, far-field constants
 # measured on a calibration cylinder): D = 12 mm, t = 4 mm, platens four times as fast: about 12 s.
+# The first drop stops (Stop drop displacement = 0): this 210-sphere cylinder fails at a contact,
+# and reloaded it spins and reaches the platen-strain limit unfailed.
 carneiro_example(brazilian_hybrid_3d brazilian_hybrid_3d.prm
-  "Disk/Diameter=0.012;Disk/Thickness=0.004;Packing/Porosity=0.42;DEM region/Band width=0.003;DEM region/Zone radius=0.0025;Platens/Speed=0.05;Output/VTU interval=0")
+  "Disk/Diameter=0.012;Disk/Thickness=0.004;Packing/Porosity=0.42;DEM region/Band width=0.003;DEM region/Zone radius=0.0025;Platens/Speed=0.05;Output/VTU interval=0;Loading/Stop drop displacement=0")
 # Hybrid disk with a growing DEM region (automatic region at Threshold 1.5, DEM region/Growth):
 # the whole example, about 20 s.
 carneiro_example(brazilian_growing_2d brazilian_growing_2d.prm "Output/VTU interval=0")

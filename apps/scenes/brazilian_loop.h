@@ -49,6 +49,8 @@ namespace Scenes
     double        relaxed_at_peak = 0.;              ///< the peak load when it was relaxed, N
     std::size_t   overlap_events_at_relax = 0;       ///< overlap damage events then
     std::int64_t  span_step = -1, failure_step = -1;
+    /** platen displacement when the load last fell below the stop fraction (-1: it is above), m */
+    double        below_stop_since = -1.;
     /** hybrid: particles of the DEM at the failure load (a growing region: active then) */
     std::size_t   active_at_peak = 0;
     /** wall time of the loading stage in the processes before this one (a resumed run), s */
@@ -121,6 +123,7 @@ namespace Scenes
       f("overlap_events_at_relax", s.overlap_events_at_relax);
       f("crack_span_step", s.span_step);
       f("failure_step", s.failure_step);
+      f("displacement_below_stop_fraction", s.below_stop_since);
       f("active_particles_at_peak", s.active_at_peak);
       f("wall_time", s.wall_time_before); // written as the wall time up to the checkpoint
       f("broken_bonds_at_peak", s.result.broken_at_peak);

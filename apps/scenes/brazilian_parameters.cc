@@ -209,6 +209,13 @@ namespace Scenes
     prm.enter_subsection("Loading");
     prm.declare_entry("Stop load fraction", "0.5", Double(0., 1.),
                       "Stop after the peak once the load falls below this fraction of the peak load.");
+    prm.declare_entry("Stop drop displacement", "1", Double(0., 10.),
+                      "Brazilian: without a crack spanning the disk, the load must stay below Stop load fraction "
+                      "of P_f while both platens touch the disk and close by this multiple of the displacement at "
+                      "P_f before the run stops (a particle at a contact point that breaks loose drops the load, "
+                      "the disk may even bounce between the platens; an undamaged disk then reloads along its "
+                      "elastic slope and needs up to the displacement at P_f to carry P_f again). 0: stop at the "
+                      "first such drop.");
     prm.declare_entry("Maximum platen strain", "0.05", Double(0., 1.),
                       "Stop when the platen-to-platen displacement exceeds this fraction of D.");
     prm.declare_entry("Maximum steps", "10000000", Integer(1), "Hard limit on the number of time steps.");
@@ -388,6 +395,7 @@ namespace Scenes
     prm.leave_subsection();
     prm.enter_subsection("Loading");
     stop_load_fraction = prm.get_double("Stop load fraction");
+    stop_drop_displacement = prm.get_double("Stop drop displacement");
     max_platen_strain  = prm.get_double("Maximum platen strain");
     max_steps          = prm.get_integer("Maximum steps");
     failure_load_drop  = prm.get_double("Failure load drop");

@@ -870,8 +870,28 @@ namespace Scenes
     // platen rings after a break under it (a stress wave through the steel, a few dozen steps,
     // the reaction even pulling) while the contacts still carry the load; stopping on that
     // ended FE platen runs at their first break (issue 12)
-    loop.dropped = loop.peak > 0. && std::max(loop.load, loop.contact_load) < prm_.stop_load_fraction * loop.peak &&
-                   loop.broken_now > 0 && a.step_number() > loop.peak_step;
+    // A drop without a spanning crack must last: on a coarse packing a bond at a contact point
+    // breaks and its particle is pushed out of the loaded line, the load falls to almost nothing
+    // for a moment, and the platen closes the gap and the disk carries again (a brittle 25 mm
+    // disk of seed 2 "failed" so at 623 N, against 5.4 kN for seed 1: the released energy threw
+    // it between the platens at 5x their speed; it reloads and splits at 6.3 kN).  So the load has
+    // to stay below the fraction while the platens close by Stop drop displacement x the
+    // displacement at P_f (default 1: an undamaged disk reloads along its elastic slope, and needs
+    // up to that to carry P_f again); after a span (the split disk) the first drop stops, as before.  While a platen
+    // carries nothing at all (the disk has lost its contact with it: the platen travels through
+    // the gap the loose particle left) the window does not start.
+    const bool below = loop.peak > 0. && std::max(loop.load, loop.contact_load) < prm_.stop_load_fraction * loop.peak &&
+                       loop.broken_now > 0 && a.step_number() > loop.peak_step;
+    const double carried_top    = platens_ ? platens_->contact_load(true) : loop.platens[2];
+    const double carried_bottom = platens_ ? platens_->contact_load(false) : loop.platens[3];
+    const bool   lost_contact   = std::min(carried_top, carried_bottom) <= 0.;
+    if (!below || (lost_contact && loop.span_step < 0 && prm_.stop_drop_displacement > 0.))
+      loop.below_stop_since = -1.;
+    else if (loop.below_stop_since < 0.)
+      loop.below_stop_since = loop.disp;
+    loop.dropped = below && (loop.span_step >= 0 ||
+                             (loop.below_stop_since >= 0. &&
+                              loop.disp - loop.below_stop_since >= prm_.stop_drop_displacement * loop.disp_at_peak));
     loop.reloaded = loop.failure_declared && loop.load > loop.peak; // the split halves carry more than P_f
     // hybrid: once the load has fallen by Failure load drop after the peak, damage in the overlap
     // no longer stops the run (counted before and after P_f by time in write_results()); should

@@ -118,6 +118,9 @@ namespace Scenes
     HybridParameters   hybrid;           ///< DEM region and Far field (hybrid disk)
 
     double        stop_load_fraction    = 0.5;  ///< stop after the peak when P < fraction * P_f
+    /** without a spanning crack, P must stay below the stop fraction while the platens close by
+     *  this fraction of the displacement at P_f (brazilian_scene.cc check_stop()) */
+    double        stop_drop_displacement = 1.;
     /** Load drop (fraction of the maximum so far) that, after a crack spans the
      *  disk, marks failure: P_f is the maximum before it (brazilian_test.cc, "failure load"). */
     double        failure_load_drop     = 0.2;
