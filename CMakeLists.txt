@@ -275,6 +275,14 @@ if(TARGET carneiro)
   set_tests_properties(failure_load_before_the_split PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 900)
 endif()
 
+# The elastic verification reports an imported packing's overlaps (about 10 s).
+if(TARGET carneiro AND CARNEIRO_TEST_PYTHON)
+  add_test(NAME elastic_verification_imported_packing
+    COMMAND ${CARNEIRO_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/imported_summary_test.py $<TARGET_FILE:carneiro>
+            ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/imported_summary_test)
+  set_tests_properties(elastic_verification_imported_packing PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
+endif()
+
 # A contact failure of a coarse disk does not end the test (Loading/Stop drop displacement; three
 # 25 mm disks, about 10 s).
 if(TARGET carneiro)

@@ -266,6 +266,11 @@ namespace Scenes
     j.add("wall_time_s", r.wall_time);
     j.add("energy_balance_error", r.energy_balance_error);
     {
+      nlohmann::ordered_json imported = nlohmann::ordered_json::object();
+      add_imported_overlap_summary(imported, r.imported); // nothing for a generated packing
+      j.merge(imported);
+    }
+    {
       // validity: a verification is read at static equilibrium, with no bond broken
       std::vector<std::string> invalid;
       if (!r.equilibrium)
@@ -604,12 +609,13 @@ namespace Scenes
     const double R = 0.5 * sp.diameter, t = sp.thickness, p = prm_.arc_pressure, alpha = prm_.half_angle;
     const auto   h = hondros(prm_);
     DEM::BondedAssembly<2> a(assembly_settings<2>(sp), {sp.material});
-    make_free_disk(sp, a);
+    const auto             packing = make_free_disk(sp, a);
     auto &P = a.particles;
     a.reset_clock();
     a.reset_energy_accounting();
 
     ElasticVerificationResult r;
+    r.imported = packing.imported;
     r.sigma0      = h.sigma0();
     r.n_particles = P.size();
     r.n_particles_whole_disk = P.size();
@@ -763,6 +769,7 @@ namespace Scenes
     const double initial_energy = zone.total_energy() + zone.dissipated_energy();
 
     ElasticVerificationResult r;
+    r.imported                 = packing.imported;
     r.sigma0                   = h.sigma0();
     r.n_particles              = a.particles.size();
     r.n_bonds                  = a.bonds.size();

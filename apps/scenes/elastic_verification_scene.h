@@ -128,6 +128,8 @@ namespace Scenes
     bool   equilibrium = true;
     double applied_resultant = 0.;   ///< DEM: sum of the vertical arc forces on the top arc, N
     double measurement_radius = 0.;  ///< m (FE: 0)
+    /** DEM and hybrid: the overlaps of a packing read from a file (unchecked for a generated one) */
+    DEM::ImportedOverlapStatistics imported;
 
     // hybrid
     std::size_t n_particles_whole_disk = 0; ///< before the cut (DEM: = n_particles)
