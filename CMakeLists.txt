@@ -22,6 +22,10 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(benchmark QUIET)
 find_package(nlohmann_json 3.9 REQUIRED) # JSON output and readers (Debian nlohmann-json3-dev)
 find_package(ZLIB REQUIRED) # compressed VTU arrays (Debian zlib1g-dev)
+# the derivative-free optimiser of carneiro calibrate: NLopt's C++ library (Debian libnlopt-cxx-dev,
+# NLopt::nlopt_cxx); its config shares the name NLoptConfig.cmake with the C library's (cmake/nlopt),
+# hence the folder name
+find_package(NLopt 2.7 REQUIRED CONFIG NAMES nlopt_cxx CONFIGS NLoptConfig.cmake)
 include(GoogleTest)
 enable_testing()
 
@@ -99,7 +103,7 @@ target_link_libraries(carneiro_coupling PUBLIC carneiro_dem carneiro_fem nlohman
 file(GLOB SCENE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/scenes/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/apps/scenes/output/*.cc)
 add_library(carneiro_scenes STATIC ${SCENE_SOURCES})
-target_link_libraries(carneiro_scenes PUBLIC carneiro_coupling nlohmann_json::nlohmann_json)
+target_link_libraries(carneiro_scenes PUBLIC carneiro_coupling nlohmann_json::nlohmann_json PRIVATE NLopt::nlopt_cxx)
 # provenance (apps/scenes/output/build_info.h): the commit, regenerated at every build
 add_custom_target(carneiro_commit_header
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
@@ -233,6 +237,13 @@ if(TARGET carneiro)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/sweep_test.sh $<TARGET_FILE:carneiro>
             ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sweep_test)
   set_tests_properties(sweep_example PROPERTIES TIMEOUT 300)
+  # carneiro calibrate (tests/calibrate_test.sh): the CI-sized calibration end to end (one seed,
+  # loose tolerances; about 1 min CPU), an unreachable UCS/UTS refused with the closest values, a
+  # tolerance below the seed-to-seed scatter refused, bad entries refused before any run.
+  add_test(NAME calibrate_ci
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/calibrate_test.sh $<TARGET_FILE:carneiro>
+            ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/calibrate_test)
+  set_tests_properties(calibrate_ci PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 900 PROCESSORS 2)
   # SIGTERM (what a batch system or `kill` sends) stops a run like SIGINT: checkpoint, exit 2, resume
   add_test(NAME resume_after_sigterm
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/resume_test.sh $<TARGET_FILE:carneiro>

@@ -12,6 +12,7 @@
  */
 #include "run_record.h"
 #include "scene_dispatch.h"
+#include "calibrate.h"
 #include "sweep.h"
 
 #include <apps/scenes/brazilian_scene.h>
@@ -40,6 +41,8 @@ namespace
     "Usage: carneiro SCENE.prm [options]\n"
     "       carneiro sweep SWEEP.prm [--jobs N] [--output DIR]   run variants of a scene as separate\n"
     "                                processes and collect them into DIR/sweep.csv (carneiro sweep --help)\n"
+    "       carneiro calibrate TARGETS.prm [--jobs N] [--output DIR]   micro-parameters from E, nu, UCS,\n"
+    "                                UTS targets: DIR/material.prm (carneiro calibrate --help)\n"
     "  --output DIR                  output directory (overrides Output/Directory)\n"
     "  --set Section/Entry=value     override an entry of the file (repeatable)\n"
     "  --threads N                   threads for the particle loops (default: all cores)\n"
@@ -308,6 +311,8 @@ main(int argc, char **argv)
   dealii::deal_II_exceptions::suppress_stacktrace_in_exceptions();
   if (argc > 1 && std::string(argv[1]) == "sweep")
     return Sweep::main(argc, argv);
+  if (argc > 1 && std::string(argv[1]) == "calibrate")
+    return Calibrate::main(argc, argv);
   CommandLine c;
   if (const int code = parse_command_line(argc, argv, c); code >= 0)
     return code;

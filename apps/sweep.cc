@@ -33,6 +33,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <functional>
 #include <vector>
 
 extern char **environ;
@@ -428,60 +429,6 @@ namespace Sweep
       return last.empty() ? "(empty log)" : last;
     }
 
-    std::string
-    self_executable()
-    {
-      std::error_code ec;
-      const auto      p = fs::read_symlink("/proc/self/exe", ec);
-      return ec ? std::string("carneiro") : p.string();
-    }
-
-    /** Start variant @p v (with --resume if v.resume; its run.log is then appended to); returns its pid, or -1 (with a message) if it could not start. */
-    pid_t
-    launch(const SweepSpec &s, const Variant &v, const std::string &exe)
-    {
-      const std::string dir = s.output + "/" + v.name;
-      std::error_code   ec;
-      fs::remove(dir + "/summary.json", ec);
-      std::vector<std::string> args;
-      if (v.resume)
-        args = {exe, "--resume", dir, "--threads", "1"};
-      else
-        {
-          // a fresh start: nothing of an earlier run may be taken for this one's
-          fs::remove(Scenes::checkpoint_file(dir), ec);
-          fs::remove(dir + "/parameters.prm", ec);
-          fs::create_directories(dir, ec);
-          args = {exe, s.base_scene, "--output", dir, "--threads", "1"};
-          for (const auto &o : overrides(s, v))
-            {
-              args.push_back("--set");
-              args.push_back(o);
-            }
-        }
-      std::vector<char *> argv;
-      for (auto &a : args)
-        argv.push_back(a.data());
-      argv.push_back(nullptr);
-
-      const std::string          log = dir + "/run.log";
-      posix_spawn_file_actions_t actions;
-      posix_spawn_file_actions_init(&actions);
-      posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
-                                       O_WRONLY | O_CREAT | (v.resume ? O_APPEND : O_TRUNC), 0644);
-      posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-      posix_spawn_file_actions_addclose(&actions, STDIN_FILENO);
-      pid_t     pid = -1;
-      const int rc  = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
-      posix_spawn_file_actions_destroy(&actions);
-      if (rc != 0)
-        {
-          std::cout << "  " << v.name << ": cannot start " << exe << " (" << std::strerror(rc) << ")\n";
-          return -1;
-        }
-      return pid;
-    }
-
     /** The columns taken from summary.json and the JSON type each must have. */
     enum class Type
     {
@@ -607,6 +554,142 @@ namespace Sweep
     }
   } // namespace
 
+  std::string
+  self_executable()
+  {
+    std::error_code ec;
+    const auto      p = fs::read_symlink("/proc/self/exe", ec);
+    return ec ? std::string("carneiro") : p.string();
+  }
+
+  pid_t
+  launch(const Run &run, const std::string &exe)
+  {
+    const std::string &dir = run.directory;
+    std::error_code    ec;
+    fs::remove(dir + "/summary.json", ec);
+    std::vector<std::string> args;
+    if (run.resume)
+      args = {exe, "--resume", dir, "--threads", "1"};
+    else
+      {
+        // a fresh start: nothing of an earlier run may be taken for this one's
+        fs::remove(Scenes::checkpoint_file(dir), ec);
+        fs::remove(dir + "/parameters.prm", ec);
+        fs::create_directories(dir, ec);
+        args = {exe, run.scene, "--output", dir, "--threads", "1"};
+        for (const auto &o : run.overrides)
+          {
+            args.push_back("--set");
+            args.push_back(o);
+          }
+      }
+    std::vector<char *> argv;
+    for (auto &a : args)
+      argv.push_back(a.data());
+    argv.push_back(nullptr);
+
+    const std::string          log = dir + "/run.log";
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                     O_WRONLY | O_CREAT | (run.resume ? O_APPEND : O_TRUNC), 0644);
+    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    posix_spawn_file_actions_addclose(&actions, STDIN_FILENO);
+    pid_t     pid = -1;
+    const int rc  = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (rc != 0)
+      {
+        std::cout << "  " << fs::path(dir).filename().string() << ": cannot start " << exe << " ("
+                  << std::strerror(rc) << ")\n";
+        return -1;
+      }
+    return pid;
+  }
+
+  bool
+  run_processes(std::vector<Run>                       &runs,
+                const int                               jobs,
+                const std::string                      &exe,
+                const std::function<bool(std::size_t)> &before_start,
+                const std::function<void(std::size_t)> &on_end)
+  {
+    using clock = std::chrono::steady_clock;
+    std::map<pid_t, std::pair<std::size_t, clock::time_point>> running;
+    const std::size_t                                          n    = runs.size();
+    std::size_t                                                next = 0;
+    // SIGINT/SIGTERM: no new run starts, the running ones get the same signal (they write
+    // checkpoints and exit 2) and are waited for
+    stop_signal             = 0;
+    struct sigaction action = {}, old_int = {}, old_term = {};
+    action.sa_handler       = on_sweep_stop_signal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int);
+    sigaction(SIGTERM, &action, &old_term);
+    bool passed_on = false;
+    while ((next < n && stop_signal == 0) || !running.empty())
+      {
+        while (stop_signal == 0 && next < n && running.size() < static_cast<std::size_t>(jobs))
+          {
+            const std::size_t i = next++;
+            Run              &r = runs[i];
+            r.started = r.interrupted = false;
+            if (!before_start(i))
+              continue;
+            const pid_t pid = launch(r, exe);
+            if (pid < 0)
+              {
+                r.exit_code = 127;
+                on_end(i);
+                continue;
+              }
+            r.started    = true;
+            running[pid] = {i, clock::now()};
+          }
+        if (stop_signal != 0 && !passed_on)
+          {
+            passed_on = true;
+            std::cout << "sweep: " << (stop_signal == SIGINT ? "SIGINT" : "SIGTERM") << " received: stopping the "
+                      << running.size() << " running variants (each writes a checkpoint)" << std::endl;
+            for (const auto &r : running)
+              kill(r.first, stop_signal);
+          }
+        if (running.empty())
+          continue;
+        int         status = 0;
+        const pid_t pid    = waitpid(-1, &status, WNOHANG);
+        if (pid == 0)
+          {
+            // polled rather than blocking: a signal that came between the
+            // check above and a blocking wait would be passed on only when a
+            // run ends
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+            continue;
+          }
+        if (pid < 0)
+          {
+            if (errno == EINTR)
+              continue;
+            std::cerr << "carneiro sweep: waitpid failed: " << std::strerror(errno) << std::endl;
+            break;
+          }
+        const auto it = running.find(pid);
+        if (it == running.end())
+          continue;
+        Run &r      = runs[it->second.first];
+        r.seconds   = std::chrono::duration<double>(clock::now() - it->second.second).count();
+        r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        r.interrupted = passed_on;
+        const std::size_t i = it->second.first;
+        running.erase(it);
+        on_end(i);
+      }
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+    return passed_on;
+  }
+
   int
   positive_integer(const std::string &text)
   {
@@ -729,9 +812,7 @@ namespace Sweep
     std::cout << "sweep: " << n << " variants of " << s.base_scene << " (" << (s.grid ? "grid" : "list") << "), "
               << jobs << " at once, into " << s.output << "/\n";
     const std::string exe = self_executable();
-    using clock           = std::chrono::steady_clock;
-    std::map<pid_t, std::pair<std::size_t, clock::time_point>> running;
-    std::size_t                                                next = 0, done = 0;
+    std::size_t       done = 0;
     auto report = [&](const Variant &v, const std::string &what) {
       ++done;
       std::cout << "[" << done << "/" << n << "] " << v.name;
@@ -747,107 +828,66 @@ namespace Sweep
       v.problem          = summary.problem;
     };
 
-    // SIGINT/SIGTERM: no new variant starts, the running ones get the same
-    // signal (they write checkpoints and exit 2), sweep.csv is written with
-    // their status, and the sweep exits 2
-    struct sigaction action = {};
-    action.sa_handler       = on_sweep_stop_signal;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, nullptr);
-    sigaction(SIGTERM, &action, nullptr);
-    bool passed_on = false;
-    while ((next < n && stop_signal == 0) || !running.empty())
-      {
-        while (stop_signal == 0 && next < n && running.size() < static_cast<std::size_t>(jobs))
-          {
-            Variant   &v       = s.variants[next++];
-            const auto earlier = earlier_run(s, v);
-            if (earlier.kind == Earlier::finished)
-              {
-                v.skipped = true;
-                collect(v);
-                report(v, v.status == "ok" ? "skipped (finished earlier)" :
-                                             "skipped (finished earlier), BAD SUMMARY: " + v.problem);
-                continue;
-              }
-            v.resume = earlier.kind == Earlier::resumable;
-            if (v.resume)
-              std::cout << "  " << v.name << ": continuing the interrupted run from its checkpoint" << std::endl;
-            if (earlier.kind == Earlier::changed)
-              std::cout << "  " << v.name << ": the parameters changed since the earlier run (" << earlier.what
-                        << "): running it again" << std::endl;
-            const pid_t pid = launch(s, v, exe);
-            if (pid < 0)
-              {
-                v.status    = "failed";
-                v.problem   = "could not start " + exe;
-                v.exit_code = 127;
-                report(v, "FAILED (could not start)");
-                continue;
-              }
-            running[pid] = {static_cast<std::size_t>(&v - s.variants.data()), clock::now()};
-          }
-        if (stop_signal != 0 && !passed_on)
-          {
-            passed_on = true;
-            std::cout << "sweep: " << (stop_signal == SIGINT ? "SIGINT" : "SIGTERM") << " received: stopping the "
-                      << running.size() << " running variants (each writes a checkpoint)" << std::endl;
-            for (const auto &r : running)
-              kill(r.first, stop_signal);
-          }
-        if (running.empty())
-          continue;
-        int         status = 0;
-        const pid_t pid    = waitpid(-1, &status, WNOHANG);
-        if (pid == 0)
-          {
-            // polled rather than blocking: a signal that came between the
-            // check above and a blocking wait would be passed on only when a
-            // variant ends
-            std::this_thread::sleep_for(std::chrono::milliseconds(50));
-            continue;
-          }
-        if (pid < 0)
-          {
-            if (errno == EINTR)
-              continue;
-            std::cerr << "carneiro sweep: waitpid failed: " << std::strerror(errno) << std::endl;
-            return 2;
-          }
-        const auto it = running.find(pid);
-        if (it == running.end())
-          continue;
-        Variant     &v       = s.variants[it->second.first];
-        const double seconds = std::chrono::duration<double>(clock::now() - it->second.second).count();
-        running.erase(it);
-        v.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        const std::string  dir = s.output + "/" + v.name;
-        std::ostringstream time;
-        time << std::fixed << std::setprecision(1) << seconds << " s";
-        if (v.exit_code == 0 && fs::exists(dir + "/summary.json"))
-          {
-            collect(v);
-            report(v, (v.status == "ok" ? "ok (" : "BAD SUMMARY (") + time.str() + ")" +
-                        (v.problem.empty() ? "" : ": " + v.problem));
-          }
-        else if (passed_on)
-          {
-            v.status  = "interrupted";
-            v.problem = fs::exists(Scenes::checkpoint_file(dir)) ? "interrupted; checkpoint written" :
-                                                                      "interrupted before its first checkpoint";
-            report(v, "interrupted, exit code " + std::to_string(v.exit_code) + " (" + time.str() +
-                        "): " + v.problem);
-          }
-        else
-          {
-            v.status = "failed";
-            if (v.exit_code == 0)
-              v.exit_code = 2; // exited 0 without a summary
-            v.problem = last_line(dir + "/run.log");
-            report(v, "FAILED, exit code " + std::to_string(v.exit_code) + " (" + time.str() + "): " + v.problem +
-                        "  [log: " + dir + "/run.log]");
-          }
-      }
+    std::vector<Run> runs;
+    for (const auto &v : s.variants)
+      runs.push_back(Run{s.base_scene, s.output + "/" + v.name, overrides(s, v)});
+    auto before_start = [&](const std::size_t i) {
+      Variant   &v       = s.variants[i];
+      const auto earlier = earlier_run(s, v);
+      if (earlier.kind == Earlier::finished)
+        {
+          v.skipped = true;
+          collect(v);
+          report(v, v.status == "ok" ? "skipped (finished earlier)" :
+                                       "skipped (finished earlier), BAD SUMMARY: " + v.problem);
+          return false;
+        }
+      v.resume = runs[i].resume = earlier.kind == Earlier::resumable;
+      if (v.resume)
+        std::cout << "  " << v.name << ": continuing the interrupted run from its checkpoint" << std::endl;
+      if (earlier.kind == Earlier::changed)
+        std::cout << "  " << v.name << ": the parameters changed since the earlier run (" << earlier.what
+                  << "): running it again" << std::endl;
+      return true;
+    };
+    auto on_end = [&](const std::size_t i) {
+      Variant   &v = s.variants[i];
+      const Run &r = runs[i];
+      v.exit_code  = r.exit_code;
+      if (!r.started)
+        {
+          v.status  = "failed";
+          v.problem = "could not start " + exe;
+          report(v, "FAILED (could not start)");
+          return;
+        }
+      const std::string  dir = r.directory;
+      std::ostringstream time;
+      time << std::fixed << std::setprecision(1) << r.seconds << " s";
+      if (v.exit_code == 0 && fs::exists(dir + "/summary.json"))
+        {
+          collect(v);
+          report(v, (v.status == "ok" ? "ok (" : "BAD SUMMARY (") + time.str() + ")" +
+                      (v.problem.empty() ? "" : ": " + v.problem));
+        }
+      else if (r.interrupted)
+        {
+          v.status  = "interrupted";
+          v.problem = fs::exists(Scenes::checkpoint_file(dir)) ? "interrupted; checkpoint written" :
+                                                                    "interrupted before its first checkpoint";
+          report(v, "interrupted, exit code " + std::to_string(v.exit_code) + " (" + time.str() + "): " + v.problem);
+        }
+      else
+        {
+          v.status = "failed";
+          if (v.exit_code == 0)
+            v.exit_code = 2; // exited 0 without a summary
+          v.problem = last_line(dir + "/run.log");
+          report(v, "FAILED, exit code " + std::to_string(v.exit_code) + " (" + time.str() + "): " + v.problem +
+                      "  [log: " + dir + "/run.log]");
+        }
+    };
+    const bool passed_on = run_processes(runs, jobs, exe, before_start, on_end);
     for (auto &v : s.variants)
       if (v.status.empty())
         {

@@ -32,10 +32,53 @@
  */
 #pragma once
 
+#include <sys/types.h>
+
+#include <cstddef>
+#include <functional>
 #include <string>
+#include <vector>
 
 namespace Sweep
 {
+  /** One carneiro process of a sweep (or of `carneiro calibrate`): a scene file with
+   *  overrides, run with --threads 1 into its own directory (stdout and stderr to
+   *  DIRECTORY/run.log). */
+  struct Run
+  {
+    std::string              scene;     ///< the scene parameter file (absolute)
+    std::string              directory; ///< its output directory (absolute; created)
+    std::vector<std::string> overrides; ///< Section/Entry=value, passed as --set
+    bool                     resume = false; ///< continue from the checkpoint in directory (--resume)
+    // filled in by run_processes()
+    int    exit_code   = 0;     ///< of the process (128 + signal if killed)
+    double seconds     = 0.;    ///< wall time of the process
+    bool   started     = false; ///< a process was started (false: skipped, or it could not start)
+    bool   interrupted = false; ///< it ended after SIGINT/SIGTERM was passed on to it
+  };
+
+  /** The running program's path (/proc/self/exe), or "carneiro". */
+  std::string
+  self_executable();
+
+  /** Start @p run as a process of @p exe (a fresh start removes the directory's summary.json,
+   *  checkpoint and parameters.prm first); its pid, or -1 with a message if it could not start. */
+  pid_t
+  launch(const Run &run, const std::string &exe);
+
+  /** The process pool of the sweep: runs @p runs as processes of @p exe, at most @p jobs at
+   *  once, in order.  @p before_start(i) is called just before run i would start: false skips it
+   *  (and may change runs[i], e.g. its resume flag); @p on_end(i) when it ended (or could not
+   *  start: started = false, exit code 127).  SIGINT/SIGTERM: no new run starts, the running ones
+   *  get the signal (they write checkpoints) and are waited for.
+   *  @return true if the pool was interrupted by a signal. */
+  bool
+  run_processes(std::vector<Run>                          &runs,
+                int                                        jobs,
+                const std::string                         &exe,
+                const std::function<bool(std::size_t)>    &before_start,
+                const std::function<void(std::size_t)>    &on_end);
+
   /** Maximum number of "Variable N" entries. */
   constexpr unsigned int max_variables = 6;
 
