@@ -380,17 +380,6 @@ namespace Calibrate
       return t;
     }
 
-    std::string
-    last_line(const std::string &file)
-    {
-      std::ifstream in(file);
-      std::string   line, last;
-      while (std::getline(in, line))
-        if (!trim(line).empty())
-          last = trim(line);
-      return last.empty() ? "(empty log)" : last;
-    }
-
     /** The evaluations: both specimens on every seed through the sweep's process pool. */
     struct Runner
     {
@@ -435,7 +424,7 @@ namespace Calibrate
         for (const auto &r : runs)
           if (!r.started || r.exit_code != 0 || !fs::exists(r.directory + "/packing.h5"))
             return "the packing " + r.directory + " failed (exit code " + std::to_string(r.exit_code) +
-                   "): " + last_line(r.directory + "/run.log");
+                   "): " + Sweep::last_line(r.directory + "/run.log");
         return "";
       }
 
@@ -482,7 +471,7 @@ namespace Calibrate
             std::string problem;
             if (!r.started || r.exit_code != 0 || !fs::exists(r.directory + "/summary.json"))
               problem = r.directory + ": exit code " + std::to_string(r.exit_code) + ": " +
-                        last_line(r.directory + "/run.log");
+                        Sweep::last_line(r.directory + "/run.log");
             else
               try
                 {
@@ -741,52 +730,16 @@ namespace Calibrate
   main(int argc, char **argv)
   {
     std::string file, output;
-    int         jobs = 1;
-    for (int i = 2; i < argc; ++i)
-      {
-        const std::string a = argv[i];
-        if (a == "--help" || a == "-h")
-          {
-            std::cout << usage << "\nTARGETS.prm entries:\n";
-            dealii::ParameterHandler prm;
-            declare(prm);
-            prm.print_parameters(std::cout, dealii::ParameterHandler::Text);
-            return 0;
-          }
-        if (a == "--jobs" || a == "--output")
-          {
-            if (i + 1 >= argc)
-              {
-                std::cerr << "carneiro calibrate: option " << a << " needs a value\n" << usage;
-                return 1;
-              }
-            const std::string v = argv[++i];
-            if (a == "--output")
-              output = v;
-            else if ((jobs = Sweep::positive_integer(v)) < 1)
-              {
-                std::cerr << "carneiro calibrate: --jobs " << v << ": expected a positive integer\n";
-                return 1;
-              }
-          }
-        else if (!a.empty() && a[0] == '-')
-          {
-            std::cerr << "carneiro calibrate: unknown option " << a << "\n" << usage;
-            return 1;
-          }
-        else if (file.empty())
-          file = a;
-        else
-          {
-            std::cerr << "carneiro calibrate: more than one targets file given (" << file << ", " << a << ")\n";
-            return 1;
-          }
-      }
-    if (file.empty())
-      {
-        std::cerr << "carneiro calibrate: no targets file given\n" << usage;
-        return 1;
-      }
+    int         jobs      = 1;
+    const auto  more_help = [] {
+      std::cout << "\nTARGETS.prm entries:\n";
+      dealii::ParameterHandler prm;
+      declare(prm);
+      prm.print_parameters(std::cout, dealii::ParameterHandler::Text);
+    };
+    if (const int code = Sweep::parse_pool_command_line(argc, argv, "targets file", usage, more_help, file, output, jobs);
+        code >= 0)
+      return code;
     Spec s;
     try
       {

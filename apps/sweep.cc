@@ -418,17 +418,6 @@ namespace Sweep
       return {};
     }
 
-    std::string
-    last_line(const std::string &file)
-    {
-      std::ifstream in(file);
-      std::string   line, last;
-      while (std::getline(in, line))
-        if (!trim(line).empty())
-          last = trim(line);
-      return last.empty() ? "(empty log)" : last;
-    }
-
     /** The columns taken from summary.json and the JSON type each must have. */
     enum class Type
     {
@@ -691,6 +680,72 @@ namespace Sweep
   }
 
   int
+  parse_pool_command_line(const int argc, char **argv, const std::string &noun, const std::string &usage,
+                          const std::function<void()> &more_help, std::string &file, std::string &output, int &jobs)
+  {
+    const std::string who = "carneiro " + std::string(argc > 1 ? argv[1] : "sweep") + ": ";
+    for (int i = 2; i < argc; ++i)
+      {
+        const std::string a = argv[i];
+        if (a == "--help" || a == "-h")
+          {
+            std::cout << usage;
+            more_help();
+            return 0;
+          }
+        if (a == "--jobs" || a == "--output")
+          {
+            if (i + 1 >= argc)
+              {
+                std::cerr << who << "option " << a << " needs a value\n" << usage;
+                return 1;
+              }
+            const std::string v = argv[++i];
+            if (a == "--output")
+              output = v;
+            else
+              {
+                jobs = positive_integer(v);
+                if (jobs < 1)
+                  {
+                    std::cerr << who << "--jobs " << v << ": expected a positive integer\n";
+                    return 1;
+                  }
+              }
+          }
+        else if (!a.empty() && a[0] == '-')
+          {
+            std::cerr << who << "unknown option " << a << "\n" << usage;
+            return 1;
+          }
+        else if (file.empty())
+          file = a;
+        else
+          {
+            std::cerr << who << "more than one " << noun << " given (" << file << ", " << a << ")\n";
+            return 1;
+          }
+      }
+    if (file.empty())
+      {
+        std::cerr << who << "no " << noun << " given\n" << usage;
+        return 1;
+      }
+    return -1;
+  }
+
+  std::string
+  last_line(const std::string &file)
+  {
+    std::ifstream in(file);
+    std::string   line, last;
+    while (std::getline(in, line))
+      if (!trim(line).empty())
+        last = trim(line);
+    return last.empty() ? "(empty log)" : last;
+  }
+
+  int
   positive_integer(const std::string &text)
   {
     try
@@ -744,52 +799,9 @@ namespace Sweep
   {
     std::string file, output;
     int         jobs = 1;
-    for (int i = 2; i < argc; ++i)
-      {
-        const std::string a = argv[i];
-        if (a == "--help" || a == "-h")
-          {
-            std::cout << usage;
-            return 0;
-          }
-        if (a == "--jobs" || a == "--output")
-          {
-            if (i + 1 >= argc)
-              {
-                std::cerr << "carneiro sweep: option " << a << " needs a value\n" << usage;
-                return 1;
-              }
-            const std::string v = argv[++i];
-            if (a == "--output")
-              output = v;
-            else
-              {
-                jobs = positive_integer(v);
-                if (jobs < 1)
-                  {
-                    std::cerr << "carneiro sweep: --jobs " << v << ": expected a positive integer\n";
-                    return 1;
-                  }
-              }
-          }
-        else if (!a.empty() && a[0] == '-')
-          {
-            std::cerr << "carneiro sweep: unknown option " << a << "\n" << usage;
-            return 1;
-          }
-        else if (file.empty())
-          file = a;
-        else
-          {
-            std::cerr << "carneiro sweep: more than one sweep file given (" << file << ", " << a << ")\n";
-            return 1;
-          }
-      }
-    if (file.empty())
-      {
-        std::cerr << "carneiro sweep: no sweep file given\n" << usage;
-        return 1;
-      }
+    if (const int code = parse_pool_command_line(argc, argv, "sweep file", usage, [] {}, file, output, jobs);
+        code >= 0)
+      return code;
 
     SweepSpec s;
     try

@@ -87,6 +87,18 @@ namespace Sweep
   int
   positive_integer(const std::string &text);
 
+  /** The command line of `carneiro sweep|calibrate FILE [--jobs N] [--output DIR]` (@p argv[1] is the
+   *  command, @p noun names FILE in messages, @p more_help prints after @p usage for --help).
+   *  @return -1 to go on, else the exit code: 0 after --help, 1 for a bad command line. */
+  int
+  parse_pool_command_line(int argc, char **argv, const std::string &noun, const std::string &usage,
+                          const std::function<void()> &more_help, std::string &file, std::string &output,
+                          int &jobs);
+
+  /** The last non-empty line of @p file (a run's run.log), or "(empty log)". */
+  std::string
+  last_line(const std::string &file);
+
   /** True if @p file is a sweep file (it sets "Base scene"). */
   bool
   is_sweep_file(const std::string &file);

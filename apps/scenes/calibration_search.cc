@@ -398,7 +398,11 @@ namespace Scenes::Calibration
                   hi{std::log(bb.second), std::log(r_hi)};
                 opt.set_lower_bounds(lo);
                 opt.set_upper_bounds(hi);
-                opt.set_initial_step({0.25 * (hi[0] - lo[0]), 0.25 * (hi[1] - lo[1])});
+                // first steps of a factor 2 in beta and 1.5 in tau_c/sigma_c (or a quarter of a
+                // narrower range): a quarter of wide bounds (tau_c from 0.1 MPa to 10 GPa) jumped
+                // to degenerate specimens
+                opt.set_initial_step({std::min(0.25 * (hi[0] - lo[0]), std::log(2.)),
+                                      std::min(0.25 * (hi[1] - lo[1]), std::log(1.5))});
                 opt.set_maxeval(settings.max_optimiser_evaluations);
                 opt.set_stopval(ratio_tol * ratio_tol);
                 opt.set_xtol_rel(1e-3);

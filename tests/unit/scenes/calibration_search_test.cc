@@ -88,6 +88,18 @@ namespace
     return t;
   }
 
+  /** E, nu, UCS, UTS targets, each to 5 %. */
+  Targets
+  targets_5_percent(const double e, const double nu, const double ucs_value, const double uts_value)
+  {
+    Targets t;
+    t[youngs_modulus] = {e, 0.05};
+    t[poisson_ratio]  = {nu, 0.05};
+    t[ucs]            = {ucs_value, 0.05};
+    t[uts]            = {uts_value, 0.05};
+    return t;
+  }
+
   Evaluator
   evaluator(const Model &model, unsigned int &count)
   {
@@ -205,11 +217,7 @@ TEST(CalibrationSearch, RecoversTargetsOfAHiddenSet)
 TEST(CalibrationSearch, UnreachableStrengthRatioIsRefusedWithTheClosestValue)
 {
   const Model model;
-  Targets     targets;
-  targets[youngs_modulus] = {40e9, 0.05};
-  targets[poisson_ratio]  = {0.2, 0.05};
-  targets[uts]            = {10e6, 0.05};
-  targets[ucs]            = {400e6, 0.05}; // UCS/UTS = 40
+  const Targets targets   = targets_5_percent(40e9, 0.2, 400e6, 10e6); // UCS/UTS = 40
   Bounds bounds           = default_bounds();
   bounds[shear_strength]  = {1e6, 60e6}; // tau_c capped
   MicroParameters start   = default_start();
@@ -229,11 +237,8 @@ TEST(CalibrationSearch, UnreachableStrengthRatioIsRefusedWithTheClosestValue)
 TEST(CalibrationSearch, UnreachablePoissonRatioIsRefused)
 {
   const Model model;
-  Targets     targets;
-  targets[youngs_modulus] = {40e9, 0.05};
-  targets[poisson_ratio]  = {0.4, 0.05}; // kappa <= 5 gives at most 4/16 + 0.05 = 0.3
-  targets[uts]            = {10e6, 0.05};
-  targets[ucs]            = {90e6, 0.05};
+  // kappa <= 5 gives nu at most 4/16 + 0.05 = 0.3
+  const Targets targets   = targets_5_percent(40e9, 0.4, 90e6, 10e6);
   unsigned int  count     = 0;
   Settings      settings;
   settings.max_rescaling_iterations = 10;
@@ -246,11 +251,7 @@ TEST(CalibrationSearch, UnreachablePoissonRatioIsRefused)
 TEST(CalibrationSearch, UnreachableModulusIsRefused)
 {
   const Model model;
-  Targets     targets;
-  targets[youngs_modulus] = {400e9, 0.05};
-  targets[poisson_ratio]  = {0.2, 0.05};
-  targets[uts]            = {10e6, 0.05};
-  targets[ucs]            = {90e6, 0.05};
+  const Targets targets   = targets_5_percent(400e9, 0.2, 90e6, 10e6);
   Bounds bounds           = default_bounds();
   bounds[modulus]         = {10e9, 100e9};
   unsigned int  count     = 0;
