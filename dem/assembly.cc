@@ -2,7 +2,7 @@
  * @file assembly.cc
  * BondedAssembly: construction (settings checks), set-up and state changes —
  * initialize(), the neighbour and particle–wall candidate update with its
- * history transfer, the CSR adjacency of the gather, bond installation,
+ * history transfer, the partition of the force loop over the threads, bond installation,
  * reference overlaps, bridging weights, local damping and memory use.
  * May call the contact search (neighbor_list.h), compute_forces()
  * (assembly_forces.cc) and stable_time_step() (assembly_time_step.cc).
@@ -10,6 +10,7 @@
  * measures}.cc and checkpoint.cc; the helpers they share in assembly_internal.h.
  */
 #include <dem/assembly.h>
+#include <dem/assembly_internal.h>
 
 #include <deal.II/base/exceptions.h>
 
@@ -18,6 +19,8 @@
 
 namespace DEM
 {
+  using namespace internal::assembly;
+
   template <int dim>
   BondedAssembly<dim>::BondedAssembly(const Settings &settings, const std::vector<Material> &materials)
     : settings_(settings)
@@ -63,7 +66,7 @@ namespace DEM
     update_neighbors(true);
     bond_flags_.assign(bonds.size(), 0);
     reset_bond_normals();
-    csr_valid_ = false;
+    partition_valid_ = false;
     compute_forces();
     if (automatic_dt_)
       dt_ = stable_time_step();
@@ -112,48 +115,125 @@ namespace DEM
 
   template <int dim>
   void
-  BondedAssembly<dim>::build_csr(const std::vector<std::uint32_t> &first, const std::vector<std::uint32_t> &second,
-                                 std::vector<std::uint32_t> &offsets, std::vector<std::uint32_t> &entries) const
+  BondedAssembly<dim>::build_partition(const unsigned int n_parts)
   {
-    // entry = 2*pair + role (0: particle is a, 1: particle is b), in pair order per particle
     const std::size_t n = particles.size();
-    offsets.assign(n + 1, 0);
-    for (std::size_t k = 0; k < first.size(); ++k)
-      {
-        ++offsets[first[k] + 1];
-        ++offsets[second[k] + 1];
-      }
-    for (std::size_t i = 0; i < n; ++i)
-      offsets[i + 1] += offsets[i];
-    entries.resize(offsets[n]);
-    std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
-    for (std::size_t k = 0; k < first.size(); ++k)
-      {
-        entries[fill[first[k]]++]  = 2 * k;
-        entries[fill[second[k]]++] = 2 * k + 1;
-      }
-  }
+    const auto &      pairs = neighbors_.pairs();
+    const std::size_t ncp = pairs.size(), nb = bonds.size();
+    const std::size_t ncc = n_chunks(ncp), nbc = n_chunks(nb);
+    AssertThrow(n_parts >= 1 && ncp + nb < route_slot_mask,
+                dealii::ExcMessage("build_partition(): " + std::to_string(n_parts) + " partitions of " +
+                                   std::to_string(ncp) + " pairs and " + std::to_string(nb) + " bonds."));
+    // Cut the longer loop into equal shares of chunks and the other one at the
+    // same particle index (pairs are sorted by their first particle; bonds made
+    // by install_bonds() too, any other order only shares more particles).
+    contact_split_.assign(n_parts + 1, ncc);
+    bond_split_.assign(n_parts + 1, nbc);
+    contact_split_[0] = bond_split_[0] = 0;
+    const auto first_chunk_from = [](const std::size_t n_items, const std::size_t from, const std::uint32_t p,
+                                     const auto &first_of) {
+      std::size_t c = from;
+      while (c * chunk_size < n_items && first_of(c * chunk_size) < p)
+        ++c;
+      return c;
+    };
+    const auto pair_first = [&](const std::size_t k) { return pairs[k].first; };
+    const auto bond_first = [&](const std::size_t k) { return bonds[k].a; };
+    for (unsigned int t = 1; t < n_parts; ++t)
+      if (ncp >= nb)
+        {
+          contact_split_[t]     = t * ncc / n_parts;
+          const std::uint32_t p = contact_split_[t] < ncc ? pairs[contact_split_[t] * chunk_size].first : n;
+          bond_split_[t]        = first_chunk_from(nb, bond_split_[t - 1], p, bond_first);
+        }
+      else
+        {
+          bond_split_[t]        = t * nbc / n_parts;
+          const std::uint32_t p = bond_split_[t] < nbc ? bonds[bond_split_[t] * chunk_size].a : n;
+          contact_split_[t]     = first_chunk_from(ncp, contact_split_[t - 1], p, pair_first);
+        }
 
-  template <int dim>
-  void
-  BondedAssembly<dim>::build_all_csr()
-  {
-    std::vector<std::uint32_t> first(neighbors_.pairs().size()), second(neighbors_.pairs().size());
-    for (std::size_t k = 0; k < neighbors_.pairs().size(); ++k)
+    // owner partition of each particle, or shared (pairs or bonds in two partitions)
+    constexpr std::uint32_t unset = 0xFFFFFFFFu, shared = 0xFFFFFFFEu;
+    std::vector<std::uint32_t> owner(n, unset);
+    const auto claim = [&](const std::uint32_t i, const std::uint32_t t) {
+      if (owner[i] == unset)
+        owner[i] = t;
+      else if (owner[i] != t)
+        owner[i] = shared;
+    };
+    for (unsigned int t = 0; t < n_parts; ++t)
       {
-        first[k]  = neighbors_.pairs()[k].first;
-        second[k] = neighbors_.pairs()[k].second;
+        for (std::size_t k = contact_split_[t] * chunk_size; k < std::min(ncp, contact_split_[t + 1] * chunk_size); ++k)
+          {
+            claim(pairs[k].first, t);
+            claim(pairs[k].second, t);
+          }
+        // a broken bond adds nothing, ever: it binds no particle to its partition
+        for (std::size_t k = bond_split_[t] * chunk_size; k < std::min(nb, bond_split_[t + 1] * chunk_size); ++k)
+          if (bonds[k].state.status != BondStatus::broken)
+            {
+              claim(bonds[k].a, t);
+              claim(bonds[k].b, t);
+            }
       }
-    build_csr(first, second, contact_offsets_, contact_entries_);
-    first.resize(bonds.size());
-    second.resize(bonds.size());
-    for (std::size_t m = 0; m < bonds.size(); ++m)
-      {
-        first[m]  = bonds[m].a;
-        second[m] = bonds[m].b;
-      }
-    build_csr(first, second, bond_offsets_, bond_entries_);
-    csr_valid_ = true;
+
+    // routes: a buffer slot for every pair or bond with a shared particle
+    std::uint32_t slot = 0;
+    const auto    route = [&](const std::uint32_t a, const std::uint32_t b) -> std::uint32_t {
+      const bool sa = owner[a] == shared, sb = owner[b] == shared;
+      if (!sa && !sb)
+        return 0;
+      return (slot++) | (sa ? route_shared_a : 0u) | (sb ? route_shared_b : 0u);
+    };
+    contact_route_.resize(ncp);
+    for (std::size_t k = 0; k < ncp; ++k)
+      contact_route_[k] = route(pairs[k].first, pairs[k].second);
+    bond_route_.resize(nb);
+    for (std::size_t k = 0; k < nb; ++k)
+      bond_route_[k] = bonds[k].state.status == BondStatus::broken ? 0 : route(bonds[k].a, bonds[k].b);
+    route_force_.resize(slot);
+    route_torque_.resize(slot);
+
+    // gather lists of the shared particles: entry = 2 slot + role (1: the particle
+    // is b), contacts in pair order, then bonds in bond order (the scatter's order)
+    shared_particles_.clear();
+    for (std::size_t i = 0; i < n; ++i)
+      if (owner[i] == shared)
+        {
+          owner[i] = shared_particles_.size(); // from now on: index in the list
+          shared_particles_.push_back(i);
+        }
+      else
+        owner[i] = unset;
+    shared_offsets_.assign(shared_particles_.size() + 1, 0);
+    const auto for_each_routed = [&](const auto &f) {
+      for (std::size_t k = 0; k < ncp; ++k)
+        if (contact_route_[k])
+          f(contact_route_[k], pairs[k].first, pairs[k].second);
+      for (std::size_t k = 0; k < nb; ++k)
+        if (bond_route_[k])
+          f(bond_route_[k], bonds[k].a, bonds[k].b);
+    };
+    for_each_routed([&](const std::uint32_t r, const std::uint32_t a, const std::uint32_t b) {
+      if (r & route_shared_a)
+        ++shared_offsets_[owner[a] + 1];
+      if (r & route_shared_b)
+        ++shared_offsets_[owner[b] + 1];
+    });
+    for (std::size_t s = 0; s < shared_particles_.size(); ++s)
+      shared_offsets_[s + 1] += shared_offsets_[s];
+    shared_entries_.resize(shared_offsets_.back());
+    std::vector<std::uint32_t> fill(shared_offsets_.begin(), shared_offsets_.end() - 1);
+    for_each_routed([&](const std::uint32_t r, const std::uint32_t a, const std::uint32_t b) {
+      const std::uint32_t s = r & route_slot_mask;
+      if (r & route_shared_a)
+        shared_entries_[fill[owner[a]]++] = 2 * s;
+      if (r & route_shared_b)
+        shared_entries_[fill[owner[b]]++] = 2 * s + 1;
+    });
+    partition_parts_ = n_parts;
+    partition_valid_ = true;
   }
 
   template <int dim>
@@ -188,7 +268,7 @@ namespace DEM
               transfer_history(neighbors_.previous_pairs(), contact_reference_overlap_, neighbors_.pairs()) :
               std::vector<double>();
         neighbors_.release_previous_pairs();
-        csr_valid_ = false;
+        partition_valid_ = false;
       }
 
     if (rebuilt || walls_moved)
@@ -333,13 +413,13 @@ namespace DEM
   BondedAssembly<dim>::memory_consumption() const
   {
     return particles.size() * ParticleStore<dim>::bytes_per_particle() + bonds.capacity() * sizeof(Bond<dim>) +
-           bond_force_.capacity() * sizeof(Vector<dim>) + bond_normal_.capacity() * sizeof(Vector<dim>) + bond_torque_.capacity() * sizeof(bond_torque_[0]) +
-           bond_flags_.capacity() +
-           bond_entries_.capacity() * sizeof(std::uint32_t) + bond_offsets_.capacity() * sizeof(std::uint32_t) +
+           bond_normal_.capacity() * sizeof(Vector<dim>) + bond_flags_.capacity() +
            contact_state_.capacity() * sizeof(PointContactState<dim>) +
            contact_reference_overlap_.capacity() * sizeof(double) +
-           contact_force_.capacity() * sizeof(Vector<dim>) + contact_torque_.capacity() * sizeof(contact_torque_[0]) +
-           contact_entries_.capacity() * sizeof(std::uint32_t) + contact_offsets_.capacity() * sizeof(std::uint32_t) +
+           (contact_route_.capacity() + bond_route_.capacity() + shared_particles_.capacity() +
+            shared_offsets_.capacity() + shared_entries_.capacity()) * sizeof(std::uint32_t) +
+           (contact_split_.capacity() + bond_split_.capacity()) * sizeof(std::size_t) +
+           route_force_.capacity() * sizeof(Vector<dim>) + route_torque_.capacity() * sizeof(route_torque_[0]) +
            neighbors_.memory_consumption();
   }
 
@@ -354,12 +434,8 @@ namespace DEM
   template void BondedAssembly<3>::initialize_keeping_history();
   template void BondedAssembly<2>::reset_bond_normals();
   template void BondedAssembly<3>::reset_bond_normals();
-  template void BondedAssembly<2>::build_csr(const std::vector<std::uint32_t> &, const std::vector<std::uint32_t> &,
-                                            std::vector<std::uint32_t> &, std::vector<std::uint32_t> &) const;
-  template void BondedAssembly<3>::build_csr(const std::vector<std::uint32_t> &, const std::vector<std::uint32_t> &,
-                                            std::vector<std::uint32_t> &, std::vector<std::uint32_t> &) const;
-  template void BondedAssembly<2>::build_all_csr();
-  template void BondedAssembly<3>::build_all_csr();
+  template void BondedAssembly<2>::build_partition(const unsigned int);
+  template void BondedAssembly<3>::build_partition(const unsigned int);
   template void BondedAssembly<2>::update_neighbors(const bool);
   template void BondedAssembly<3>::update_neighbors(const bool);
   template std::size_t BondedAssembly<2>::install_bonds(const double);

@@ -452,17 +452,21 @@ namespace DEM
       std::uint32_t wall, particle;
     };
 
+    /** Half kick by @p h; with @p drift_h != 0 the particles then drift by
+     *  drift_h in the same pass (begin_motion(): one pass instead of two). */
     void
-    kick(const double h);
+    kick(const double h, const double drift_h = 0.);
+    /** Drift the walls by @p h (and the particles unless @p walls_only). */
     void
-    drift(const double h);
+    drift(const double h, const bool walls_only = false);
     void
     update_neighbors(const bool force_rebuild);
+    /** Cut the force loop into @p n_parts partitions for the threads (see
+     *  compute_forces()): contact and bond chunks, the owner of each particle,
+     *  the routes of the pairs and bonds and the gather lists of the particles
+     *  with pairs in two partitions. */
     void
-    build_csr(const std::vector<std::uint32_t> &first, const std::vector<std::uint32_t> &second,
-              std::vector<std::uint32_t> &offsets, std::vector<std::uint32_t> &entries) const;
-    void
-    build_all_csr();
+    build_partition(const unsigned int n_parts);
     /** Call f(a, b, force on b) for every touching contact and intact bond. */
     template <typename F>
     void
@@ -496,16 +500,25 @@ namespace DEM
     {
       return contact_reference_overlap_.empty() ? gap : gap + contact_reference_overlap_[k];
     }
-    /** Per-pair force on b and torques on a and b: only with several threads,
-     *  for the gather.  Measurements rebuild forces from the states instead. */
-    std::vector<Vector<dim>>                       contact_force_, bond_force_;
-    std::vector<std::array<AngularVector<dim>, 2>> contact_torque_, bond_torque_;
-    bool                                           csr_valid_ = false;
+    /** The force loop on several threads (build_partition(), compute_forces()):
+     *  partition t holds the contact chunks [contact_split_[t], contact_split_[t+1])
+     *  and the bond chunks [bond_split_[t], bond_split_[t+1]).  A particle whose
+     *  pairs and bonds all lie in one partition is scattered onto by that
+     *  partition's thread; the others ("shared") gather their pairs' buffered
+     *  forces after the loop.  Route of a pair or bond: 0 if both its particles
+     *  are scattered onto, else its buffer slot and which side is shared. */
+    std::vector<std::size_t>                       contact_split_, bond_split_;
+    std::vector<std::uint32_t>                     contact_route_, bond_route_;
+    std::vector<std::uint32_t>                     shared_particles_, shared_offsets_, shared_entries_;
+    /** Buffered force on b and torques on a and b of the routed pairs and bonds
+     *  (only with several threads).  Measurements rebuild forces from the states. */
+    std::vector<Vector<dim>>                       route_force_;
+    std::vector<std::array<AngularVector<dim>, 2>> route_torque_;
+    unsigned int                                   partition_parts_ = 0;
+    bool                                           partition_valid_ = false;
     /** 3D: unit normal a -> b of each bond at its last update, the axis of its
      *  stored twist (empty in 2D); see reset_bond_normals(). */
     std::vector<Vector<dim>>                       bond_normal_;
-    std::vector<std::uint32_t>          contact_offsets_, contact_entries_;
-    std::vector<std::uint32_t>          bond_offsets_, bond_entries_;
     std::vector<std::uint8_t>           bond_flags_;
 
     std::vector<WallCandidate>          wall_candidates_;

@@ -2,7 +2,7 @@
  * @file assembly_integration.cc
  * BondedAssembly time integration (velocity Verlet, PHYSICS.md §3.1): the
  * half kick with PFC local damping (§3.4) and its dissipation and prescribed-
- * particle work, the drift of particles and walls with the walls' boundary
+ * particle work (and the particles' drift in the same pass), the drift of particles and walls with the walls' boundary
  * work, and the step sequence step() = begin_step() (begin_motion() +
  * begin_forces()) + end_step().
  * May call update_neighbors() (assembly.cc), compute_forces()
@@ -24,7 +24,7 @@ namespace DEM
 
   template <int dim>
   void
-  BondedAssembly<dim>::kick(const double h)
+  BondedAssembly<dim>::kick(const double h, const double drift_h)
   {
     const std::size_t n     = particles.size();
     const double      alpha = settings_.local_damping;
@@ -48,6 +48,8 @@ namespace DEM
                 // each kick (trapezoid over the step, as for the walls)
                 driven -= h * (particles.force[i] * particles.velocity[i] +
                                angular_dot(particles.torque[i], particles.angular_velocity[i]));
+                if (drift_h != 0.)
+                  particles.position[i] += drift_h * particles.velocity[i];
                 continue;
               }
             const Vector<dim> v0 = particles.velocity[i];
@@ -60,6 +62,8 @@ namespace DEM
               }
             const Vector<dim> v1 = v0 + (h / particles.mass[i]) * f;
             particles.velocity[i] = v1;
+            if (drift_h != 0.)
+              particles.position[i] += drift_h * v1; // the drift, in the same pass
             const auto w0 = particles.angular_velocity[i];
             const auto m  = damped(particles.torque[i], w0, alpha);
             const auto w1 = w0 + (h / particles.inertia[i]) * m;
@@ -84,12 +88,15 @@ namespace DEM
 
   template <int dim>
   void
-  BondedAssembly<dim>::drift(const double h)
+  BondedAssembly<dim>::drift(const double h, const bool walls_only)
   {
     const std::size_t n = particles.size();
+    if (!walls_only)
+      {
 #pragma omp parallel for schedule(static) if (n >= settings_.min_parallel_size)
-    for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i)
-      particles.position[i] += h * particles.velocity[i];
+        for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i)
+          particles.position[i] += h * particles.velocity[i];
+      }
     for (auto &w : walls)
       {
         const Vector<dim> du = h * w.velocity_at(time_ + 0.5 * h);
@@ -123,8 +130,8 @@ namespace DEM
     AssertThrow(dt_ > 0. && std::isfinite(dt_),
                 dealii::ExcMessage("DEM time step is " + std::to_string(dt_) +
                                    " s; call initialize() (and install bonds) before stepping."));
-    kick(0.5 * dt_);
-    drift(dt_);
+    kick(0.5 * dt_, dt_); // with the particles' drift
+    drift(dt_, true);
   }
 
   template <int dim>
@@ -200,10 +207,10 @@ namespace DEM
   // explicit instantiations of the members defined here, one by one: a unit
   // with `template class` refers only weakly to the members it does not define,
   // and the link of the LTO archive would then leave out the unit that defines them
-  template void BondedAssembly<2>::kick(const double);
-  template void BondedAssembly<3>::kick(const double);
-  template void BondedAssembly<2>::drift(const double);
-  template void BondedAssembly<3>::drift(const double);
+  template void BondedAssembly<2>::kick(const double, const double);
+  template void BondedAssembly<3>::kick(const double, const double);
+  template void BondedAssembly<2>::drift(const double, const bool);
+  template void BondedAssembly<3>::drift(const double, const bool);
   template void BondedAssembly<2>::step();
   template void BondedAssembly<3>::step();
   template void BondedAssembly<2>::begin_step();

@@ -15,6 +15,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace DEM
@@ -32,6 +33,13 @@ namespace DEM
       {
         return (n + chunk_size - 1) / chunk_size;
       }
+
+      /** Route of a pair or bond in the partitioned force loop
+       *  (BondedAssembly::build_partition()): 0, or the buffer slot with the
+       *  flags of its shared particles (they gather instead of being scattered onto). */
+      inline constexpr std::uint32_t route_shared_a  = 1u << 31;
+      inline constexpr std::uint32_t route_shared_b  = 1u << 30;
+      inline constexpr std::uint32_t route_slot_mask = route_shared_b - 1;
 
       inline double
       damped(const double f, const double v, const double alpha)

@@ -389,7 +389,7 @@ namespace DEM
     damping_offset_       = std::move(damping_offset);
     bond_flags_.assign(bonds.size(), 0);
     reset_bond_normals(); // the positions are those of the last bond update
-    csr_valid_ = false;
+    partition_valid_ = false;
     energy_    = EnergyBudget{budget[0], budget[1], budget[2], budget[3], budget[4],
                            budget[5], budget[6], budget[7], budget[8]};
     events_.clear();

@@ -635,6 +635,95 @@ TYPED_TEST(AssemblyTest, DeterministicAcrossThreadsAndRuns)
   EXPECT_NE(b.particles.position[0][0], a1.particles.position[0][0]);
 }
 
+namespace
+{
+  /** A bonded lattice block (60 x 60 in 2D, 14^3 in 3D) with weak bonds and
+   *  contact dashpots, stretched by an initial velocity field and squeezed by
+   *  two platens on @p threads threads: positions, velocities, forces,
+   *  torques, the platen force, the energies and the event count. */
+  template <int dim>
+  std::vector<double>
+  stretch_lattice(const int threads, std::size_t &n_pairs, std::size_t &n_bonds)
+  {
+    typename BondedAssembly<dim>::Settings s;
+    s.thickness     = 1e-3;
+    s.local_damping = 0.1;
+    Material m      = test_material();
+    m.contact.normal_damping = 0.05;
+    m.bond.tensile_strength  = 2e6;
+    m.bond.shear_strength    = 2e6;
+    BondedAssembly<dim> a(s, {m});
+    const std::size_t   side = dim == 2 ? 60 : 14;
+    const double        r0   = 0.5e-3;
+    std::uint64_t       lcg  = 12345;
+    const auto          uniform = [&lcg]() {
+      lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
+      return double(lcg >> 11) / double(1ull << 53);
+    };
+    for (std::size_t k = 0; k < (dim == 3 ? side : 1); ++k)
+      for (std::size_t j = 0; j < side; ++j)
+        for (std::size_t i = 0; i < side; ++i)
+          {
+            Vector<dim> x;
+            x[0] = 2. * r0 * i + 1e-6 * (uniform() - 0.5);
+            x[1] = 2. * r0 * j + 1e-6 * (uniform() - 0.5);
+            if (dim == 3)
+              x[2] = 2. * r0 * k + 1e-6 * (uniform() - 0.5);
+            a.particles.add(x, r0 * (0.98 + 0.04 * uniform()), m.density, s.thickness);
+          }
+    a.install_bonds(0.02);
+    add_platens(a, 0.5, 0.);
+    for (std::size_t i = 0; i < a.particles.size(); ++i)
+      a.particles.velocity[i] = 20. * (a.particles.position[i] - a.particles.position[0]);
+    const int old = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    for (int k = 0; k < 300; ++k)
+      a.step();
+    omp_set_num_threads(old);
+    n_pairs = a.n_candidate_pairs();
+    n_bonds = a.bonds.size();
+    std::vector<double> out;
+    for (std::size_t i = 0; i < a.particles.size(); ++i)
+      for (int d = 0; d < dim; ++d)
+        {
+          out.push_back(a.particles.position[i][d]);
+          out.push_back(a.particles.velocity[i][d]);
+          out.push_back(a.particles.force[i][d]);
+        }
+    for (std::size_t i = 0; i < a.particles.size(); ++i)
+      if constexpr (dim == 2)
+        out.push_back(a.particles.torque[i]);
+      else
+        for (int d = 0; d < dim; ++d)
+          out.push_back(a.particles.torque[i][d]);
+    const auto e = a.energy();
+    out.insert(out.end(), {a.walls[0].force[1], e.friction, e.viscous_damping, e.local_damping, e.bond_damage,
+                           e.boundary_work, double(a.bond_counts().broken), double(a.events().size())});
+    return out;
+  }
+} // namespace
+
+// The same on a block of several chunks of pairs and bonds, so that every
+// thread gets a partition and particles are shared between partitions (the
+// gather path; some bonds break, so broken bonds keep routes): 1, 2 and 3
+// threads bit-identical.
+TYPED_TEST(AssemblyTest, DeterministicAcrossThreadCountsOnSeveralPartitions)
+{
+  constexpr int dim = TypeParam::value;
+  std::size_t   n_pairs = 0, n_bonds = 0;
+  const auto    r1 = stretch_lattice<dim>(1, n_pairs, n_bonds);
+  ASSERT_GT(n_pairs, 6u * 1024u);
+  ASSERT_GT(n_bonds, 6u * 1024u);
+  ASSERT_GT(r1[r1.size() - 2], 0.); // some bonds broke
+  for (const int threads : {2, 3})
+    {
+      const auto r = stretch_lattice<dim>(threads, n_pairs, n_bonds);
+      ASSERT_EQ(r1.size(), r.size());
+      for (std::size_t k = 0; k < r1.size(); ++k)
+        ASSERT_EQ(r1[k], r[k]) << threads << " threads, entry " << k;
+    }
+}
+
 // Average stress (Christoffersen): for the stretched bonded pair the only
 // force is the bond tension T along x, so sigma_xx = T d / V inside a circle
 // (sphere) holding the contact point and 0 outside it; the per-particle
