@@ -212,8 +212,8 @@ def report(cfg, strength, bts, out, report_dir, cpu_s, wall_s, quick):
         for ratio in cfg["ratios"]:
             xs, ys, es = [], [], []
             for o, beta in cfg["bonds"]:
-                if o not in ("-", onset):
-                    continue
+                if o != onset and not (o == "-" and onset == ONSET_OF_STUDY):
+                    continue  # brittle bonds are the limit of the peripheral onset only
                 key = (o, beta, ratio)
                 if key not in strength:
                     continue
@@ -247,7 +247,7 @@ def report(cfg, strength, bts, out, report_dir, cpu_s, wall_s, quick):
           "σ_B = 2P_f/(πDt) with the failure load P_f of `peak_load_N` (the maximum before the splitting crack, "
           "not a reloading of the halves). UTS: the direct-tension mean of part 1 for the same bonds. "
           "Scenario counts over the packings (I, II, mixed, none); only valid runs count.", "",
-          "| material | UCS/UTS | D (mm) | particles | σ_B (MPa) | σ_B/UTS | scenarios |", "|---|---|---|---|---|---|---|"]
+          "| material | UCS/UTS | D (mm) | particles | valid runs | σ_B (MPa) | σ_B/UTS | scenarios |", "|---|---|---|---|---|---|---|---|"]
     fig, ax = plt.subplots(figsize=(6.5, 4.2))
     markers = {"I": "o", "II": "^", "mixed": "s", "none": "x"}
     for label, (beta, ratio) in cfg["materials"].items():
@@ -262,9 +262,10 @@ def report(cfg, strength, bts, out, report_dir, cpu_s, wall_s, quick):
             parts = ", ".join(f"{k} {v}" for k, v in sorted(counts.items()))
             nparticles = runs[0]["n"] if runs else None
             rel = (m / uts, sd / uts) if (m is not None and uts) else (None, None)
-            L.append(f"| {label} | {q:.2f} | {D * 1e3:g} | {nparticles} | {fmt(m, sd, 1e6)} | "
+            nv = f"{len(runs)} of {len(bts[label][D])}"
+            L.append(f"| {label} | {q:.2f} | {D * 1e3:g} | {nparticles} | {nv} | {fmt(m, sd, 1e6)} | "
                      f"{fmt(rel[0], rel[1])} | {parts or 'n/a'} |" if q else
-                     f"| {label} | n/a | {D * 1e3:g} | {nparticles} | {fmt(m, sd, 1e6)} | n/a | {parts or 'n/a'} |")
+                     f"| {label} | n/a | {D * 1e3:g} | {nparticles} | {nv} | {fmt(m, sd, 1e6)} | n/a | {parts or 'n/a'} |")
             data["bts"].append(dict(material=label, ucs_over_uts=q, uts=uts, D=D, sigma_B=(m, sd), n_runs=n,
                                     scenarios=counts, sigma_B_over_uts=rel,
                                     runs=[dict(seed=r["seed"], sigma_B=r["sigma_B"], scenario=r["scenario"],
@@ -306,28 +307,61 @@ def report(cfg, strength, bts, out, report_dir, cpu_s, wall_s, quick):
 def findings(cfg, strength, data):
     """The three findings against the paper, stated from the numbers."""
     L = ["## The findings against the paper", ""]
-    best = max(((e["ucs_over_uts"][0], e) for e in data["strength"] if e["ucs_over_uts"][0]), default=(None, None))
-    brittle = [e["ucs_over_uts"][0] for e in data["strength"] if e["beta"] == "brittle" and e["ucs_over_uts"][0]]
-    if best[0] and brittle:
-        e = best[1]
-        verdict = "reproduced" if best[0] >= 20 else ("partly reproduced" if best[0] > 1.5 * max(brittle) else "not reproduced")
-        L.append(f"1. **Softening raises UCS/UTS from ≈ 4 toward ≈ 30: {verdict}.** Brittle bonds give "
-                 f"{', '.join(f'{b:.1f}' for b in brittle)}; the highest mean is {best[0]:.1f} "
-                 f"({e['onset']} onset, β = {e['beta']}, τ̄c/σ̄c = {e['tau_over_sigma']}).")
-    scen = {}
+    rows = [e for e in data["strength"] if e["ucs_over_uts"][0]]
+    brittle = [e["ucs_over_uts"][0] for e in rows if e["beta"] == "brittle"]
+    ours = [e for e in rows if e["onset"] == ONSET_OF_STUDY]
+    literal = [e for e in rows if e["onset"] == "normal"]
+    if brittle and ours:
+        best = max(ours, key=lambda e: e["ucs_over_uts"][0])
+        q = best["ucs_over_uts"][0]
+        verdict = "reproduced" if q >= 20 else ("partly reproduced" if q > 1.5 * max(brittle) else "not reproduced")
+        text = (f"1. **Softening raises UCS/UTS from ≈ 4 toward ≈ 30: {verdict}** with the study's {ONSET_OF_STUDY} onset. "
+                f"Brittle bonds give {max(brittle):.1f}; softening raises it to {q:.1f} ± {best['ucs_over_uts'][1]:.1f} "
+                f"(β = {best['beta']}, τ̄c/σ̄c = {best['tau_over_sigma']}, ν = {best['nu'][0]:.2f}).")
+        if literal:
+            lb = max(literal, key=lambda e: e["ucs_over_uts"][0])
+            nu = lb["nu"][0]
+            caveat = (f", but with ν = {nu:.2f}: beyond the bound 1 of 2D isotropic elasticity, so the specimen "
+                      "dilates already in the 10–50 % window where E and ν are read, and it is no elastic rock"
+                      if nu is not None and nu > 1. else "")
+            text += (f" The paper-literal normal onset reaches {lb['ucs_over_uts'][0]:.1f} ± {lb['ucs_over_uts'][1]:.1f} at "
+                     f"β = {lb['beta']}, τ̄c/σ̄c = {lb['tau_over_sigma']}{caveat}.")
+        L.append(text)
+    by = {}
     for b in data["bts"]:
-        scen.setdefault(b["material"], []).append((b["D"], b["scenarios"], b["ucs_over_uts"]))
-    txt = []
-    for label, rows in scen.items():
-        txt.append(f"{label} (UCS/UTS {rows[0][2]:.1f}): " + "; ".join(
-            f"D = {D * 1e3:g} mm → " + (", ".join(f"{k} {v}" for k, v in sorted(c.items())) or "n/a") for D, c, _ in rows)
-            if rows[0][2] else label)
-    L.append("2. **Scenario I → II as UCS/UTS falls or D grows:** " + " | ".join(txt) + ".")
-    over = [(b["material"], b["D"], b["sigma_B_over_uts"][0], b["scenarios"]) for b in data["bts"] if b["sigma_B_over_uts"][0]]
-    under = [o for o in over if o[2] < 1.]
-    L.append("3. **In Scenario II, 2P/(πDt) can underestimate the UTS:** " + (
-        "σ_B/UTS < 1 at " + "; ".join(f"{m}, D = {D * 1e3:g} mm ({r:.2f}, scenarios {s})" for m, D, r, s in under)
-        if under else "σ_B/UTS ≥ 1 at every point (" + ", ".join(f"{r:.2f}" for _, _, r, _ in over) + ")") + ".")
+        by.setdefault(b["material"], []).append(b)
+    parts, n_i, n_ii = [], {}, {}
+    for label, bs in by.items():
+        q = bs[0]["ucs_over_uts"]
+        parts.append(f"{label} (UCS/UTS {q:.1f}): " + "; ".join(
+            f"D = {b['D'] * 1e3:g} mm → " + (", ".join(f"{k} {v}" for k, v in sorted(b["scenarios"].items())) or "no valid run")
+            for b in bs) if q else label)
+        n_i[label] = sum(b["scenarios"].get("I", 0) for b in bs)
+        n_ii[label] = sum(b["scenarios"].get("II", 0) for b in bs)
+    ratios = {label: bs[0]["ucs_over_uts"] or 0. for label, bs in by.items()}
+    if len(ratios) >= 2:
+        low, high = min(ratios, key=ratios.get), max(ratios, key=ratios.get)
+        clean = n_i[high] > n_ii[high] and n_ii[low] > n_i[low]
+        verdict = "reproduced" if clean else ("partly reproduced" if n_ii[low] > n_i[low] else "not reproduced")
+        L.append(f"2. **Scenario I → II as UCS/UTS falls or D grows: {verdict}.** " + " | ".join(parts) +
+                 f". In the high-ratio disks {n_i[high]} valid run(s) are classified I and {n_ii[high]} II; most "
+                 "verdicts are mixed. The classifier agrees with hand labels on 14 of 23 real runs (BENCHMARKS.md, "
+                 "\"Failure classifier against the labelled runs\"), so this map is only as good as it is.")
+    over = [b for b in data["bts"] if b["sigma_B_over_uts"][0]]
+    under = [b for b in over if b["sigma_B_over_uts"][0] < 1. and
+             b["scenarios"].get("II", 0) + b["scenarios"].get("mixed", 0) >= max(1, b["n_runs"] / 2.)]
+    above = [b for b in over if b["sigma_B_over_uts"][0] >= 1.]
+    verdict = "reproduced" if under else "not reproduced"
+    L.append(f"3. **In Scenario II, 2P/(πDt) can underestimate the UTS: {verdict}.** " +
+             ("σ_B/UTS < 1 at " + "; ".join(f"{b['material']}, D = {b['D'] * 1e3:g} mm ({b['sigma_B_over_uts'][0]:.2f} ± "
+                                           f"{b['sigma_B_over_uts'][1]:.2f})" for b in under) if under else "") +
+             ((". Above 1 (the strength overestimated): " + "; ".join(
+                 f"{b['material']}, D = {b['D'] * 1e3:g} mm ({b['sigma_B_over_uts'][0]:.2f})" for b in above)) if above else "") + ".")
+    fits = data.get("fits", {})
+    if fits:
+        L.append("   The size-effect fits: " + "; ".join(
+            f"{m}: σ∞/UTS = {f['f_inf_over_uts']:.2f}, D_b = {f['D_b_m'] * 1e3:.1f} mm" for m, f in fits.items()) +
+            " (σ_B/UTS falls with D in both; the brittle disks tend below 1, the softening ones stay well above it).")
     L += ["", "Not run by this version: the 3D parts (UCS/UTS against β in 3D; cylinders with t = D/2), "
           "D = 200 mm (about 18000 particles; the hybrid disk), and the platen study (3b).", ""]
     return L
