@@ -185,7 +185,23 @@ namespace DEM
         s << "The DEM run became unstable at step " << step_ << " (t = " << time_ << " s): particle "
           << particles.id[worst] << " moved " << std::sqrt(max_v2) * dt_ / particles.radius[worst]
           << " of its radius in one step (limit 0.05). Time step " << dt_ << " s vs stable "
-          << critical_time_step() << " s; lower 'DEM/Time step safety factor' or the prescribed time step, or slow the loading.";
+          << critical_time_step() << " s; ";
+        // a particle with nothing around it is not unstable: a force that nothing holds drives it
+        // (an external load on an unbonded particle), and a smaller step would not help
+        bool held = false;
+        for (const auto &bd : bonds)
+          held = held || (bd.state.status != BondStatus::broken && (bd.a == worst || bd.b == worst));
+        for (const auto &pr : neighbors_.pairs())
+          held = held || pr.first == worst || pr.second == worst;
+        for (const auto &c : wall_candidates_)
+          held = held || c.particle == worst;
+        if (held)
+          s << "lower 'DEM/Time step safety factor' or the prescribed time step, or slow the loading.";
+        else
+          s << "it has no intact bond and no neighbour or wall within the Verlet skin (it is at "
+            << particles.position[worst] << " m, at " << std::sqrt(max_v2)
+            << " m/s): it flies free, driven by a force that nothing holds (a load on an unbonded particle), and a "
+               "smaller time step would not help.";
         AssertThrow(false, dealii::ExcMessage(s.str()));
       }
     if (automatic_dt_)

@@ -193,9 +193,24 @@ namespace Scenes
                       " > Validity/Maximum platen imbalance = " + num(prm_.validity_max_platen_imbalance) +
                       " (the load is not quasi-static: lower Platens/Speed)");
       if (!(result.peak_time_over_transit_time >= prm_.validity_min_time_to_peak))
-        why.push_back("time to peak " + num(result.peak_time_over_transit_time) +
-                      " wave transit times < Validity/Minimum time to peak = " + num(prm_.validity_min_time_to_peak) +
-                      " (lower Platens/Speed)");
+        {
+          // the speed that would reach the same displacement at the minimum time: the platens move
+          // v t_r / 2 in the smooth start (Platens/Ramp time t_r), then v per second, so
+          // v' = v (T - T_r/2) / (T_min - T_r/2) in wave transits; a slower (quasi-static) loading
+          // peaks at a smaller displacement than a dynamic one, hence "or less"
+          const double transit = D / std::sqrt(prm_.material.bond.modulus / prm_.material.density);
+          const double half_ramp = 0.5 * prm_.ramp_time / transit, T = result.peak_time_over_transit_time,
+                       T_min = prm_.validity_min_time_to_peak;
+          const double v = prm_.platen_speed,
+                       v_new = T > half_ramp && T_min > half_ramp ? v * (T - half_ramp) / (T_min - half_ramp) :
+                                                                    v * T / T_min;
+          std::string fix = "lower Platens/Speed";
+          if (v_new > 0.)
+            fix += " = " + num(v) + " m/s to about " + num(v_new) + " m/s or less";
+          why.push_back("time to peak " + num(result.peak_time_over_transit_time) +
+                        " wave transit times < Validity/Minimum time to peak = " + num(prm_.validity_min_time_to_peak) +
+                        ": the loading is too fast for the quasi-static assumption (" + fix + ")");
+        }
       if (!(std::abs(result.energy_balance_error) <= prm_.validity_max_energy_error))
         why.push_back("energy-balance error " + num(result.energy_balance_error) +
                       " > Validity/Maximum energy error = " + num(prm_.validity_max_energy_error) +

@@ -629,10 +629,21 @@ namespace Scenes
     const double       dtheta     = 2. * alpha / n_segments;
     std::vector<std::uint32_t> loaded;
     std::vector<dealii::Tensor<1, 2>> force;
+    // only bonded particles carry a load: an unbonded one (a floater) is held by its contacts
+    // alone, and with soft contacts (the bonds-only control, Material/Contact/Contact modulus =
+    // 1e6 against bonds of 50 GPa) its arc force pushed it through the disk and out of the far
+    // side, where the stability watch stopped it at 500 m/s (BENCHMARKS.md, the stability gap)
+    std::vector<std::uint8_t> bonded(P.size(), 0);
+    for (const auto &bd : a.bonds)
+      if (bd.state.status != DEM::BondStatus::broken)
+        bonded[bd.a] = bonded[bd.b] = 1;
     std::vector<std::uint32_t> rim;
     for (std::size_t i = 0; i < P.size(); ++i)
-      if (P.position[i].norm() + P.radius[i] >= R - 2. * max_r)
+      if (bonded[i] && P.position[i].norm() + P.radius[i] >= R - 2. * max_r)
         rim.push_back(static_cast<std::uint32_t>(i));
+    AssertThrow(!rim.empty(), dealii::ExcMessage("Elastic verification: no particle within 2 radii of the rim has a "
+                                                 "bond, and only bonded particles carry the arc pressure; bond the "
+                                                 "packing (Packing/Bond gap tolerance, or the packing file)."));
     for (const double side : {1., -1.})
       for (unsigned int k = 0; k < n_segments; ++k)
         {

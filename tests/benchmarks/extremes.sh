@@ -22,7 +22,8 @@
 #     Refused (exit 1) and watch (exit 2) cases must print the list's text and
 #     write no summary.json; clean cases need a summary.json that python3's json
 #     module reads, without null, NaN or inf anywhere, with the scene's main keys
-#     and the list's bounds (key<=value ...).
+#     and the list's bounds (key<=value ...); warn cases are clean ones (no
+#     bounds) whose run.log contains the list's text (the warning).
 # Output: WORK_DIR/extremes.tsv (one row per case) and WORK_DIR/<label>/ with
 # the run's output and run.log.
 set -uo pipefail
@@ -39,8 +40,8 @@ if [ -n "$ci_list" ]; then
     [ -z "$label" ] || [ "${label:0:1}" = "#" ] && continue
     case $class in
       clean) ;;
-      refused | watch) [ -n "$rest" ] || { echo "$ci_list: $label: $class needs the text the message must contain"; exit 1; } ;;
-      *) echo "$ci_list: $label: class '$class' is not clean, refused or watch"; exit 1 ;;
+      refused | watch | warn) [ -n "$rest" ] || { echo "$ci_list: $label: $class needs the text the message must contain"; exit 1; } ;;
+      *) echo "$ci_list: $label: class '$class' is not clean, warn, refused or watch"; exit 1 ;;
     esac
     ci_class[$label]=$class
     ci_check[$label]=$rest
@@ -109,6 +110,9 @@ walk(summary, "")
 main_keys = {
     "brazilian": ["n_particles", "n_bonds", "steps", "time_step_s", "peak_load_N", "nominal_strength_Pa",
                   "platen_displacement_at_peak_m", "broken_bonds_at_end", "energy_balance_error"],
+    "elastic verification": ["n_particles", "n_bonds", "n_loaded_particles", "steps", "time_step_s",
+                             "max_error_loaded_diameter", "max_error_horizontal_diameter", "broken_bonds",
+                             "energy_balance_error"],
     "packing": ["n_particles", "n_bonds", "porosity", "mean_coordination", "isotropic_stress_Pa",
                 "genesis_steps", "time_step_s"],
 }
@@ -137,9 +141,11 @@ if problems:
 PY
 }
 
-# run_case LABEL SCENE "Entry=value;Entry=value"
+# run_case LABEL SCENE "Entry=value;Entry=value" ["Entry=value;..."]
+#   the fourth argument: read the packing from HDF5 (stress-free overlaps), made first by the
+#   packing scene (small[packing_2d] and these entries), as tests/benchmarks/hondros_resolution.sh
 run_case() {
-  local label=$1 scene=$2 settings=$3
+  local label=$1 scene=$2 settings=$3 packing=${4:-}
   [[ "$label" =~ $filter ]] || return 0
   [ -z "$ci_list" ] || [ -n "${ci_class[$label]:-}" ] || return 0
   local out="$work/$label"
@@ -150,11 +156,23 @@ run_case() {
   IFS=';'
   for item in ${small[$scene]}; do [ -n "$item" ] && args+=(--set "$item"); done
   for item in $settings; do [ -n "$item" ] && args+=(--set "$item"); done
+  local pargs=()
+  if [ -n "$packing" ]; then
+    pargs=("$apps/packing_2d.prm" "${common[@]}" --output "$out/packing")
+    for item in ${small[packing_2d]} $packing; do [ -n "$item" ] && pargs+=(--set "$item"); done
+    args+=(--set "Packing/Source=hdf5" --set "Packing/File=$out/packing/packing.h5"
+      --set "Packing/Imported overlaps=stress free")
+  fi
   IFS=$IFS_old
   local t0 rc
   t0=$(date +%s.%N)
   (
     ulimit -v $((memory_gb * 1024 * 1024))
+    if [ ${#pargs[@]} -gt 0 ] && ! OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 timeout -k 10 "$timeout_s" \
+      "$carneiro" "${pargs[@]}" --threads 1 > "$out/packing.log" 2>&1; then
+      echo "the packing run failed: $(tail -1 "$out/packing.log")"
+      exit 125
+    fi
     OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 exec timeout -k 10 "$timeout_s" "$carneiro" "${args[@]}" --threads 1
   ) > "$out/run.log" 2>&1
   rc=$?
@@ -237,12 +255,20 @@ run_case() {
       clean)
         if [ "$expected" = clean ] && ! why=$(clean_summary "$summary" "$check" 2>&1); then
           outcome=suspicious
+        elif [ "$expected" = warn ]; then
+          if ! why=$(clean_summary "$summary" "" 2>&1); then
+            outcome=suspicious
+          elif grep -qF -- "$check" "$out/run.log"; then
+            outcome=warn
+          else
+            why="run.log does not contain '$check'"
+          fi
         fi
         ;;
       refused | "refused?" | watch)
         if [ -f "$summary" ]; then
           why="a summary.json was written"
-        elif [ "$expected" != clean ]; then
+        elif [ "$expected" = refused ] || [ "$expected" = watch ]; then
           if grep -qF -- "$check" "$out/run.log"; then
             [ "$outcome" = watch ] || outcome=refused
           else
@@ -252,6 +278,12 @@ run_case() {
         fi
         ;;
     esac
+    # whatever the class, no NaN or inf in what the run wrote (a watch stops before it gets there)
+    local bad
+    bad=$(grep -rliE '(^|[^a-z])(-?nan|-?inf)([^a-z]|$)' --include='*.json' --include='*.csv' "$out/run" 2>/dev/null | head -3 | tr '\n' ' ')
+    if [ -n "$bad" ] && [ -z "$why" ]; then
+      why="NaN or inf in $bad"
+    fi
     ci_ran=$((ci_ran + 1))
     if [ "$outcome" = "$expected" ] && [ -z "$why" ]; then
       outcome="ok:$outcome"
@@ -275,14 +307,18 @@ run_case b2-damping-0 $B "DEM/Local damping=0"
 run_case b2-damping-0.99 $B "DEM/Local damping=0.99"
 run_case b2-safety-0.01 $B "DEM/Time step safety factor=0.01;Loading/Maximum steps=2000"
 run_case b2-safety-1 $B "DEM/Time step safety factor=1"
+run_case b2-safety-0.99 $B "DEM/Time step safety factor=0.99"
 run_case b2-dt-tiny $B "DEM/Time step=1e-12;Loading/Maximum steps=2000"
 run_case b2-dt-huge $B "DEM/Time step=1"
+run_case b2-dt-above $B "DEM/Time step=1e-7"
+run_case b2-dt-edge $B "DEM/Time step=6.5e-8"
 run_case b2-skin-0.01 $B "DEM/Verlet skin=0.01"
 run_case b2-skin-2 $B "DEM/Verlet skin=2"
 run_case b2-check-1 $B "DEM/Stability check interval=1;Loading/Maximum steps=3000"
 run_case b2-check-100000 $B "DEM/Stability check interval=100000"
 # packing
 run_case b2-ratio-1 $B "Packing/Radius ratio=1"
+run_case b2-ratio-3 $B "Packing/Radius ratio=3"
 run_case b2-ratio-10 $B "Packing/Radius ratio=10"
 run_case b2-porosity-0.12 $B "Packing/Porosity=0.12"
 run_case b2-porosity-0.6 $B "Packing/Porosity=0.6"
@@ -327,10 +363,12 @@ run_case b2-tau-tiny $B "Material/Bond/Shear strength=1e-3"
 run_case b2-tau-huge $B "Material/Bond/Shear strength=1e15"
 run_case b2-beta-min $B "Material/Bond/Softening coefficient=1e-3"
 run_case b2-beta-huge $B "Material/Bond/Softening coefficient=1e12"
+run_case b2-beta-1e6 $B "Material/Bond/Softening coefficient=1e6"
 run_case b2-brittle $B "Material/Bond/Brittle=true"
 run_case b2-peri-elastic $B "Material/Bond/Softening onset=peripheral;Material/Bond/Unloading=elastic"
 run_case b2-peri-beta-min $B "Material/Bond/Softening onset=peripheral;Material/Bond/Softening coefficient=1e-3"
 run_case b2-peri-beta-huge $B "Material/Bond/Softening onset=peripheral;Material/Bond/Softening coefficient=1e12"
+run_case b2-peri-beta-1e6 $B "Material/Bond/Softening onset=peripheral;Material/Bond/Softening coefficient=1e6"
 run_case b2-unloading-elastic $B "Material/Bond/Unloading=elastic"
 run_case b2-bending-scaled $B "Material/Bond/Bending softening=scaled"
 run_case b2-moment-0 $B "Material/Bond/Moment contribution factor=0"
@@ -339,6 +377,7 @@ run_case b2-pfric-0 $B "Platens/Friction coefficient=0"
 run_case b2-pfric-10 $B "Platens/Friction coefficient=10"
 run_case b2-speed-tiny $B "Platens/Speed=1e-9;Loading/Maximum steps=2000"
 run_case b2-speed-max $B "Platens/Speed=10"
+run_case b2-speed-fast $B "Platens/Speed=2"
 run_case b2-ramp-0 $B "Platens/Ramp time=0"
 run_case b2-ramp-huge $B "Platens/Ramp time=1e3;Loading/Maximum steps=2000"
 run_case b2-stopfrac-0 $B "Loading/Stop load fraction=0"
@@ -369,6 +408,8 @@ F=brazilian_fe_platens_2d
 run_case fe-baseline $F ""
 run_case fe-E-min $F "Platens/FE/Young's modulus=1e3"
 run_case fe-E-max $F "Platens/FE/Young's modulus=1e15"
+run_case fe-E-ratio-0.1 $F "Platens/FE/Young's modulus=5e9;Loading/Maximum steps=400000"
+run_case fe-E-ratio-1000 $F "Platens/FE/Young's modulus=5e13;Loading/Maximum steps=400000"
 run_case fe-nu-0.49 $F "Platens/FE/Poisson's ratio=0.49"
 run_case fe-nu--0.99 $F "Platens/FE/Poisson's ratio=-0.99"
 run_case fe-density-1 $F "Platens/FE/Density=1"
@@ -394,6 +435,8 @@ run_case fe-thickness-tiny $F "Disk/Thickness=1e-6"
 H=brazilian_hybrid_2d
 run_case hy-baseline $H ""
 run_case hy-refine-1 $H "Far field/Mesh refinements=1"
+run_case hy-refine-2 $H "Far field/Mesh refinements=2"
+run_case hy-refine-6 $H "Far field/Mesh refinements=6;Loading/Maximum steps=6000"  # 55k steps (100 s) to failure
 run_case hy-refine-8 $H "Far field/Mesh refinements=8;Loading/Maximum steps=200"
 run_case hy-weak $H "Far field/Constraint=weak"
 run_case hy-E-given $H "Far field/Young's modulus=1e3"
@@ -486,6 +529,10 @@ run_case hdem-angle-min $W "Elastic verification/Half angle=0.001"
 run_case hdem-angle-max $W "Elastic verification/Half angle=0.7853981633974483"
 run_case hdem-p-huge $W "Elastic verification/Arc pressure=1e12"
 run_case hdem-damping-0 $W "DEM/Local damping=0"
+# the bonds-only control of tests/benchmarks/hondros_resolution.sh (contacts 1 MPa against bonds
+# of 50 GPa) on a packing whose outermost particle under an arc was unbonded: its arc force
+# pushed it through the disk (stopped by the watch before the loaded particles had to be bonded)
+run_case hdem-bonds-only $W "Material/Contact/Contact modulus=1e6" "Disk/Diameter=0.03;Packing/Seed=5"
 
 X=hondros_hybrid_2d
 run_case hhy-baseline $X ""

@@ -2,6 +2,7 @@
 // determinism of the bonded assembly (dem/assembly.h).
 #include <dem/assembly.h>
 #include <dem/packing.h>
+#include <dem/parameters.h>
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -143,6 +144,39 @@ TYPED_TEST(AssemblyTest, UnstableTimeStepIsStopped)
         a.step();
     },
     std::exception);
+}
+
+// The watch (a particle moving more than 5 % of its radius in one step) tells an unstable step
+// (lower the safety factor) from a particle with no bond and nothing within the Verlet skin, which
+// a force that nothing holds drives and a smaller step would not help (the Hondros bonds-only
+// control: an unbonded rim particle under the arc pressure, pushed through the disk).
+TYPED_TEST(AssemblyTest, StabilityWatchNamesAFreeFlyer)
+{
+  constexpr int dim = TypeParam::value;
+  for (const bool bonded : {true, false})
+    {
+      auto a = oscillator<dim>(0., 0.);
+      if (!bonded)
+        {
+          a.bonds.clear();
+          a.particles.position[1][0] = 100e-3; // 100 radii away: no candidate pair either
+        }
+      a.set_time_step(0.);
+      a.particles.velocity[0][0] = -0.1e-3 / a.time_step(); // 10 % of the radius per step
+      std::string what;
+      try
+        {
+          for (int k = 0; k < 100; ++k)
+            a.step();
+        }
+      catch (const std::exception &e)
+        {
+          what = readable_message(e.what()); // one line, as the program prints it
+        }
+      EXPECT_NE(what.find("of its radius in one step"), std::string::npos) << what;
+      EXPECT_EQ(what.find("flies free") != std::string::npos, !bonded) << what;
+      EXPECT_EQ(what.find("lower 'DEM/Time step safety factor'") != std::string::npos, bonded) << what;
+    }
 }
 
 // A coupling's cap (set_time_step_limit(), e.g. the FE stable step) bounds the
