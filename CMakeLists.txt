@@ -312,6 +312,26 @@ if(TARGET carneiro AND CARNEIRO_TEST_PYTHON)
   set_tests_properties(study_quick PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 900)
 endif()
 
+# Speed against accuracy at CI size (apps/tradeoff.py --quick, issue 15): on two packings of a
+# 25 mm disk the paired sigma_B error against the fine reference falls from 100 to 500 wave
+# transits to the peak, and the example's rate lies within 1 % of the reference (about 2 min).
+if(TARGET carneiro AND CARNEIRO_TEST_PYTHON)
+  add_test(NAME tradeoff_quick
+    COMMAND ${CARNEIRO_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/apps/tradeoff.py --quick --fresh
+            --carneiro $<TARGET_FILE:carneiro> --jobs 1 --output ${CMAKE_CURRENT_BINARY_DIR}/tradeoff_quick)
+  set_tests_properties(tradeoff_quick PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 900)
+endif()
+
+# The Accuracy presets: what they set and what overrides them, and draft against fine on a packing
+# seed the table of docs/tradeoff.md did not use (within draft's band, >= 5x fewer steps; about 3 min).
+if(TARGET carneiro)
+  add_test(NAME accuracy_presets
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/accuracy_preset_test.sh $<TARGET_FILE:carneiro>
+            ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/accuracy_preset_test)
+  # COST: started first under ctest -j2, so that the longest test does not run alone at the end
+  set_tests_properties(accuracy_presets PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 1200 COST 1000)
+endif()
+
 # Hybrid disk: the damage watch stops a run whose DEM band is too narrow, naming the entries.
 if(TARGET carneiro)
   add_test(NAME hybrid_damage_watch

@@ -236,25 +236,32 @@ namespace
   {
     try
       {
-        std::ifstream in(c.file);
-        AssertThrow(in.good(), dealii::ExcMessage("Cannot open the parameter file '" + c.file + "'."));
-        prm.parse_input(in, c.file);
-        // every malformed --set is reported, not just the first
-        std::vector<std::string> refused;
-        for (const auto &s : c.sets)
-          try
-            {
-              Scenes::set_parameter(prm, s);
-            }
-          catch (const std::exception &e)
-            {
-              refused.push_back(DEM::readable_message(e.what()));
-            }
-        if (!refused.empty())
+        // the file and the --set entries; read twice with an Accuracy preset, whose values stand in
+        // for the entries' defaults, so that every entry given in either overrides the preset
+        for (int pass = 0; pass < 2; ++pass)
           {
-            for (const auto &r : refused)
-              std::cerr << "carneiro: bad input: " << r << std::endl;
-            return 1;
+            std::ifstream in(c.file);
+            AssertThrow(in.good(), dealii::ExcMessage("Cannot open the parameter file '" + c.file + "'."));
+            prm.parse_input(in, c.file);
+            // every malformed --set is reported, not just the first
+            std::vector<std::string> refused;
+            for (const auto &s : c.sets)
+              try
+                {
+                  Scenes::set_parameter(prm, s);
+                }
+              catch (const std::exception &e)
+                {
+                  refused.push_back(DEM::readable_message(e.what()));
+                }
+            if (!refused.empty())
+              {
+                for (const auto &r : refused)
+                  std::cerr << "carneiro: bad input: " << r << std::endl;
+                return 1;
+              }
+            if (pass == 1 || !Scenes::apply_accuracy_preset(prm))
+              break;
           }
         if (!c.output.empty())
           {
@@ -264,7 +271,14 @@ namespace
           }
         const std::string scene = prm.get("Scene");
         if (scene == "brazilian")
-          p.parse(prm);
+          {
+            p.parse(prm);
+            if (p.accuracy != "custom" && DEM::is_output_rank())
+              std::cout << "Accuracy = " << p.accuracy << ": Platens/Speed x " << p.accuracy_speed_factor << " = "
+                        << p.platen_speed << " m/s, DEM/Time step safety factor = " << p.time_step_safety
+                        << "; measured band of sigma_B against fine " << 100. * p.accuracy_band_sigma_B
+                        << " %, cost " << p.accuracy_cost_over_fine << " x fine (docs/tradeoff.md)" << std::endl;
+          }
         else
           {
             other_scene = Apps::make_scene(prm, scene);

@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """Plot of a carneiro sweep: nominal strength against the first variable, one line per
-combination of the other variables (rows with status ok and valid only).
+combination of the other variables (rows with status ok and valid only).  The quantity is the
+first column sweep.csv has of: nominal_strength_Pa (Brazilian), peak_stress_Pa (uniaxial
+compression, direct tension), max_error_loaded_diameter (elastic verification), porosity (packing).
 
 - Seeds: a variable whose last path component contains "seed" (Packing/Seed, Disk/Perturbation
   seed) is not a line of its own: the rows that differ only in the seed variables are one point,
@@ -35,6 +37,19 @@ def as_number(text):
         return None
 
 
+# (column, axis label, scale to the axis unit), in the order they are looked for
+QUANTITIES = [("nominal_strength_Pa", "nominal strength 2P/(pi D t) [MPa]", 1e-6),
+              ("peak_stress_Pa", "peak stress [MPa]", 1e-6),
+              ("max_error_loaded_diameter", "Hondros error on the loaded diameter [sigma0]", 1.),
+              ("porosity", "porosity", 1.)]
+QUANTITY = QUANTITIES[0]
+
+
+def value(r):
+    x = as_number(r.get(QUANTITY[0], ""))
+    return None if x is None else x * QUANTITY[2]
+
+
 def is_seed(variable):
     return "seed" in variable.split("/")[-1].lower()
 
@@ -46,9 +61,11 @@ def read_rows(csv_path, n_variables):
         header = next(reader)
         rows = [dict(zip(header, r)) for r in reader if r]
     variables = header[1:1 + n_variables]
+    global QUANTITY
+    QUANTITY = next((q for q in QUANTITIES if q[0] in header), QUANTITIES[0])
     # runs that are not valid (summary.json "valid": stopped before failing, not quasi-static,
     # energy error) are left out and counted in the title
-    ok = [r for r in rows if r["status"] == "ok" and as_number(r["nominal_strength_Pa"]) is not None]
+    ok = [r for r in rows if r["status"] == "ok" and value(r) is not None]
     usable = [r for r in ok if r.get("valid", "true") == "true"]
     return variables, usable, len(ok) - len(usable)
 
@@ -59,7 +76,7 @@ def point_groups(rows, x_var, line_vars):
     for r in rows:
         key = tuple(r[v] for v in line_vars)
         lines.setdefault(key, {}).setdefault(r[x_var], []).append(
-            (as_number(r["nominal_strength_Pa"]) / 1e6, r.get("failure_scenario", "")))
+            (value(r), r.get("failure_scenario", "")))
     return lines
 
 
@@ -100,7 +117,7 @@ def main(csv_path, png_path, n_variables):
         return as_number(text) if numeric else categories.index(text)
 
     lines = point_groups(rows, x_var, line_vars) if x_var else {(): {"": [
-        (as_number(r["nominal_strength_Pa"]) / 1e6, r.get("failure_scenario", "")) for r in rows]}}
+        (value(r), r.get("failure_scenario", "")) for r in rows]}}
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
     scenarios = set()
     for key, groups in lines.items():
@@ -115,14 +132,14 @@ def main(csv_path, png_path, n_variables):
             axis.set_major_formatter(FuncFormatter(lambda v, _: "%g" % v))
             axis.set_minor_formatter(FuncFormatter(lambda v, _: "%g" % v))
     ax.set_xlabel(x_var or "variant")
-    ax.set_ylabel("nominal strength 2P/(pi D t) [MPa]")
+    ax.set_ylabel(QUANTITY[1])
     title = f"sweep: {len(rows)} variants ok" + (f", {n_invalid} not valid (left out)" if n_invalid else "")
     if seeds and x_var not in seeds:
         title += "\nmean +- sample std over " + ", ".join(seeds)
     ax.set_title(title, fontsize=9)
     ax.grid(alpha=0.3, which="both")
     handles = [Line2D([], [], ls="none", color="k", marker=SCENARIO_MARKERS.get(s, OTHER_MARKER),
-                      label="scenario " + s) for s in sorted(scenarios)]
+                      label="scenario " + s) for s in sorted(scenarios) if s]
     if len(lines) > 1 or handles:
         ax.legend(handles=ax.get_legend_handles_labels()[0] + handles, fontsize="small")
     fig.tight_layout()

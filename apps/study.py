@@ -29,6 +29,8 @@ import subprocess
 import sys
 import time
 
+from driver_cli import add_common_arguments, check_common_arguments
+
 COMMAND = VERSION = ""
 RUN_SECONDS = []  # genesis + loading wall time of every run (each on one thread)
 SIGMA_C = 20e6  # Pa, Material/Bond/Tensile strength of the example scenes (kept)
@@ -392,22 +394,11 @@ def main():
     ap.add_argument("study", choices=["ma-huang-2018"])
     here = os.path.dirname(os.path.abspath(__file__))
     src = os.path.dirname(here)
-    ap.add_argument("--carneiro", default=os.path.join(src, "build", "carneiro"))
-    ap.add_argument("--jobs", type=int, default=1)
-    ap.add_argument("--output", default="output/study")
-    ap.add_argument("--report", default=None)
-    ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--fresh", action="store_true", help="delete --output first (no run is reused)")
+    add_common_arguments(ap, src, "output/study")
     a = ap.parse_args()
-    if a.jobs < 1:
-        sys.exit(f"--jobs {a.jobs}: must be a positive integer")
-    if not os.access(a.carneiro, os.X_OK):
-        sys.exit(f"--carneiro {a.carneiro}: not an executable; build carneiro or name it")
     global COMMAND, VERSION
+    VERSION = check_common_arguments(a)
     COMMAND = " ".join(["python3", "apps/study.py"] + sys.argv[1:])
-    v = subprocess.run([a.carneiro, "--version"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    lines = v.stdout.splitlines()
-    VERSION = (lines[0].split()[-1] + ", " + lines[1]) if v.returncode == 0 and len(lines) > 1 else "(unknown version)"
     cfg = configuration(a.quick)
     out = os.path.abspath(a.output)
     if a.fresh and os.path.isdir(out):

@@ -119,6 +119,7 @@ namespace Sweep
       std::vector<std::string> fixed; ///< Section/Entry=value
       std::vector<Variable>    variables;
       std::vector<Variant>     variants;
+      std::string              scene = "brazilian"; ///< the Scene entry of the base file (validate())
     };
 
     void
@@ -255,28 +256,35 @@ namespace Sweep
       return o;
     }
 
-    /** Parse the base scene with @p sets applied; throws with a readable message. */
-    void
+    /** Parse the base scene with @p sets applied (and an Accuracy preset, as carneiro applies it);
+     *  throws with a readable message.  @return its Scene entry. */
+    std::string
     check_scene(const std::string &base, const std::vector<std::string> &sets)
     {
       dealii::ParameterHandler prm;
       Scenes::declare_scene_parameters(prm);
-      std::ifstream in(base);
-      prm.parse_input(in, base);
-      for (const auto &a : sets)
-        Scenes::set_parameter(prm, a);
+      for (int pass = 0; pass < 2; ++pass)
+        {
+          std::ifstream in(base);
+          prm.parse_input(in, base);
+          for (const auto &a : sets)
+            Scenes::set_parameter(prm, a);
+          if (pass == 1 || !Scenes::apply_accuracy_preset(prm))
+            break;
+        }
       Scenes::BrazilianParameters p;
       p.parse(prm);
+      return prm.get("Scene");
     }
 
     /** Check everything before running: the base scene with the fixed
      *  overrides, every value of every variable alone, and every variant. */
     void
-    validate(const SweepSpec &s)
+    validate(SweepSpec &s)
     {
       try
         {
-          check_scene(s.base_scene, s.fixed);
+          s.scene = check_scene(s.base_scene, s.fixed);
         }
       catch (const std::exception &e)
         {
@@ -299,7 +307,11 @@ namespace Sweep
       for (const auto &variant : s.variants)
         try
           {
-            check_scene(s.base_scene, overrides(s, variant));
+            const std::string scene = check_scene(s.base_scene, overrides(s, variant));
+            if (scene != s.scene)
+              throw BadSweep("Scene = " + scene + " differs from the base scene's " + s.scene +
+                             ": a sweep runs one scene (its sweep.csv has that scene's columns); make one sweep "
+                             "per scene.");
           }
         catch (const std::exception &e)
           {
@@ -425,14 +437,43 @@ namespace Sweep
       string,
       boolean
     };
-    const std::vector<std::pair<std::string, Type>> summary_keys = {{"n_particles", Type::number},
-                                                                   {"peak_load_N", Type::number},
-                                                                   {"nominal_strength_Pa", Type::number},
-                                                                   {"platen_displacement_at_peak_m", Type::number},
-                                                                   {"failure_scenario", Type::string},
-                                                                   {"failed", Type::boolean},
-                                                                   {"valid", Type::boolean},
-                                                                   {"wall_time_s", Type::number}};
+    using SummaryKeys = std::vector<std::pair<std::string, Type>>;
+
+    /** The columns of sweep.csv for the scene the base file runs (its Scene entry): each scene
+     *  writes its own summary.json, and a key another scene writes is not missing from it. */
+    const SummaryKeys &
+    summary_keys_for(const std::string &scene)
+    {
+      static const SummaryKeys brazilian = {{"n_particles", Type::number},
+                                            {"peak_load_N", Type::number},
+                                            {"nominal_strength_Pa", Type::number},
+                                            {"platen_displacement_at_peak_m", Type::number},
+                                            {"failure_scenario", Type::string},
+                                            {"failed", Type::boolean},
+                                            {"valid", Type::boolean},
+                                            {"wall_time_s", Type::number}};
+      static const SummaryKeys uniaxial = {{"n_particles", Type::number},   {"peak_load_N", Type::number},
+                                           {"peak_stress_Pa", Type::number}, {"youngs_modulus_Pa", Type::number},
+                                           {"poisson_ratio", Type::number},  {"failed", Type::boolean},
+                                           {"valid", Type::boolean},         {"wall_time_s", Type::number}};
+      static const SummaryKeys tension = {{"n_particles", Type::number},    {"peak_load_N", Type::number},
+                                          {"peak_stress_Pa", Type::number}, {"youngs_modulus_Pa", Type::number},
+                                          {"failed", Type::boolean},        {"valid", Type::boolean},
+                                          {"wall_time_s", Type::number}};
+      static const SummaryKeys elastic = {{"n_particles", Type::number},
+                                          {"max_error_loaded_diameter", Type::number},
+                                          {"max_error_horizontal_diameter", Type::number},
+                                          {"valid", Type::boolean},
+                                          {"wall_time_s", Type::number}};
+      static const SummaryKeys packing = {{"n_particles", Type::number},      {"porosity", Type::number},
+                                          {"mean_coordination", Type::number}, {"floater_fraction", Type::number},
+                                          {"valid", Type::boolean},            {"wall_time_s", Type::number}};
+      return scene == "uniaxial compression" ? uniaxial :
+             scene == "direct tension"       ? tension :
+             scene == "elastic verification" ? elastic :
+             scene == "packing"              ? packing :
+                                               brazilian;
+    }
 
     /** The summary_keys cells of a variant's row, empty where a value is
      *  missing or unusable, and what was wrong: a summary.json that does not
@@ -446,7 +487,7 @@ namespace Sweep
     };
 
     SummaryRow
-    read_summary(const std::string &file)
+    read_summary(const std::string &file, const SummaryKeys &summary_keys)
     {
       SummaryRow row;
       row.cells.assign(summary_keys.size(), "");
@@ -510,6 +551,7 @@ namespace Sweep
     void
     write_csv(const SweepSpec &s, const std::string &file)
     {
+      const SummaryKeys       &summary_keys = summary_keys_for(s.scene);
       std::vector<std::string> columns{"variant"};
       for (const auto &v : s.variables)
         columns.push_back(csv_field(v.path));
@@ -765,7 +807,7 @@ namespace Sweep
   {
     try
       {
-        const SweepSpec s = read_spec(file, "");
+        SweepSpec s = read_spec(file, "");
         validate(s);
         std::cout << "carneiro: " << file << " is a valid sweep: " << s.variants.size() << " variants of "
                   << s.base_scene << " (" << (s.grid ? "grid" : "list")
@@ -834,7 +876,7 @@ namespace Sweep
     };
     // a run that exited 0 counts only with a summary.json that gives every column
     auto collect = [&](Variant &v) {
-      const auto summary = read_summary(s.output + "/" + v.name + "/summary.json");
+      const auto summary = read_summary(s.output + "/" + v.name + "/summary.json", summary_keys_for(s.scene));
       v.summary          = summary.cells;
       v.status           = summary.problem.empty() ? "ok" : "bad summary";
       v.problem          = summary.problem;

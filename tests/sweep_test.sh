@@ -202,4 +202,24 @@ cat "$work/short.log"
 [ "$(cell "$work/short/sweep.csv" variant_001 status)" = interrupted ] || { cat "$work/short/sweep.csv"; fail "variant_001 not interrupted"; }
 [ "$(cell "$work/short/sweep.csv" variant_002 status)" = "not run" ] || { cat "$work/short/sweep.csv"; fail "variant_002 not 'not run'"; }
 [ ! -e "$work/short/variant_002" ] || fail "variant_002 was started after the signal"
+# a sweep of another scene reads that scene's summary: direct tension (two packings) gives ok rows
+# with its peak stress and E, not "bad summary" for the Brazilian columns it does not write
+cat > "$work/tension.prm" <<PRM
+set Base scene       = $src/apps/direct_tension_2d.prm
+set Output directory = $work/tension
+set Fixed            = Output/Write VTU=false; Output/Plots=false; Output/Quiet=true; Specimen/Width=0.0125; Specimen/Height=0.025
+subsection Variables
+  set Variable 1 = Packing/Seed: 1, 2
+end
+PRM
+"$carneiro" sweep "$work/tension.prm" --jobs 2 > "$work/tension.log" 2>&1 || { cat "$work/tension.log"; fail "the direct-tension sweep failed"; }
+for v in variant_001 variant_002; do
+  [ "$(cell "$work/tension/sweep.csv" $v status)" = ok ] || { cat "$work/tension/sweep.csv"; fail "direct tension $v is not ok"; }
+  python3 -c 'import csv, json, sys
+r = {r["variant"]: r for r in csv.DictReader(open(sys.argv[1]))}[sys.argv[2]]
+s = json.load(open(sys.argv[3]))
+if "nominal_strength_Pa" in r or float(r["peak_stress_Pa"]) != s["peak_stress_Pa"] or float(r["youngs_modulus_Pa"]) != s["youngs_modulus_Pa"]:
+    sys.exit("direct-tension columns differ from the summary: %s" % r)' "$work/tension/sweep.csv" $v "$work/tension/$v/summary.json" || fail "direct tension $v columns"
+done
+grep -q "plot: " "$work/tension.log" || [ ! -x /usr/bin/python3 ] || { cat "$work/tension.log"; fail "no plot of the direct-tension sweep"; }
 echo "sweep test passed"

@@ -1,3 +1,4 @@
+#include <apps/scenes/accuracy_presets.h>
 #include <apps/scenes/brazilian_scene.h>
 #include <apps/scenes/elastic_verification_scene.h>
 #include <apps/scenes/packing_scene.h>
@@ -30,11 +31,48 @@ namespace Scenes
                       "UCS, E and nu of a Specimen between rigid platens; direct tension: UTS and E of a Specimen "
                       "pulled by grips; elastic verification: the Hondros arc pressure on an FE or DEM disk; "
                       "packing: generate a packing (Specimen/Shape) and save it for reuse (Packing/Source = hdf5).");
+    prm.declare_entry("Accuracy", "custom", Selection("custom|draft|standard|fine"),
+                      "Brazilian scene: custom (the entries as written) or a preset measured by apps/tradeoff.py "
+                      "(docs/tradeoff.md): it multiplies Platens/Speed and sets DEM/Time step safety factor "
+                      "unless the file or --set gives it; the run reports the preset's measured error band of "
+                      "sigma_B against fine and its cost (summary.json accuracy_*). Particle size is not changed: "
+                      "in a bonded packing it is a material parameter.");
     BrazilianParameters::declare(prm);
     // the other scenes' own entries (the shared subsections above are reused)
     SpecimenParameters::declare(prm);
     PackingSceneParameters::declare(prm);
     ElasticVerificationParameters::declare(prm);
+  }
+
+  namespace
+  {
+    const AccuracyPreset *
+    find_accuracy_preset(const std::string &name)
+    {
+      for (const auto &p : accuracy_presets)
+        if (name == p.name)
+          return &p;
+      return nullptr;
+    }
+  } // namespace
+
+  bool
+  apply_accuracy_preset(dealii::ParameterHandler &prm)
+  {
+    const std::string name = prm.get("Accuracy");
+    if (name == "custom")
+      return false;
+    const AccuracyPreset *p = find_accuracy_preset(name);
+    AssertThrow(p != nullptr,
+                dealii::ExcMessage("Accuracy = " + name + ": this preset is not offered (docs/tradeoff.md: its "
+                                   "measured band is missing or above 10 %); use custom, or another preset."));
+    AssertThrow(prm.get("Scene") == "brazilian",
+                dealii::ExcMessage("Accuracy = " + name + " is measured for Scene = brazilian only "
+                                   "(docs/tradeoff.md); set Accuracy = custom for Scene = " + prm.get("Scene") + "."));
+    prm.enter_subsection("DEM");
+    prm.set("Time step safety factor", p->time_step_safety);
+    prm.leave_subsection();
+    return true;
   }
 
   void
@@ -305,6 +343,18 @@ namespace Scenes
     platen_speed     = prm.get_double("Speed");
     ramp_time        = prm.get_double("Ramp time");
     prm.leave_subsection();
+    accuracy = prm.get("Accuracy");
+    if (accuracy != "custom")
+      {
+        const AccuracyPreset *p = find_accuracy_preset(accuracy);
+        AssertThrow(p != nullptr, dealii::ExcMessage("Accuracy = " + accuracy + ": this preset is not offered "
+                                                     "(docs/tradeoff.md); use custom, or another preset."));
+        accuracy_speed_factor   = p->speed_factor;
+        accuracy_band_sigma_B   = p->band_sigma_B;
+        accuracy_cost_over_fine = p->cost_over_fine;
+        accuracy_table_transits = p->transits;
+        platen_speed *= p->speed_factor;
+      }
     AssertThrow(platen_speed > 0.,
                 dealii::ExcMessage("Platens/Speed = " + std::to_string(platen_speed) + " m/s: must be > 0."));
     AssertThrow(platen_speed <= 0.05 * diameter / 1e-4,

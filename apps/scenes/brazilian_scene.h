@@ -141,6 +141,14 @@ namespace Scenes
     double validity_min_time_to_peak     = 100.; ///< time to peak over the wave transit time D/c
     double validity_max_energy_error     = 0.01; ///< energy-balance error at the end
 
+    /** Accuracy (top level): custom (the entries as written) or a preset of apps/tradeoff.py whose
+     *  band and cost were measured there (apps/scenes/accuracy_presets.h, docs/tradeoff.md). */
+    std::string accuracy               = "custom";
+    double      accuracy_speed_factor  = 1.;  ///< Platens/Speed as written is multiplied by this
+    double      accuracy_band_sigma_B  = -1.; ///< measured band of sigma_B against fine (fraction); -1: custom
+    double      accuracy_cost_over_fine = -1.;
+    double      accuracy_table_transits = -1.; ///< time to peak (transits) of the preset's runs in the table
+
     static void
     declare(dealii::ParameterHandler &prm);
     void
@@ -156,6 +164,12 @@ namespace Scenes
    *  value outside its pattern throws with the entry, the value and what is allowed. */
   void
   set_parameter(dealii::ParameterHandler &prm, const std::string &assignment);
+
+  /** Accuracy = draft | standard | fine: give the preset's entries (DEM/Time step safety factor)
+   *  as values in @p prm.  The caller reads the file and the --set entries again afterwards, so
+   *  that every entry written there overrides the preset.  @return false for Accuracy = custom. */
+  bool
+  apply_accuracy_preset(dealii::ParameterHandler &prm);
 
   /** One row of the time series. */
   struct BrazilianRecord

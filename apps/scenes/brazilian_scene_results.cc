@@ -27,6 +27,19 @@
 
 namespace Scenes
 {
+  namespace
+  {
+    /** The band of an Accuracy preset holds for runs loaded at least half as slowly (in wave transits
+     *  to the peak) as the table's runs of that preset: the rate error of sigma_B grows as the time to
+     *  peak shrinks (docs/tradeoff.md, its observed order), so a faster run may leave the band. */
+    bool
+    accuracy_band_applies(const BrazilianParameters &prm, const BrazilianResult &result)
+    {
+      return prm.accuracy_table_transits > 0. &&
+             result.peak_time_over_transit_time >= 0.5 * prm.accuracy_table_transits;
+    }
+  } // namespace
+
   template <int dim>
   std::array<double, 5>
   BrazilianScene<dim>::write_stress_during_loading(const Loop &loop) const
@@ -220,6 +233,12 @@ namespace Scenes
                       " bond events in the overlap before P_f (the watch was relaxed after a load drop, and the "
                       "load rose above the peak again): enlarge the DEM region");
       result.valid = why.empty();
+      if (prm_.accuracy != "custom" && !accuracy_band_applies(prm_, result) && DEM::is_output_rank())
+        std::cerr << "Warning: Accuracy = " << prm_.accuracy << ": its band (" << 100. * prm_.accuracy_band_sigma_B
+                  << " % in sigma_B) was measured on runs that peaked after about " << prm_.accuracy_table_transits
+                  << " wave transits; this one peaked after " << result.peak_time_over_transit_time
+                  << ", so the band does not apply (another material or disk): check the rate with Accuracy = fine"
+                  << std::endl;
       if (!result.valid && DEM::is_output_rank())
         for (const auto &w : why)
           std::cerr << "Warning: this run is not valid: " << w << std::endl;
@@ -383,6 +402,14 @@ namespace Scenes
       s.add("mean_platen_imbalance_before_peak", result.mean_platen_imbalance_before_peak);
       s.add("max_platen_imbalance_before_peak", result.max_platen_imbalance_before_peak);
       s.add("peak_time_over_wave_transit_time", result.peak_time_over_transit_time);
+      s.add("accuracy_preset", prm_.accuracy);
+      if (prm_.accuracy != "custom")
+        {
+          s.add("accuracy_band_sigma_B", prm_.accuracy_band_sigma_B);
+          s.add("accuracy_cost_over_fine", prm_.accuracy_cost_over_fine);
+          s.add("accuracy_table_time_to_peak_transits", prm_.accuracy_table_transits);
+          s.add("accuracy_band_applies", accuracy_band_applies(prm_, result));
+        }
       s.add("max_rigid_rotation_rim_speed_m_s", result.max_rigid_rim_speed);
       s.add("failure_scenario", verdict.scenario);
       s.add("failure_reason", verdict.reason);

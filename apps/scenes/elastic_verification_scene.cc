@@ -90,12 +90,32 @@ namespace Scenes
                                                       std::to_string(arc_pressure) + " Pa: must be > 0."));
     AssertThrow(youngs_modulus > 0., dealii::ExcMessage("Elastic verification/FE/Youngs modulus = " +
                                                         std::to_string(youngs_modulus) + " Pa: must be > 0."));
+    // the particle size from the Packing entries: a packing read from a file has its own, checked
+    // once it is read (check_particle_size())
+    const bool generated = shared.packing_source == BrazilianParameters::PackingSource::generate;
+    if (model == Model::dem && generated)
+      check_particle_size(shared.packing.min_radius * (1. + shared.packing.radius_ratio));
+    if (model == Model::hybrid)
+      {
+        const auto &region = shared.hybrid.region;
+        AssertThrow(region.shape == DemRegion::Shape::disk,
+                    dealii::ExcMessage("Elastic verification/Model = hybrid needs DEM region/Shape = disk (a DEM "
+                                       "core of radius DEM region/Zone radius inside the FE far field that carries "
+                                       "the arc pressure); the band reaches the loaded arcs, which the far field "
+                                       "must carry."));
+        if (generated)
+          check_particle_size(shared.packing.min_radius * (1. + shared.packing.radius_ratio));
+      }
+  }
+
+  void
+  ElasticVerificationParameters::check_particle_size(const double d_mean) const
+  {
     if (model == Model::dem)
       {
         // the pressure goes to the outermost particles under each arc: an arc
         // narrower than a particle loads one particle at most (0.001 rad on a
         // 30 mm disk: errors of 2.7 sigma0, reported as a verification)
-        const double d_mean = shared.packing.min_radius * (1. + shared.packing.radius_ratio);
         const double arc    = 2. * half_angle * 0.5 * shared.diameter;
         if (arc < d_mean)
           {
@@ -109,7 +129,6 @@ namespace Scenes
       }
     if (model != Model::fe)
       {
-        const double d_mean = shared.packing.min_radius * (1. + shared.packing.radius_ratio);
         AssertThrow(measurement_radius * d_mean < 0.25 * shared.diameter,
                     dealii::ExcMessage("Elastic verification/DEM/Measurement radius = " +
                                        std::to_string(measurement_radius) + " mean diameters (" +
@@ -120,12 +139,6 @@ namespace Scenes
     if (model == Model::hybrid)
       {
         const auto &region = shared.hybrid.region;
-        AssertThrow(region.shape == DemRegion::Shape::disk,
-                    dealii::ExcMessage("Elastic verification/Model = hybrid needs DEM region/Shape = disk (a DEM "
-                                       "core of radius DEM region/Zone radius inside the FE far field that carries "
-                                       "the arc pressure); the band reaches the loaded arcs, which the far field "
-                                       "must carry."));
-        const double d_mean = shared.packing.min_radius * (1. + shared.packing.radius_ratio);
         region.check(d_mean);
         AssertThrow(measurement_radius * d_mean < region.zone_radius,
                     dealii::ExcMessage("Elastic verification/DEM/Measurement radius = " +
@@ -621,6 +634,8 @@ namespace Scenes
     r.n_particles_whole_disk = P.size();
     r.n_bonds     = a.bonds.size();
     const auto [mean_d, max_r] = particle_sizes(P);
+    if (sp.packing_source != BrazilianParameters::PackingSource::generate)
+      prm_.check_particle_size(mean_d);
 
     // the loaded particles: per arc segment of about one mean diameter, the
     // outermost particle nearest to the segment's mid-angle carries the
@@ -754,6 +769,8 @@ namespace Scenes
       a.set_time_step(sp.time_step);
     // the circles are those of the DEM model (same packing, same mean diameter)
     const double mean_d = particle_sizes(a.particles).first;
+    if (sp.packing_source != BrazilianParameters::PackingSource::generate)
+      prm_.check_particle_size(mean_d);
 
     // DEM core + FE far field carrying the arc pressure on its rim arcs
     FEM::DiskMeshParameters mesh;

@@ -92,6 +92,11 @@ namespace Scenes
     declare(dealii::ParameterHandler &prm);
     void
     parse(dealii::ParameterHandler &prm);
+    /** The checks that need the mean particle diameter @p d_mean (m): the loaded arc wider than a
+     *  particle, the measurement circles inside the disk (and the hybrid core).  parse() runs them
+     *  with the Packing entries' size; a packing read from a file runs them with its own. */
+    void
+    check_particle_size(double d_mean) const;
   };
 
   /** One point of a stress profile. */

@@ -533,6 +533,10 @@ run_case hdem-damping-0 $W "DEM/Local damping=0"
 # of 50 GPa) on a packing whose outermost particle under an arc was unbonded: its arc force
 # pushed it through the disk (stopped by the watch before the loaded particles had to be bonded)
 run_case hdem-bonds-only $W "Material/Contact/Contact modulus=1e6" "Disk/Diameter=0.03;Packing/Seed=5"
+# a packing read from a file with particles half the size the Packing entries give: the circles of
+# 8 mean diameters are 8 of its own (5.3 mm, inside the 30 mm disk), not of the entries' (10.6 mm:
+# refused as leaving no profile in the disk before the check waited for the packing)
+run_case hdem-imported-fine $W "Elastic verification/DEM/Measurement radius=8" "Disk/Diameter=0.03;Packing/Minimum radius=0.25e-3"
 
 X=hondros_hybrid_2d
 run_case hhy-baseline $X ""
