@@ -13,7 +13,7 @@ the seed-to-seed scatter of the reference itself.  Knobs:
               (Platens/Speed = 12.5 mm/s x 500/ratio; the measured ratio is reported)
   safety      DEM/Time step safety factor {0.3, 0.5, 0.8, 0.95}
   damping     DEM/Local damping {0, 0.2, 0.5, 0.7, 0.9}
-  resolution  D/d50 {20, 35, 50, 70} (Packing/Minimum radius), raw and at fixed UTS and E
+  resolution  D/d50 {20, 35, 50, 70, 100} (Packing/Minimum radius), raw and at fixed UTS and E
               (each resolution's direct-tension UTS and E on specimens of 25 x 50 mm)
   platens     rigid flat against FE flat (steel) of the same geometry
   presets     the combined settings of `General/Accuracy` (draft, standard, fine)
@@ -66,7 +66,7 @@ def configuration(quick):
     if quick:
         return dict(seeds=[1, 2], base_nd=20, resolutions=[], rates=[100, 500], safeties=[],
                     dampings=[], platens=False, hondros=False, presets=False, disk=0.025)
-    return dict(seeds=[1, 2, 3], base_nd=37.6, resolutions=[20, 35, 50, 70], presets=True,
+    return dict(seeds=[1, 2, 3], base_nd=37.6, resolutions=[20, 35, 50, 70, 100], presets=True,
                 rates=[100, 250, 500, 1000, 2000], safeties=[0.3, 0.5, 0.8, 0.95],
                 dampings=[0, 0.2, 0.5, 0.7, 0.9], platens=True, hondros=True, hondros_only=[100], disk=D)
 
@@ -577,7 +577,7 @@ def advice(rows, resolution, ref_stats, bands, conv):
                   f"({pct(sc)}) is {cheapest['value']}." if cheapest else "."))
     if resolution and len(resolution) > 1 and resolution[0]["cpu_s"][0]:
         a = {x["nd"]: x for x in resolution}
-        lo, hi = 35, 70
+        lo, hi = (50, 100) if 50 in a and 100 in a else (35, 70)
         if lo in a and hi in a and a[lo]["cpu_s"][0] and a[hi]["cpu_s"][0]:
             q = (a[lo]["sigma_B_over_uts"][0], a[hi]["sigma_B_over_uts"][0])
             r = (a[lo]["sigma_B"][0], a[hi]["sigma_B"][0])
