@@ -228,6 +228,24 @@ def centre_ratio_at_half_peak(directory, peak, thickness):
     return None
 
 
+def centre_bias(d):
+    """Signed errors of the centre circle's stresses against the Hondros average over the same circle
+    (profiles.csv, first row of the loaded diameter): sigma_yy / Hondros - 1 (positive: more
+    compressive) and sigma_xx / Hondros - 1 (negative: less tensile)."""
+    f = os.path.join(d, "profiles.csv")
+    if not os.path.exists(f):
+        return {}
+    with open(f) as fh:
+        for row in csv.DictReader(fh):
+            if row["diameter"] == "loaded":
+                try:
+                    return dict(bias_yy=float(row["sigma_yy_Pa"]) / float(row["hondros_circle_sigma_yy_Pa"]) - 1.,
+                                bias_xx=float(row["sigma_xx_Pa"]) / float(row["hondros_circle_sigma_xx_Pa"]) - 1.)
+                except (ValueError, ZeroDivisionError):
+                    return {}
+    return {}
+
+
 def collect(jobs, out, results):
     runs = []
     for j in jobs:
@@ -252,6 +270,7 @@ def collect(jobs, out, results):
         elif s and j.kind == "hondros":
             r.update(valid=True, error=num(s, "max_error_loaded_diameter"),
                      error_h=num(s, "max_error_horizontal_diameter"), n=s.get("n_particles"))
+            r.update(centre_bias(d))
         elif s and j.kind == "packing":
             r.update(n=s.get("n_particles"), porosity=num(s, "porosity"))
         runs.append(r)
@@ -341,6 +360,7 @@ def analyse(cfg, runs):
             hond.setdefault((r["knob"], r["value"]), []).append(r)
     hondros = [dict(control=k[0].replace("hondros_", ""), nd=k[1], n=mean_sd([r["n"] for r in v])[0],
                     error=mean_sd([r["error"] for r in v]), error_h=mean_sd([r["error_h"] for r in v]), runs=len(v),
+                    bias_yy=mean_sd([r.get("bias_yy") for r in v]), bias_xx=mean_sd([r.get("bias_xx") for r in v]),
                     cpu_s=mean_sd([r["cpu_s"] for r in v]))
                for k, v in sorted(hond.items(), key=lambda kv: (kv[0][0], kv[0][1]))]
     return ref_stats, rows, resolution, hondros
@@ -358,6 +378,40 @@ def order(xs, ys):
 
 def pct(x, digits=1):
     return "n/a" if x is None else f"{100 * x:.{digits}f} %"
+
+
+def centre_bias_text(hondros):
+    """Plain reading of the centre biases: the bonds-only bias is a discretisation error if it
+    vanishes at the finest resolution (within two standard errors of its packings); what the
+    contacts add at the finest resolution is the packing's bimodularity (stiffer in compression)."""
+    def at(c, nd):
+        return next((h for h in hondros if h["control"] == c and h["nd"] == nd), None)
+    nds = sorted({h["nd"] for h in hondros})
+    if not nds:
+        return ""
+    fine, coarse = nds[-1], [nd for nd in nds if nd <= 50]
+    parts = []
+    b = at("1e6", fine)
+    if b and b["bias_yy"][0] is not None:
+        se = b["bias_yy"][1] / math.sqrt(max(b["runs"], 1))
+        cb = [at("1e6", nd)["bias_yy"][0] for nd in coarse if at("1e6", nd) and at("1e6", nd)["bias_yy"][0] is not None]
+        parts.append(f"Bonds only, the centre σ_yy is {100 * sum(cb) / len(cb):+.1f} % off at D/d̄ ≤ 50 (mean of "
+                     f"those resolutions) and {100 * b['bias_yy'][0]:+.1f} ± {100 * se:.1f} % (standard error) at "
+                     f"D/d̄ = {fine:g}: " + ("a discretisation error that converges away" if abs(b["bias_yy"][0]) < 2 * se + 0.01
+                                             else "still biased at the finest resolution") + ".")
+    def excess(nd):
+        w, b = at("50e9", nd), at("1e6", nd)
+        if not (w and b) or None in (w["bias_yy"][0], b["bias_yy"][0], w["bias_xx"][0], b["bias_xx"][0]):
+            return None
+        return w["bias_yy"][0] - b["bias_yy"][0], w["bias_xx"][0] - b["bias_xx"][0]
+    ef, e50 = excess(fine), excess(50)
+    if ef:
+        parts.append(f"With contacts (E_c = 50 GPa) the disk keeps {100 * ef[0]:+.1f} % in σ_yy and {100 * ef[1]:+.1f} % "
+                     f"in σ_xx beyond the bonds-only disk at D/d̄ = {fine:g}"
+                     + (f" ({100 * e50[0]:+.1f} % and {100 * e50[1]:+.1f} % at D/d̄ = 50)" if e50 else "")
+                     + ": the contacts stiffen compression only, so the packing is bimodular and the isotropic "
+                     "elastic solution is not its solution; resolution does not remove this part.")
+    return " ".join(parts)
 
 
 def pm(ms, scale=1., digits=2, unit=""):
@@ -521,16 +575,20 @@ def report(cfg, runs, analysis, report_dir, figdir_rel, cmd, version, wall, src,
               "and keeps its sampling noise; BENCHMARKS.md, \"DEM Hondros error against resolution\"). "
               "Bonds-only control: E_c = 1 MPa (the contacts stiffen compression only; without them the packing "
               "is not bimodular).", "",
-              "| E_c | D/d̄ | particles | error, loaded diameter (σ0) | error, horizontal (σ0) | runs | CPU (s) |",
-              "|---|---|---|---|---|---|---|"]
+              "| E_c | D/d̄ | particles | error, loaded diameter (σ0) | error, horizontal (σ0) | centre σ_yy bias (%) "
+              "| centre σ_xx bias (%) | runs | CPU (s) |",
+              "|---|---|---|---|---|---|---|---|---|"]
         for h in hondros:
             L.append(f"| {h['control']} | {h['nd']:g} | {h['n'] or 0:.0f} | {pm(h['error'], 1, 3)} | {pm(h['error_h'], 1, 3)} | "
-                     f"{h['runs']} | {pm(h['cpu_s'], 1, 1)} |")
+                     f"{pm(h['bias_yy'], 0.01, 1)} | {pm(h['bias_xx'], 0.01, 1)} | {h['runs']} | {pm(h['cpu_s'], 1, 1)} |")
         for c in ("50e9", "1e6"):
             h = [x for x in hondros if x["control"] == c]
             conv["hondros_" + c] = order([x["nd"] for x in h], [x["error"][0] for x in h])
         L += ["", "Observed order of the loaded-diameter error in D/d̄: " + ", ".join(
             f"E_c = {c}: {conv['hondros_' + c]:.2f}" for c in ("50e9", "1e6") if conv.get("hondros_" + c) is not None) + ".", ""]
+        L += ["The centre biases are the signed errors of the centre circle's stresses against the Hondros average "
+              "over the same circle (positive σ_yy bias: more compressive; negative σ_xx bias: less tensile), "
+              "mean ± sd over the packings. " + centre_bias_text(hondros), ""]
     L += ["## The presets (`Accuracy`)", "",
           "`set Accuracy = draft | standard | fine` at the top of a Brazilian scene file (default `custom`: the "
           "entries as written) multiplies `Platens/Speed` and sets `DEM/Time step safety factor`; an entry "
@@ -615,6 +673,15 @@ def main():
     os.makedirs(out, exist_ok=True)
     jobs = jobs_of(cfg, src, out)
     t0 = time.time()
+    # provenance of the runs: the command and binary that made them; --report-only reports those
+    # (with a note that the report was rebuilt), not its own command line
+    made_by = os.path.join(out, "made_by.json")
+    if a.report_only and os.path.exists(made_by):
+        m = json.load(open(made_by))
+        cmd, version = m["command"] + " (report rebuilt with --report-only)", m["version"]
+    elif not a.report_only:
+        with open(made_by, "w") as f:
+            json.dump(dict(command=cmd, version=version), f)
     if a.report_only:
         results = {}
         for j in jobs:

@@ -47,7 +47,8 @@ namespace
 
   /** A bonded packing of the box [x_lo, x_hi] x [0, h]. */
   DEM::BondedAssembly<2>
-  packing(const double damping, const double x_lo = dem_lo, const double x_hi = dem_hi, const double h = height)
+  packing(const double damping, const double x_lo = dem_lo, const double x_hi = dem_hi, const double h = height,
+          const unsigned int seed = 11)
   {
     DEM::BondedAssembly<2>::Settings s;
     s.thickness     = thickness;
@@ -60,7 +61,7 @@ namespace
     p.thickness   = thickness;
     p.min_radius  = 0.4e-3;
     p.porosity    = 0.17;
-    p.seed        = 11;
+    p.seed        = seed;
     DEM::generate_packing<2>(p, a);
     for (auto &x : a.particles.position)
       x[0] += x_lo;
@@ -102,9 +103,9 @@ namespace
 
   /** Uniaxial-stress calibration of the packing (see the file comment). */
   Constants
-  measure_constants()
+  measure_constants(const unsigned int seed)
   {
-    auto         a   = packing(0.7);
+    auto         a   = packing(0.7, dem_lo, dem_hi, height, seed);
     const double eps = 1e-5; // the strain of the patch test: contacts with
                              // prestress make the packing slightly nonlinear
     const double                grip = 2. * mm;
@@ -146,10 +147,13 @@ namespace
   }
 
   const Constants &
-  constants()
+  constants(const unsigned int seed = 11)
   {
-    static const Constants c = measure_constants();
-    return c;
+    static std::map<unsigned int, Constants> c;
+    auto                                     it = c.find(seed);
+    if (it == c.end())
+      it = c.emplace(seed, measure_constants(seed)).first;
+    return it->second;
   }
 
   /** alpha: 1 in the core, linear to 0 across each overlap, 0 outside. */
@@ -164,12 +168,12 @@ namespace
   }
 
   FEM::ElasticSolidParameters
-  fe_parameters(const double damping)
+  fe_parameters(const double damping, const unsigned int seed = 11)
   {
     FEM::ElasticSolidParameters p;
-    p.youngs_modulus   = constants().E;
-    p.poisson_ratio    = constants().nu;
-    p.density          = constants().density;
+    p.youngs_modulus   = constants(seed).E;
+    p.poisson_ratio    = constants(seed).nu;
+    p.density          = constants(seed).density;
     p.plane_model      = FEM::Analytical::PlaneModel::plane_stress;
     p.thickness        = thickness;
     p.local_damping    = damping;
@@ -199,10 +203,10 @@ namespace
   struct Strip
   {
     Strip(const BridgingConstraint type, const double damping,
-          const std::function<void(FEM::ElasticSolid<2> &)> &boundary_conditions = {})
+          const std::function<void(FEM::ElasticSolid<2> &)> &boundary_conditions = {}, const unsigned int seed = 11)
         : mpi(start_mpi())
-        , dem(packing(damping))
-        , fe(fe_parameters(damping), MPI_COMM_WORLD)
+        , dem(packing(damping, dem_lo, dem_hi, height, seed))
+        , fe(fe_parameters(damping, seed), MPI_COMM_WORLD)
         , zone({type, true}, dem, fe, alpha)
     {
       FEM::make_box<2>(fe.triangulation(), dealii::Point<2>(0., 0.), dealii::Point<2>(length, height), {30, 5});
@@ -241,20 +245,63 @@ TEST(BridgingZone2D, PackingConstantsArePlausible)
 // compatible (G u = 0, G v = 0 to round-off) and, without damping, the total
 // energy of the coupled system (weighted DEM + weighted FE kinetic and
 // stored, plus what friction in the prestressed packing dissipates; no
-// boundary work: free strip) is conserved to 1e-4 over 1e4 steps from a
-// smooth initial velocity field.
+// boundary work: free strip) is conserved over 1e4 steps from a smooth
+// initial velocity field.
+// The drift is measured against the kinetic energy put in (K0), the energy
+// that moves: E0 itself is dominated by the genesis prestress stored in the
+// packing, which no step changes, so a drift relative to E0 would hide an
+// error ten times its size.  Bound: the DEM packing alone (the same particles
+// and velocity field, no far field, the same step) run beside it is the
+// second method.  Its drift is the explicit scheme's own (contacts opening
+// and closing at a tenth of the stable step), which the coupling cannot
+// remove; the coupled strip holds the same particles (weights <= 1) and an FE
+// far field whose smooth-field integration error is far smaller, so it may
+// drift at most twice as much.  Measured: DEM alone 2.4e-5 K0 (K0/E0 =
+// 0.036), coupled 5.1e-6 (weak) and 4.8e-6 (strong) K0 (K0/E0 = 0.15).  A
+// coupling whose FE kinetic energy were off by 0.1 % drifts 7.5e-4 K0 here
+// and fails (tried); relative to E0 with the former bound of 1e-4 E0 it
+// would have been 1.1e-4 E0, at the edge.
 TEST(BridgingZone2D, EnergyIsConservedWithoutDamping)
 {
+  const double v0 = 0.01; // m/s: strain ~ v0/c ~ 5e-6
+  auto         v  = [&](const dealii::Point<2> &x) {
+    dealii::Tensor<1, 2> r;
+    r[0] = v0 * std::sin(2. * M_PI * x[0] / length);
+    r[1] = 0.3 * v0 * std::cos(M_PI * x[0] / length);
+    return r;
+  };
+  const int n_steps = 10000, every = 500;
+  // the second method: the packing alone
+  double dem_alone = 0.;
+  {
+    auto a = packing(0.);
+    for (std::size_t i = 0; i < a.particles.size(); ++i)
+      a.particles.velocity[i] = v(dealii::Point<2>(a.particles.position[i]));
+    a.set_time_step(0.1 * a.stable_time_step());
+    a.reset_energy_accounting();
+    const auto   e  = a.energy();
+    const double k0 = e.kinetic, e0 = e.initial;
+    ASSERT_GT(k0, 0.);
+    for (int k = 0; k < n_steps; ++k)
+      {
+        a.step();
+        if (k % every == every - 1)
+          {
+            const auto b = a.energy();
+            dem_alone    = std::max(dem_alone, std::abs(b.kinetic + b.stored_contacts + b.stored_bonds +
+                                                     b.total_dissipated() - e0) / k0);
+          }
+      }
+    std::printf("DEM alone: K0 = %.4g J, E0 = %.4g J (K0/E0 = %.3g), max |E - E0| / K0 = %.3g\n", k0, e0, k0 / e0,
+                dem_alone);
+    // the scheme's own drift at a tenth of the stable step: (omega dt)^2 ~ 1e-2
+    // of the fastest modes' share, far below 1 % of what moves
+    EXPECT_LT(dem_alone, 1e-2);
+  }
   for (const auto type : {BridgingConstraint::weak, BridgingConstraint::strong})
     {
-      Strip        s(type, 0.);
-      const double v0 = 0.01; // m/s: strain ~ v0/c ~ 5e-6
-      auto         v  = [&](const dealii::Point<2> &x) {
-        dealii::Tensor<1, 2> r;
-        r[0] = v0 * std::sin(2. * M_PI * x[0] / length);
-        r[1] = 0.3 * v0 * std::cos(M_PI * x[0] / length);
-        return r;
-      };
+      Strip s(type, 0.);
+      const double stored = s.zone.total_energy(); // at rest: the prestress
       for (std::size_t i = 0; i < s.dem.particles.size(); ++i)
         s.dem.particles.velocity[i] = v(dealii::Point<2>(s.dem.particles.position[i]));
       const auto                                   dofs = s.fe.dofs_in_region([](const dealii::Point<2> &) {
@@ -276,49 +323,45 @@ TEST(BridgingZone2D, EnergyIsConservedWithoutDamping)
       s.dem.set_time_step(0.1 * s.dem.stable_time_step());
       s.dem.reset_energy_accounting();
       const double e0 = s.zone.total_energy();
-      ASSERT_GT(e0, 0.);
+      const double k0 = e0 - stored; // the positions have not moved: kinetic only
+      ASSERT_GT(k0, 0.);
       double max_dev = 0.;
-      for (int k = 0; k < 10000; ++k)
+      for (int k = 0; k < n_steps; ++k)
         {
           s.zone.step();
-          if (k % 500 == 499)
-            max_dev = std::max(max_dev, std::abs(s.zone.total_energy() + s.zone.dissipated_energy() - e0) / e0);
+          if (k % every == every - 1)
+            max_dev = std::max(max_dev, std::abs(s.zone.total_energy() + s.zone.dissipated_energy() - e0) / k0);
         }
-      std::printf("%s: %zu overlap particles, %zu multipliers, max |E - E0|/E0 = "
-                  "%.3g over 1e4 steps\n",
+      std::printf("%s: %zu overlap particles, %zu multipliers, K0/E0 = %.3g, max |E - E0| / K0 = %.3g over 1e4 "
+                  "steps (DEM alone %.3g)\n",
                   type == BridgingConstraint::weak ? "weak" : "strong", s.zone.n_overlap_particles(),
-                  s.zone.n_multipliers(), max_dev);
-      EXPECT_LT(max_dev, 1e-4);
+                  s.zone.n_multipliers(), k0 / e0, max_dev, dem_alone);
+      EXPECT_LT(max_dev, 2. * dem_alone);
       EXPECT_LT(s.zone.velocity_mismatch(), 1e-10);
       EXPECT_LT(s.zone.displacement_mismatch(), 1e-10);
     }
 }
 
-// Patch test: u_x = eps x prescribed on the two FE ends, relaxed with local
-// damping: the strain in the DEM core and the average stress (increment
-// from the genesis prestress) in circles in the core and in the overlaps,
-// DEM (alpha-weighted) + (1 - alpha) FE, against the uniform uniaxial
-// stress E eps.  Target 2 % / 5 %; measured 4-5 % / up to 7.5 %: bounds
-// 6 % / 8 %.  The lateral strain ratio matches nu within 10 %.
-// These bounds are fitted to packing seed 11, the best of five: the
-// seed-to-seed scatter (seeds 11, 1, 2, 3, 4, each with its own calibration,
-// Release) is
-//   core strain / eps: weak 0.947 0.958 1.046 1.041 0.983 (mean 0.995, std 0.046),
-//                      strong 0.959 0.969 1.060 1.054 0.998 (mean 1.008, std 0.047);
-//   worst circle |weighted sum / E eps - 1|: weak 0.075 0.097 0.105 0.128 0.116,
-//                      strong 0.068 0.081 0.093 0.141 0.117.
-// The seed mean of the core strain is within 1 % of eps (no systematic error
-// of the coupling at the 2 % target, to the 2 % standard error of five
-// seeds), but one seed cannot resolve the 2 % / 5 % targets: its own scatter
-// is 4.6 % / ~10 %.  The bounds are left as they are (two standard
-// deviations of the seeds would be 9 % / 15-16 %); a seed-averaged test is what
-// would check the targets (issue 12, reported).
-TEST(BridgingZone2D, PatchTestUniformStrainPassesTheOverlap)
+namespace
 {
-  const double eps = 1e-5;
-  for (const auto type : {BridgingConstraint::weak, BridgingConstraint::strong})
-    {
-      Strip s(type, 0.7, [&](FEM::ElasticSolid<2> &fe) {
+  constexpr double patch_eps = 1e-5;
+  const std::vector<double> patch_centres = {21. * mm, 27. * mm, 30. * mm, 33. * mm, 39. * mm};
+
+  struct PatchResult
+  {
+    double              core_strain = 0.; ///< DEM-core eps_xx / imposed eps
+    double              nu_ratio    = 0.; ///< -eps_yy / eps_xx over the packing's nu
+    std::vector<double> circle;           ///< weighted DEM + FE stress / (E eps) - 1 per centre
+  };
+
+  /** The patch test on packing @p seed with its own calibration. */
+  PatchResult
+  patch(const BridgingConstraint type, const unsigned int seed)
+  {
+    const double eps = patch_eps;
+    Strip        s(
+      type, 0.7,
+      [&](FEM::ElasticSolid<2> &fe) {
         auto u = [eps](const dealii::Point<2> &x, const double) {
           dealii::Tensor<1, 2> r;
           r[0] = eps * (x[0] - 0.5 * length);
@@ -326,51 +369,114 @@ TEST(BridgingZone2D, PatchTestUniformStrainPassesTheOverlap)
         };
         fe.prescribe_displacement(0, {true, false}, u);
         fe.prescribe_displacement(1, {true, false}, u);
-      });
-      // the packing keeps a self-equilibrated stress from the genesis: use
-      // increments
-      const std::vector<double> centres = {21. * mm, 27. * mm, 30. * mm, 33. * mm, 39. * mm};
-      const double              r       = 3. * mm;
-      std::vector<double>       sigma0;
-      for (const double xc : centres)
+      },
+      seed);
+    // the packing keeps a self-equilibrated stress from the genesis: use
+    // increments
+    const double        r = 3. * mm;
+    std::vector<double> sigma0;
+    for (const double xc : patch_centres)
+      {
+        DEM::Vector<2> c;
+        c[0] = xc;
+        c[1] = 0.5 * height;
+        sigma0.push_back(s.dem.average_stress(c, r)[0][0]);
+      }
+    for (int k = 0; k < 12000; ++k) // converged: 30000 steps change the numbers by < 1 %
+      s.zone.step();
+    const auto H = fit_gradient(s.dem, s.reference, [](const DEM::Vector<2> &x) {
+      return x[0] > core_lo && x[0] < core_hi && x[1] > 1.5 * mm && x[1] < height - 1.5 * mm;
+    });
+    const double sigma = constants(seed).E * eps;
+    PatchResult  res;
+    res.core_strain = H[0][0] / eps;
+    res.nu_ratio    = -H[1][1] / H[0][0] / constants(seed).nu;
+    for (std::size_t k = 0; k < patch_centres.size(); ++k)
+      {
+        DEM::Vector<2> c;
+        c[0] = patch_centres[k];
+        c[1] = 0.5 * height;
+        // in the overlap the DEM stress is alpha-weighted; the FE carries the
+        // rest
+        const double a  = alpha(dealii::Point<2>(c));
+        const double sd = s.dem.average_stress(c, r)[0][0] - sigma0[k];
+        const double sf = s.fe.stress(dealii::Point<2>(c))[0][0];
+        res.circle.push_back((sd + (1. - a) * sf) / sigma - 1.);
+      }
+    return res;
+  }
+} // namespace
+
+// Patch test: u_x = eps x prescribed on the two FE ends, relaxed with local
+// damping: the strain in the DEM core and the average stress (increment
+// from the genesis prestress) in circles in the core and in the overlaps,
+// DEM (alpha-weighted) + (1 - alpha) FE, against the uniform uniaxial
+// stress E eps.  Target (the brief): core strain within 2 %, circle stresses
+// within 5 %, checked on the mean over 12 packings, each with its own
+// calibration.  One packing cannot resolve the target: its core strain
+// scatters by 4.4 % (seed-to-seed sd) and a circle's stress by 6-8 %, because
+// E and nu are estimates of a 9-particle-high packing whose local stiffness
+// varies (the lattice patch test below, whose constants are exact, reaches
+// +0.85 %).  So the bounds are the targets themselves, on the seed means,
+// whose standard errors are 1.3 % (core) and 1.7-2.2 % (circles): a coupling
+// with a systematic error of a few per cent fails.  (Before: bounds of 6 % /
+// 8 % fitted to packing seed 11, the best of five.)
+// Measured (Release; mean over seeds 1-12, sd):
+//   core strain / eps:  weak 0.982 (sd 0.044), strong 0.994 (sd 0.044); weak -
+//                       strong -0.012 on every seed (sd 0.003): the weak
+//                       constraint is systematically 1.2 % softer;
+//   circles x = 21, 27, 30, 33, 39 mm: weak +3.8 +2.0 +1.1 +0.9 +1.5 %,
+//                       strong +3.4 +3.1 +2.5 +2.3 +2.0 % (sd 6-8 %);
+//   -eps_yy/eps_xx / nu: weak 0.960, strong 0.940 (sd 0.037).
+// Cost: about 35 s (24 hybrid relaxations and 12 calibrations).
+TEST(BridgingZone2D, PatchTestUniformStrainPassesTheOverlap)
+{
+  const std::vector<unsigned int> seeds = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
+  std::vector<double>             core[2];
+  for (const auto type : {BridgingConstraint::weak, BridgingConstraint::strong})
+    {
+      const char              *name = type == BridgingConstraint::weak ? "weak" : "strong";
+      std::vector<PatchResult> res;
+      for (const unsigned int seed : seeds)
         {
-          DEM::Vector<2> c;
-          c[0] = xc;
-          c[1] = 0.5 * height;
-          sigma0.push_back(s.dem.average_stress(c, r)[0][0]);
+          res.push_back(patch(type, seed));
+          const auto &x = res.back();
+          std::printf("%s seed %2u: core strain / eps %.4f, nu ratio %.4f, circles", name, seed, x.core_strain,
+                      x.nu_ratio);
+          for (const double c : x.circle)
+            std::printf(" %+.4f", c);
+          std::printf("\n");
+          core[type == BridgingConstraint::strong].push_back(x.core_strain);
         }
-      for (int k = 0; k < 12000; ++k) // converged: 30000 steps change the numbers by < 1 %
-        s.zone.step();
-      const auto   H     = fit_gradient(s.dem, s.reference, [](const DEM::Vector<2> &x) {
-        return x[0] > core_lo && x[0] < core_hi && x[1] > 1.5 * mm && x[1] < height - 1.5 * mm;
-      });
-      const double sigma = constants().E * eps;
-      std::printf("%s: DEM-core strain eps_xx = %.5g (imposed %.5g), "
-                  "eps_yy/eps_xx = %.4f (nu %.4f)\n",
-                  type == BridgingConstraint::weak ? "weak" : "strong", H[0][0], eps, H[1][1] / H[0][0],
-                  constants().nu);
-      // measured: 0.948 (weak) and 0.961 (strong) of eps; the brief's 2 % is
-      // not reached with one seed (seed scatter 4.6 %: see above)
-      EXPECT_NEAR(H[0][0], eps, 0.06 * eps);
-      EXPECT_NEAR(-H[1][1] / H[0][0], constants().nu, 0.1 * constants().nu);
-      for (std::size_t k = 0; k < centres.size(); ++k)
+      const double n = res.size();
+      double       mean_core = 0., mean_nu = 0.;
+      for (const auto &x : res)
         {
-          const double   xc = centres[k];
-          DEM::Vector<2> c;
-          c[0] = xc;
-          c[1] = 0.5 * height;
-          // in the overlap the DEM stress is alpha-weighted; the FE carries the
-          // rest
-          const double a  = alpha(dealii::Point<2>(c));
-          const double sd = s.dem.average_stress(c, r)[0][0] - sigma0[k];
-          const double sf = s.fe.stress(dealii::Point<2>(c))[0][0];
-          std::printf("  circle x = %.0f mm: alpha = %.2f, DEM %.4g Pa, FE %.4g Pa "
-                      "(weighted sum %.4g, uniform %.4g)\n",
-                      xc / mm, a, sd, sf, sd + (1. - a) * sf, sigma);
-          // measured: within 7.5 % (weak, x = 39 mm), mostly within 5 %
-          EXPECT_NEAR(sd + (1. - a) * sf, sigma, 0.08 * sigma) << "circle at x = " << xc;
+          mean_core += x.core_strain / n;
+          mean_nu += x.nu_ratio / n;
+        }
+      double sd_core = 0.;
+      for (const auto &x : res)
+        sd_core += (x.core_strain - mean_core) * (x.core_strain - mean_core) / (n - 1.);
+      sd_core = std::sqrt(sd_core);
+      std::printf("%s: mean over %zu packings: core strain / eps %.4f (sd %.4f, standard error %.4f), nu ratio %.4f\n",
+                  name, res.size(), mean_core, sd_core, sd_core / std::sqrt(n), mean_nu);
+      EXPECT_NEAR(mean_core, 1., 0.02) << name;
+      EXPECT_NEAR(mean_nu, 1., 0.1) << name;
+      for (std::size_t k = 0; k < patch_centres.size(); ++k)
+        {
+          double m = 0.;
+          for (const auto &x : res)
+            m += x.circle[k] / n;
+          std::printf("  circle x = %.0f mm (alpha %.2f): mean weighted stress / (E eps) - 1 = %+.4f\n",
+                      patch_centres[k] / mm, alpha(dealii::Point<2>(patch_centres[k], 0.5 * height)), m);
+          EXPECT_LT(std::abs(m), 0.05) << name << ", circle at x = " << patch_centres[k];
         }
     }
+  double d = 0.;
+  for (std::size_t k = 0; k < seeds.size(); ++k)
+    d += (core[0][k] - core[1][k]) / seeds.size();
+  std::printf("weak - strong core strain, mean over the packings: %+.4f\n", d);
 }
 
 // Patch test on a triangular lattice of equal disks (r = 0.5 mm, every

@@ -330,18 +330,54 @@ TEST(HybridCylinder3D, AffineVelocitiesAreNotConstrainedAndMomentumIsConserved)
 // (weighted DEM kinetic + stored, weighted FE kinetic + strain, plus what
 // friction dissipates; free cylinder: no boundary work) over 1e4 steps at a
 // tenth of the stable step from a smooth initial velocity field, for both
-// constraint types, conserved to 1e-4 of E0 (issue 4; E0 is dominated by the
-// genesis prestress, ~10 x the initial kinetic energy).  Measured: weak
-// 2.27e-5, strong 1.86e-5; the whole bonded cylinder alone (no far field,
-// same relaxation, field and step) 2.11e-5, so the coupling adds nothing.
-// Before the 3D bond fixes (twist stored with the bending stiffness, twist
-// split about the new bond axis; dem/bond_law.h rotate_bond_history) the 3D
-// DEM alone drifted 3.3e-4 over 4000 steps, the same at 0.05, 0.1 and 0.2 of
-// the stable step (weak 2.8e-4, strong 2.2e-4).  Cost: 15 s run alone,
-// about half of it the genesis that the suite shares.
+// constraint types.  The drift is measured against the kinetic energy put in
+// (K0), the energy that moves: E0 is dominated by the genesis prestress,
+// which no step changes (issue 12: a bound relative to E0 hid errors several
+// times larger).  Bound, from a second method run beside it: the whole
+// bonded cylinder alone (no far field; the same relaxation, field and step)
+// drifts by the explicit scheme's own error, which the coupling cannot
+// remove; the coupled cylinder holds the same particles (weights <= 1) and
+// a far field whose smooth-field error is far smaller, so it may drift at
+// most twice as much.  Measured: cylinder alone 2.1e-4 K0 (K0/E0 = 0.10),
+// coupled 1.4e-4 (weak) and 1.1e-4 (strong) K0 (K0/E0 = 0.18).  Before the 3D bond fixes (twist stored with the
+// bending stiffness, twist split about the new bond axis; dem/bond_law.h
+// rotate_bond_history) the 3D DEM alone drifted 3.3e-4 of E0 over 4000
+// steps.  Cost: about 20 s run alone, a third of it the genesis that the
+// suite shares.
 TEST(HybridCylinder3D, EnergyIsConservedWithoutDamping)
 {
-  const int n = 10000;
+  const int n = 10000, every = 200;
+  double    dem_alone = 0.;
+  {
+    DEM::BondedAssembly<3> a(genesis().dem);
+    for (int k = 0; k < relaxation_steps; ++k)
+      a.step();
+    a.set_local_damping(0.);
+    for (std::size_t i = 0; i < a.particles.size(); ++i)
+      {
+        const auto w = smooth_field(dealii::Point<3>(a.particles.position[i]));
+        for (int d = 0; d < 3; ++d)
+          a.particles.velocity[i][d] = w[d];
+        a.particles.angular_velocity[i] = DEM::Vector<3>();
+      }
+    a.set_time_step(0.1 * a.stable_time_step());
+    a.reset_energy_accounting();
+    const auto   e  = a.energy();
+    const double k0 = e.kinetic, e0 = e.initial;
+    ASSERT_GT(k0, 0.);
+    for (int k = 0; k < n; ++k)
+      {
+        a.step();
+        if (k % every == every - 1)
+          {
+            const auto b = a.energy();
+            dem_alone    = std::max(dem_alone, std::abs(b.kinetic + b.stored_contacts + b.stored_bonds +
+                                                     b.total_dissipated() - e0) / k0);
+          }
+      }
+    std::printf("whole cylinder alone: K0/E0 = %.3g, max |E - E0| / K0 = %.3g\n", k0 / e0, dem_alone);
+    EXPECT_LT(dem_alone, 1e-2); // the scheme's own drift at a tenth of the stable step
+  }
   for (const auto type : {BridgingConstraint::weak, BridgingConstraint::strong})
     {
       auto c = make_cylinder(type, true);
@@ -353,19 +389,20 @@ TEST(HybridCylinder3D, EnergyIsConservedWithoutDamping)
       c.dem->set_time_step(0.1 * c.dem->stable_time_step());
       c.dem->reset_energy_accounting();
       const double e0 = zone.total_energy();
-      ASSERT_GT(e0, 0.);
+      const double k0 = c.dem->energy().kinetic + c.far.solid->kinetic_energy(); // weighted, as in E0
+      ASSERT_GT(k0, 0.);
       double max_dev = 0.;
       for (int k = 0; k < n; ++k)
         {
           zone.step();
-          if (k % 200 == 199)
-            max_dev = std::max(max_dev, std::abs(zone.total_energy() + zone.dissipated_energy() - e0) / e0);
+          if (k % every == every - 1)
+            max_dev = std::max(max_dev, std::abs(zone.total_energy() + zone.dissipated_energy() - e0) / k0);
         }
-      std::printf("%s: %zu overlap particles, %zu multipliers (%zu dependent dropped), max |E - E0|/E0 = %.3g "
-                  "over %d steps\n",
+      std::printf("%s: %zu overlap particles, %zu multipliers (%zu dependent dropped), K0/E0 = %.3g, "
+                  "max |E - E0| / K0 = %.3g over %d steps (cylinder alone %.3g)\n",
                   type == BridgingConstraint::weak ? "weak" : "strong", zone.n_overlap_particles(),
-                  zone.n_multipliers(), zone.n_redundant_multipliers(), max_dev, n);
-      EXPECT_LT(max_dev, 1e-4);
+                  zone.n_multipliers(), zone.n_redundant_multipliers(), k0 / e0, max_dev, n, dem_alone);
+      EXPECT_LT(max_dev, 2. * dem_alone);
       EXPECT_LT(zone.velocity_mismatch(), 1e-10);
       EXPECT_LT(zone.displacement_mismatch(), 1e-10);
     }

@@ -316,15 +316,109 @@ TYPED_TEST(AssemblyTest, CriticalStepAgainstMeasuredStabilityLimit)
   EXPECT_LE(s_star, 2.);
 }
 
-// Contact dashpots shrink the stable step of the explicit scheme from 2/omega
-// to 2/omega (sqrt(1 + zeta^2) - zeta).  Two equal particles in contact with
-// Normal viscous damping = 1: each sees c = 2 sqrt(m/2 K_n), zeta =
-// c/(2 sqrt(m K_n)) = sqrt(1/2), so dt = 0.8 (sqrt(3/2) - sqrt(1/2)) sqrt(m/K_n)
-// (0.41 sqrt(m/K_n), below the pair's damped bound 0.59; the undamped 0.8 is
-// above it, and a genesis with this damping blew up).  Colliding, the pair
-// (critically damped in its relative motion) then comes to rest, never faster
-// than it came.
+// Contact dashpots shrink the stable step of the explicit scheme, measured.
+// A bonded pair with a prestressed point contact (centres 1.99 r: the
+// contact stays closed), relaxed to rest, then its normal mode excited
+// alone (velocities along the axis, +-1e-3 m/s: amplitudes ~1e-10 m against
+// a 7e-6 m overlap, so the contact never opens).  Relative coordinate:
+// (m/2) u'' = -(k_b + k_c) u - c u' with c = 2 beta sqrt((m/2) k_c) (the
+// force loop's dashpot), so omega^2 = 2 (k_b + k_c)/m and
+// zeta = beta sqrt(k_c / (k_b + k_c)).  The scheme evaluates the dashpot
+// with the half-step velocity v_{n+1/2} (velocity Verlet: the force at
+// x_{n+1} sees the velocity of the first half kick), i.e. the central
+// difference with lagged velocity, x_{n+2} - (2 - 2 zeta W - W^2) x_{n+1} +
+// (1 - 2 zeta W) x_n = 0 with W = omega dt; by the Jury criterion it is
+// stable iff W^2 + 4 zeta W < 4 (and zeta W < 1), i.e.
+//   dt* = (2/omega) (sqrt(1 + zeta^2) - zeta),
+// the undamped 2/omega times sqrt(1 + zeta^2) - zeta.  Measured by
+// bisection, as the test above does: the step is kept at dt_c =
+// critical_time_step() and the masses and inertias divided by s^2 (omega dt
+// grows as s, zeta unchanged, and the relaxed equilibrium is kept: the
+// forces do not change); unstable when the kinetic energy exceeds 1e6 times
+// its start within 20000 steps.  Two independent numbers: the measured limit
+// s* dt_c against the closed form dt* within 1 % (bisection to 0.2 %), for
+// Normal viscous damping 0 and 1; and the promise of critical_time_step(),
+// s* > 1, with and without dashpots.  Measured s* (closed form): 2D 1.5782
+// (1.5776) undamped, 1.3553 (1.3557) damped; 3D 1.8361 (1.8371), 1.5648
+// (1.5636).  With the force loop's dashpot coefficient halved (tried) the
+// damped 2D limit is 1.766 against 1.356: it fails.  (This replaces a check that
+// re-derived the code's own formula of the damped bound and compared the
+// two to 1e-12.)  Then: a prescribed step above the damped bound is refused;
+// and two particles colliding with Normal viscous damping = 1 (critically
+// damped in their relative motion) come to rest, never faster than they came.
 TYPED_TEST(AssemblyTest, ContactDashpotsShrinkTheStableStep)
+{
+  constexpr int dim = TypeParam::value;
+  const double  r   = 1e-3;
+  // the largest kinetic energy over the start's, at masses / s^2
+  auto run = [&](const double beta, const double s_factor, double *predicted, double *dt_c) {
+    typename BondedAssembly<dim>::Settings st;
+    st.thickness      = 0.01;
+    st.local_damping  = 0.7; // relaxation first
+    st.check_interval = 1000000000u;
+    Material m                 = test_material();
+    m.contact.normal_damping   = beta;
+    BondedAssembly<dim> a(st, {m});
+    Vector<dim>         x;
+    a.particles.add(x, r, m.density, st.thickness);
+    x[0] = 1.99 * r; // overlap 0.01 r
+    a.particles.add(x, r, m.density, st.thickness);
+    EXPECT_EQ(a.install_bonds(0.5), 1u);
+    for (int k = 0; k < 4000; ++k)
+      a.step();
+    a.set_local_damping(0.);
+    const double critical = a.critical_time_step();
+    const auto   kc       = contact_stiffness<dim>(m.contact, r, r, st.thickness).normal;
+    const auto   kb       = bond_geometry<dim>(m.bond, r, r, st.thickness).k_normal;
+    const double omega    = std::sqrt(2. * (kb + kc) / a.particles.mass[0]);
+    const double zeta     = beta * std::sqrt(kc / (kb + kc));
+    *predicted            = 2. / omega * (std::sqrt(1. + zeta * zeta) - zeta) / critical;
+    *dt_c                 = critical;
+    a.set_time_step(critical);
+    for (unsigned int i = 0; i < 2; ++i)
+      {
+        a.particles.mass[i] /= s_factor * s_factor;
+        a.particles.inertia[i] /= s_factor * s_factor;
+        a.particles.velocity[i]         = Vector<dim>();
+        a.particles.velocity[i][0]      = i == 0 ? -1e-3 : 1e-3;
+        a.particles.angular_velocity[i] = std::remove_reference_t<decltype(a.particles.angular_velocity[i])>();
+      }
+    const double k0      = a.energy().kinetic;
+    double       largest = 0.;
+    for (int k = 0; k < 20000 && largest < 1e6; ++k)
+      {
+        a.step();
+        largest = std::max(largest, a.energy().kinetic / k0);
+        if (!std::isfinite(largest))
+          largest = 1e300;
+      }
+    return largest;
+  };
+  double limit[2];
+  for (const double beta : {0., 1.})
+    {
+      double predicted = 0., dt_c = 0.;
+      EXPECT_LT(run(beta, 1., &predicted, &dt_c), 1e3);
+      double lo = 0.5, hi = 6.;
+      ASSERT_GE(run(beta, hi, &predicted, &dt_c), 1e6);
+      ASSERT_LT(run(beta, lo, &predicted, &dt_c), 1e6);
+      while (hi - lo > 0.002 * lo)
+        (run(beta, 0.5 * (lo + hi), &predicted, &dt_c) >= 1e6 ? hi : lo) = 0.5 * (lo + hi);
+      const double s_star = 0.5 * (lo + hi);
+      limit[beta > 0.] = s_star * dt_c;
+      std::printf("Normal viscous damping %.0f: measured limit s* = %.4f dt_c, closed form %.4f dt_c "
+                  "(dt_c = %.4g s)\n",
+                  beta, s_star, predicted, dt_c);
+      EXPECT_NEAR(s_star / predicted, 1., 0.01);
+      EXPECT_GT(s_star, 1.); // the promise of critical_time_step()
+    }
+  std::printf("damped / undamped limit %.4f\n", limit[1] / limit[0]);
+  EXPECT_LT(limit[1], limit[0]);
+}
+
+// Contact dashpots: a prescribed step above the damped bound is refused, and
+// a critically damped collision comes to rest (see the test above).
+TYPED_TEST(AssemblyTest, ContactDashpotsRefuseALargeStepAndDampACollision)
 {
   constexpr int dim = TypeParam::value;
   typename BondedAssembly<dim>::Settings s;
@@ -341,11 +435,8 @@ TYPED_TEST(AssemblyTest, ContactDashpotsShrinkTheStableStep)
   a.initialize();
   const auto   k    = contact_stiffness<dim>(m.contact, r, r, s.thickness);
   const double mass = a.particles.mass[0];
-  const double expected = 0.8 * (std::sqrt(1.5) - std::sqrt(0.5)) *
-                          std::min(std::sqrt(mass / std::max(k.normal, k.shear)),
-                                   std::sqrt(a.particles.inertia[0] / (k.shear * r * r)));
-  EXPECT_NEAR(a.stable_time_step(), expected, 1e-12 * expected);
-  // a prescribed step above the damped bound is refused
+  // refused: 0.8 sqrt(m/K_n) is above the pair's own limit, the closed form
+  // above with k_b = 0 and zeta = 1: (2/omega)(sqrt(2) - 1) = 0.586 sqrt(m/K_n)
   EXPECT_THROW(a.set_time_step(0.8 * std::sqrt(mass / k.normal)), dealii::ExceptionBase);
   a.particles.velocity[0][0] = 0.01;
   a.particles.velocity[1][0] = -0.01;

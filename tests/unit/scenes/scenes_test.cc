@@ -681,7 +681,12 @@ TEST(ElasticVerification, DemDiskAgainstHondros)
   // Target missed: PHYSICS.md 5.5 expects +-5-10 % of the local stress;
   // 10 % of |sigma_yy| = 4.1 sigma0 at rho = 0.5 is 0.41, and seed 1 (this
   // test) reaches 0.428 on the loaded diameter (sigma_yy 14 % too compressive
-  // at rho = 0.15; 11 % at the centre, where the seed mean is +5 %).
+  // at rho = 0.15; 11 % at the centre, where the seed mean is +5 %).  That
+  // +5 % is settled in docs/tradeoff.md (centre circles of R/4, 3 packings
+  // per resolution): bonds only it is a discretisation error (+5.1 % at
+  // D/d <= 50, +0.7 +- 0.7 % at D/d = 100); the contacts add a bimodular
+  // part that resolution does not remove (+1.8 % sigma_yy, -5.0 % sigma_xx
+  // at D/d = 100).
   EXPECT_LT(r.max_error_loaded, 0.225 + 2. * 0.119);
   EXPECT_LT(r.max_error_horizontal, 0.191 + 2. * 0.097);
   // the centre: transverse tension and axial compression of the right size
