@@ -68,7 +68,8 @@ def configuration(quick):
                     dampings=[], platens=False, hondros=False, presets=False, disk=0.025)
     return dict(seeds=[1, 2, 3], base_nd=37.6, resolutions=[20, 35, 50, 70, 100], presets=True,
                 rates=[100, 250, 500, 1000, 2000], safeties=[0.3, 0.5, 0.8, 0.95],
-                dampings=[0, 0.2, 0.5, 0.7, 0.9], platens=True, hondros=True, hondros_only=[100], disk=D)
+                dampings=[0, 0.2, 0.5, 0.7, 0.9], platens=True, hondros=True, hondros_only=[100], disk=D,
+                dims=dict(disk=0.02, resolutions=[15, 20]))
 
 
 class Job:
@@ -126,6 +127,25 @@ def jobs_of(cfg, src, out):
             J.append(Job(f"uts_{nd}_s{seed}", os.path.join(A, "direct_tension_2d.prm"),
                          QUIET + [f"Packing/Minimum radius={rmin_of(nd):.6g}", f"Packing/Seed={seed}"], "uts",
                          knob="resolution", value=nd, seed=seed, nd=nd, cost=0.7 * c))
+        if cfg.get("dims"):
+            # 2D plane stress against 3D with t = D/2, the same micro-parameters and particle size (each
+            # dimension's own porosity: the examples' 0.16 and 0.40), each against its own direct-tension
+            # UTS on a specimen of D/2 x D (x D/2 in 3D); generated in-run, no pairing across dimensions
+            g = cfg["dims"]
+            Dd = g["disk"]
+            for nd in g["resolutions"]:
+                rmin = Dd / (nd * (1. + RATIO))
+                common = QUIET + [f"Disk/Thickness={0.5 * Dd:g}", f"Packing/Minimum radius={rmin:.6g}",
+                                  f"Packing/Seed={seed}", f"Platens/Speed={V0:g}"]
+                for dim in (2, 3):
+                    c = (nd / 37.6) ** 3 * (0.3 if dim == 2 else 0.3 * nd)
+                    J.append(Job(f"dim{dim}_bts_{nd}_s{seed}", os.path.join(A, f"brazilian_{dim}d.prm"),
+                                 common + [f"Disk/Diameter={Dd:g}"], "bts", knob=f"dim{dim}", value=nd, seed=seed,
+                                 nd=nd, cost=c))
+                    J.append(Job(f"dim{dim}_uts_{nd}_s{seed}", os.path.join(A, "direct_tension_2d.prm"),
+                                 common + [f"Dimension={dim}", f"Specimen/Width={0.5 * Dd:g}", f"Specimen/Height={Dd:g}"]
+                                 + ([] if dim == 2 else ["Packing/Porosity=0.40"]),
+                                 "uts", knob=f"dim{dim}", value=nd, seed=seed, nd=nd, cost=0.5 * c))
         if cfg["hondros"]:
             for nd in nds:
                 for ec in ("50e9", "1e6"):
@@ -304,7 +324,7 @@ def analyse(cfg, runs):
     keys = []
     for r in bts:
         k = (r["knob"], r["value"])
-        if r["knob"] not in ("reference", "resolution") and k not in keys:
+        if r["knob"] not in ("reference", "resolution", "dim2", "dim3") and k not in keys:
             keys.append(k)
     for knob, value in keys:
         e_s, e_u, e_c, agree, cpu, mem, tr, nval, nall = [], [], [], 0, [], [], [], 0, 0
@@ -363,7 +383,27 @@ def analyse(cfg, runs):
                     bias_yy=mean_sd([r.get("bias_yy") for r in v]), bias_xx=mean_sd([r.get("bias_xx") for r in v]),
                     cpu_s=mean_sd([r["cpu_s"] for r in v]))
                for k, v in sorted(hond.items(), key=lambda kv: (kv[0][0], kv[0][1]))]
-    return ref_stats, rows, resolution, hondros
+    dims = []
+    if cfg.get("dims"):
+        Dd = cfg["dims"]["disk"]
+        for nd in cfg["dims"]["resolutions"]:
+            for dim in (2, 3):
+                sel = [r for r in runs if r["knob"] == f"dim{dim}" and r["value"] == nd]
+                b = [r for r in sel if r["kind"] == "bts" and r.get("valid") and r.get("sigma_B")]
+                u = [r for r in sel if r["kind"] == "uts" and r.get("valid") and r.get("uts")]
+                uts, E = mean_sd([r["uts"] for r in u]), mean_sd([r["E"] for r in u])
+                dims.append(dict(dim=dim, nd=nd, n=mean_sd([r["n"] for r in b])[0],
+                                 n_valid=len(b), n_runs=len([r for r in sel if r["kind"] == "bts"]),
+                                 sigma_B=mean_sd([r["sigma_B"] for r in b]), uts=uts, E=E,
+                                 sigma_B_over_uts=(mean_sd([r["sigma_B"] / uts[0] for r in b]) if uts[0] else (None, None)),
+                                 strain_over_uts_strain=(mean_sd([r["u_peak"] / Dd / (uts[0] / E[0]) for r in b])
+                                                         if uts[0] and E[0] else (None, None)),
+                                 centre=mean_sd([r["centre"] for r in b]), transits=mean_sd([r["transits"] for r in b]),
+                                 scenarios=[r["scenario"] for r in b],
+                                 cpu_s=mean_sd([r["cpu_s"] for r in sel if r["kind"] == "bts"]),
+                                 uts_cpu_s=mean_sd([r["cpu_s"] for r in sel if r["kind"] == "uts"]),
+                                 max_rss_MiB=mean_sd([r["max_rss_MiB"] for r in sel if r["kind"] == "bts"])))
+    return ref_stats, rows, resolution, hondros, dims
 
 
 def order(xs, ys):
@@ -412,6 +452,40 @@ def centre_bias_text(hondros):
                      + ": the contacts stiffen compression only, so the packing is bimodular and the isotropic "
                      "elastic solution is not its solution; resolution does not remove this part.")
     return " ".join(parts)
+
+
+def cost3d_text(dims, missing):
+    """The forecast CPU time of the 3D runs not made, from the measured ones (power law in D/d50)."""
+    m = [(x["nd"], x["cpu_s"][0]) for x in dims or [] if x["dim"] == 3 and x["n_valid"] and x["cpu_s"][0]]
+    if not m or not missing:
+        return ""
+    p = order([x[0] for x in m], [x[1] for x in m]) if len(m) > 1 else None
+    p = p if p else 4.
+    nd0, c0 = m[-1]
+    return (f" (the measured 3D CPU time grows as (D/d̄)^{p:.1f}, which forecasts "
+            + ", ".join(f"{c0 * (nd / nd0) ** p / 60:.0f} min at {nd}" for nd in missing) + " of one core per run)")
+
+
+def dims_text(dims):
+    """Plain reading of the 2D against 3D table: sigma_B/UTS difference against the two scatters,
+    the CPU ratio, and whether the scenarios agree."""
+    out = []
+    for nd in sorted({x["nd"] for x in dims}):
+        a = next((x for x in dims if x["nd"] == nd and x["dim"] == 2), None)
+        b = next((x for x in dims if x["nd"] == nd and x["dim"] == 3), None)
+        if not (a and b) or None in (a["sigma_B_over_uts"][0], b["sigma_B_over_uts"][0]):
+            continue
+        d = b["sigma_B_over_uts"][0] - a["sigma_B_over_uts"][0]
+        se = math.sqrt(a["sigma_B_over_uts"][1] ** 2 / max(a["n_valid"], 1) + b["sigma_B_over_uts"][1] ** 2 / max(b["n_valid"], 1))
+        ratio = b["cpu_s"][0] / a["cpu_s"][0] if a["cpu_s"][0] and b["cpu_s"][0] else None
+        sa, sb = set(a["scenarios"]), set(b["scenarios"])
+        out.append(f"At D/d̄ = {nd}: σ_B/UTS is {b['sigma_B_over_uts'][0]:.3f} in 3D and {a['sigma_B_over_uts'][0]:.3f} "
+                   f"in 2D, a difference of {d:+.3f} against a standard error of {se:.3f} of the difference "
+                   + ("(within two standard errors: the plane model answers the strength question here)" if abs(d) < 2 * se
+                      else "(beyond two standard errors: the plane model does not give the 3D strength ratio)")
+                   + (f"; 3D costs {ratio:.0f}× the CPU time of 2D" if ratio else "")
+                   + ("; the scenarios agree" if sa == sb else f"; scenarios 2D {sorted(sa)}, 3D {sorted(sb)}") + ".")
+    return " ".join(out)
 
 
 def pm(ms, scale=1., digits=2, unit=""):
@@ -466,7 +540,7 @@ def report(cfg, runs, analysis, report_dir, figdir_rel, cmd, version, wall, src,
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    ref_stats, rows, resolution, hondros = analysis
+    ref_stats, rows, resolution, hondros, dims = analysis
     figdir = os.path.join(report_dir, figdir_rel)
     os.makedirs(figdir, exist_ok=True)
     bands = presets_band(rows, ref_stats)
@@ -589,6 +663,29 @@ def report(cfg, runs, analysis, report_dir, figdir_rel, cmd, version, wall, src,
         L += ["The centre biases are the signed errors of the centre circle's stresses against the Hondros average "
               "over the same circle (positive σ_yy bias: more compressive; negative σ_xx bias: less tensile), "
               "mean ± sd over the packings. " + centre_bias_text(hondros), ""]
+    if dims:
+        Dd = cfg["dims"]["disk"]
+        L += ["## 2D plane stress against 3D (t = D/2)", "",
+              f"`apps/brazilian_2d.prm` and `apps/brazilian_3d.prm` at D = {Dd * 1e3:g} mm, t = D/2, the same "
+              "micro-parameters and particle size (so the same D/d̄), each dimension at its example's porosity "
+              "(0.16 disks, 0.40 spheres) and generated in the run (3 seeds, not paired across dimensions). The "
+              "bonded packing is another material in 2D and 3D (different E and UTS for the same bonds), so each is "
+              "read against its own direct-tension UTS and E (`apps/direct_tension_2d.prm`, a D/2 × D specimen, "
+              "D/2 deep in 3D, same seeds): σ_B/UTS is the number a user compares with a laboratory BTS/UTS.", "",
+              "| model | D/d̄ | particles | valid | σ_B (MPa) | UTS (MPa) | E (GPa) | σ_B/UTS | ε_peak/(UTS/E) | "
+              "centre stress | transits | scenarios | CPU (s) | UTS CPU (s) | memory (MiB) |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+        for x in dims:
+            sc = {}
+            for q in x["scenarios"]:
+                sc[q] = sc.get(q, 0) + 1
+            L.append(f"| {x['dim']}D | {x['nd']} | {x['n'] or 0:.0f} | {x['n_valid']}/{x['n_runs']} | "
+                     f"{pm(x['sigma_B'], 1e6)} | {pm(x['uts'], 1e6)} | {pm(x['E'], 1e9, 1)} | "
+                     f"{pm(x['sigma_B_over_uts'], 1, 3)} | {pm(x['strain_over_uts_strain'], 1, 2)} | "
+                     f"{pm(x['centre'], 1, 3)} | {pm(x['transits'], 1, 0)} | "
+                     f"{', '.join(f'{k} {v}' for k, v in sorted(sc.items()))} | {pm(x['cpu_s'], 1, 0)} | "
+                     f"{pm(x['uts_cpu_s'], 1, 0)} | {pm(x['max_rss_MiB'], 1, 0)} |")
+        L += ["", dims_text(dims), ""]
     L += ["## The presets (`Accuracy`)", "",
           "`set Accuracy = draft | standard | fine` at the top of a Brazilian scene file (default `custom`: the "
           "entries as written) multiplies `Platens/Speed` and sets `DEM/Time step safety factor`; an entry "
@@ -607,13 +704,16 @@ def report(cfg, runs, analysis, report_dir, figdir_rel, cmd, version, wall, src,
             L.append(f"| {name} | {b['speed_factor']} | {b['safety']} | {pct(b['band_sigma_B'])} | "
                      f"{pct(b.get('mean_err_sigma_B'))} | {b['cpu_s'] or 0:.1f} | {b['cost']:.3f} |")
     L += advice(rows, resolution, ref_stats, bands, conv)
-    L += ["", "Not run by this version: 3D (resolution {15, 20, 30, 45}, 2D plane stress against 3D with "
-          "t = D/2), the hybrid disk's knobs (region size, overlap width, far-field refinement, strong or weak "
+    done3d = sorted({x["nd"] for x in dims if x["n_valid"]}) if dims else []
+    missing3d = [nd for nd in (15, 20, 30, 45) if nd not in done3d]
+    L += ["", "Not run by this version: "
+          + (f"3D at D/d̄ = {', '.join(str(nd) for nd in missing3d)}{cost3d_text(dims, missing3d)}, " if missing3d else "")
+          + "the hybrid disk's knobs (region size, overlap width, far-field refinement, strong or weak "
           "constraints), and resolution at recalibrated moduli (E is reported, not held).", ""]
     with open(os.path.join(report_dir, "tradeoff.md" if figdir_rel == "tradeoff" else "README.md"), "w") as f:
         f.write("\n".join(L) + "\n")
     data = dict(command=cmd, version=version, quick=quick, runs_directory=os.path.abspath(OUT), wall_s=wall,
-                reference=ref_stats, knobs=rows, resolution=resolution, hondros=hondros, presets=bands,
+                reference=ref_stats, knobs=rows, resolution=resolution, hondros=hondros, dims=dims, presets=bands,
                 orders=conv, runs=runs)
     with open(os.path.join(figdir, "tradeoff.json"), "w") as f:
         json.dump(data, f, indent=1)
@@ -673,15 +773,25 @@ def main():
     os.makedirs(out, exist_ok=True)
     jobs = jobs_of(cfg, src, out)
     t0 = time.time()
-    # provenance of the runs: the command and binary that made them; --report-only reports those
-    # (with a note that the report was rebuilt), not its own command line
+    # provenance of the runs: every invocation that ran processes here, with its binary's version;
+    # --report-only reports those (with a note that the report was rebuilt), not its own command line
     made_by = os.path.join(out, "made_by.json")
-    if a.report_only and os.path.exists(made_by):
+    calls = []
+    if os.path.exists(made_by):
         m = json.load(open(made_by))
-        cmd, version = m["command"] + " (report rebuilt with --report-only)", m["version"]
-    elif not a.report_only:
+        calls = m.get("invocations", [m] if "command" in m else [])
+    if not a.report_only:
+        calls.append(dict(command=cmd, version=version))
         with open(made_by, "w") as f:
-            json.dump(dict(command=cmd, version=version), f)
+            json.dump(dict(invocations=calls), f, indent=1)
+    if calls:
+        cmd = calls[-1]["command"] + (" (report rebuilt with --report-only)" if a.report_only else "")
+        seen, earlier = {(calls[-1]["command"], calls[-1]["version"])}, []
+        for c in reversed(calls[:-1]):
+            if (c["command"], c["version"]) not in seen:
+                seen.add((c["command"], c["version"]))
+                earlier.append(f"; earlier runs by `{c['command']}` (carneiro {c['version']})")
+        version = calls[-1]["version"] + "".join(earlier)
     if a.report_only:
         results = {}
         for j in jobs:
