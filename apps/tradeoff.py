@@ -17,6 +17,10 @@ the seed-to-seed scatter of the reference itself.  Knobs:
               (each resolution's direct-tension UTS and E on specimens of 25 x 50 mm)
   platens     rigid flat against FE flat (steel) of the same geometry
   presets     the combined settings of `General/Accuracy` (draft, standard, fine)
+  hybrid      apps/brazilian_hybrid_2d.prm on the same packings: band and zone size, overlap width,
+              far-field refinements, weak constraints (paired with the all-particle run)
+  dimension   2D plane stress against 3D (t = D/2) at D = 20 mm, D/d50 15 and 20, each against its own
+              direct-tension UTS
 and the elastic verification (`apps/hondros_dem_2d.prm`, measurement circles of R/4 at every
 resolution and at D/d50 = 100, with contacts and a bonds-only control E_c = 1 MPa) for the Hondros
 error.
@@ -37,6 +41,7 @@ import csv
 import json
 import math
 import os
+import re
 import shlex
 import subprocess
 import sys
@@ -52,6 +57,15 @@ QUIET = ["Output/Write VTU=false", "Output/Plots=false", "Output/Quiet=true"]
 
 # The presets (General/Accuracy): platen speed as a multiple of Platens/Speed, time-step safety.
 # standard is the example's setting; fine is the converged reference of the numerical knobs.
+# The hybrid disk's knobs around apps/brazilian_hybrid_2d.prm (band 30 mm, zones 14 mm, overlap 4 mm,
+# 3 far-field refinements, strong constraints), one at a time
+HYBRID_KNOBS = [("default", []),
+                ("band 20 mm", ["DEM region/Band width=0.02"]), ("band 40 mm", ["DEM region/Band width=0.04"]),
+                ("zone 10 mm", ["DEM region/Zone radius=0.01"]),
+                ("overlap 8 mm", ["DEM region/Overlap width=0.008"]),
+                ("refinements 4", ["Far field/Mesh refinements=4"]), ("refinements 5", ["Far field/Mesh refinements=5"]),
+                ("weak", ["Far field/Constraint=weak"])]
+
 PRESETS = {"draft": dict(speed_factor=2.0, safety=0.95),
            "standard": dict(speed_factor=1.0, safety=0.8),
            "fine": dict(speed_factor=0.25, safety=0.5)}
@@ -69,7 +83,7 @@ def configuration(quick):
     return dict(seeds=[1, 2, 3], base_nd=37.6, resolutions=[20, 35, 50, 70, 100], presets=True,
                 rates=[100, 250, 500, 1000, 2000], safeties=[0.3, 0.5, 0.8, 0.95],
                 dampings=[0, 0.2, 0.5, 0.7, 0.9], platens=True, hondros=True, hondros_only=[100], disk=D,
-                dims=dict(disk=0.02, resolutions=[15, 20]))
+                dims=dict(disk=0.02, resolutions=[15, 20]), hybrid=True)
 
 
 class Job:
@@ -127,6 +141,14 @@ def jobs_of(cfg, src, out):
             J.append(Job(f"uts_{nd}_s{seed}", os.path.join(A, "direct_tension_2d.prm"),
                          QUIET + [f"Packing/Minimum radius={rmin_of(nd):.6g}", f"Packing/Seed={seed}"], "uts",
                          knob="resolution", value=nd, seed=seed, nd=nd, cost=0.7 * c))
+        if cfg.get("hybrid"):
+            # the hybrid disk (apps/brazilian_hybrid_2d.prm: DEM band + zones, FE far field) on the same
+            # packings at the standard numerical settings; paired against the all-particle run of the same
+            # packing and settings (rate_500) and, as every knob, against the fine reference
+            for value, extra in HYBRID_KNOBS:
+                J.append(Job(f"hybrid_{value.replace(' ', '_')}_s{seed}", os.path.join(A, "brazilian_hybrid_2d.prm"),
+                             brazilian_sets(cfg, b, seed, out, extra=extra), "bts", knob="hybrid", value=value,
+                             seed=seed, nd=b, after=packs[(b, seed)], cost=1.))
         if cfg.get("dims"):
             # 2D plane stress against 3D with t = D/2, the same micro-parameters and particle size (each
             # dimension's own porosity: the examples' 0.16 and 0.40), each against its own direct-tension
@@ -266,6 +288,21 @@ def centre_bias(d):
     return {}
 
 
+def failure_of(d):
+    """Why a run wrote no summary, in short: the damage watch's required band width, or the start of
+    the program's failure message (process.log)."""
+    f = os.path.join(d, "process.log")
+    if not os.path.exists(f):
+        return None
+    msg = next((line.strip() for line in open(f, errors="replace") if line.startswith("carneiro: the run failed:")), None)
+    if not msg:
+        return None
+    m = re.search(r"Widen 'DEM region/Band width' to at least ([0-9.e+-]+) m", msg)
+    if m:
+        return f"damage in the overlap: band ≥ {1e3 * float(m.group(1)):.1f} mm needed"
+    return msg[len("carneiro: the run failed:"):].strip()[:80]
+
+
 def collect(jobs, out, results):
     runs = []
     for j in jobs:
@@ -276,6 +313,8 @@ def collect(jobs, out, results):
             s = json.load(open(os.path.join(d, "summary.json")))
         r = dict(name=j.name, kind=j.kind, knob=j.knob, value=j.value, seed=j.seed, nd=j.nd, dir=d,
                  exit_code=m.get("exit_code"), cpu_s=m.get("cpu_s"), max_rss_MiB=m.get("max_rss_MiB"))
+        if not s:
+            r["failure"] = failure_of(d)
         if s and j.kind == "bts":
             P, Dm, t = num(s, "peak_load_N"), num(s, "diameter_m"), num(s, "thickness_m")
             c = centre_ratio_at_half_peak(d, P, t)
@@ -283,7 +322,10 @@ def collect(jobs, out, results):
                      u_peak=num(s, "platen_displacement_at_peak_m"), scenario=s.get("failure_scenario"),
                      transits=num(s, "peak_time_over_wave_transit_time"), n=s.get("n_particles"),
                      centre=(c[0] / (2 * c[1] / (math.pi * Dm * t)) if c and Dm and t else None),
-                     energy_error=num(s, "energy_balance_error"), steps=s.get("steps"))
+                     energy_error=num(s, "energy_balance_error"), steps=s.get("steps"),
+                     dem_particles=s.get("hybrid_kept_particles"), whole=s.get("hybrid_particles_of_the_whole_disk"),
+                     overlap_events=s.get("hybrid_overlap_damage_events_before_peak"),
+                     stop_reason=s.get("stop_reason"), reasons=s.get("validity_reasons"))
         elif s and j.kind == "uts":
             r.update(valid=s.get("valid") is True, uts=num(s, "peak_stress_Pa"), E=num(s, "youngs_modulus_Pa"),
                      n=s.get("n_particles"))
@@ -454,6 +496,71 @@ def centre_bias_text(hondros):
     return " ".join(parts)
 
 
+def hybrid_section(runs):
+    """The hybrid disk's knobs, each run paired with the all-particle run of the same packing at the same
+    numerical settings (rate_500: the standard rate, safety 0.8, damping 0.7)."""
+    hyb = [r for r in runs if r["kind"] == "bts" and r["knob"] == "hybrid"]
+    if not hyb:
+        return []
+    base = {r["seed"]: r for r in runs if r["kind"] == "bts" and r["knob"] == "rate" and r["value"] == 500}
+    L = ["## The hybrid disk", "",
+         "`apps/brazilian_hybrid_2d.prm` (particles in a 30 mm band along the loaded diameter and 14 mm zones "
+         "under the platens, a 4 mm overlap, an FE far field with 3 refinements, strong constraints; the damage "
+         "watch on) on the same packings, one knob at a time. Errors are paired with the all-particle disk of the "
+         "same packing at the same numerical settings (the rate-500 row above), so they are the hybrid's own; "
+         "CPU is the whole process, against that all-particle run.", "",
+         "| setting | valid | DEM particles / all | σ_B error (mean, max) | signed σ_B error | u_peak error | "
+         "scenario = all-particle | overlap events before P_f | CPU (s) | CPU / all-particle | not valid because |",
+         "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for value, _ in HYBRID_KNOBS:
+        rr = [r for r in hyb if r["value"] == value]
+        if not rr:
+            continue
+        e, eu, agree, frac, ratio, why, ov = [], [], 0, [], [], [], []
+        if value == HYBRID_KNOBS[0][0]:
+            summary = []
+        for r in rr:
+            x = base.get(r["seed"])
+            if r.get("dem_particles") and r.get("whole"):
+                frac.append(r["dem_particles"] / r["whole"])
+            if r.get("cpu_s") and x and x.get("cpu_s"):
+                ratio.append(r["cpu_s"] / x["cpu_s"])
+            if r.get("overlap_events") is not None:
+                ov.append(r["overlap_events"])
+            if not (r.get("valid") and r.get("sigma_B")):
+                why.append("; ".join(r.get("reasons") or []) or r.get("failure") or r.get("stop_reason")
+                           or f"exit {r.get('exit_code')}")
+                continue
+            if x and x.get("valid") and x.get("sigma_B"):
+                e.append(r["sigma_B"] / x["sigma_B"] - 1.)
+                if r.get("u_peak") and x.get("u_peak"):
+                    eu.append(r["u_peak"] / x["u_peak"] - 1.)
+                agree += r["scenario"] == x["scenario"]
+        nv = len(rr) - len(why)
+        summary.append((value, nv, len(rr), mean_sd(ratio)[0], mean_sd([abs(v) for v in e])[0],
+                        max((abs(v) for v in e), default=None)))
+        L.append(f"| {value} | {nv}/{len(rr)} | {pm(mean_sd(frac), 1, 2)} | "
+                 f"{pct(mean_sd([abs(v) for v in e])[0])}, {pct(max((abs(v) for v in e), default=None))} | "
+                 f"{pct(mean_sd(e)[0])} | {pct(mean_sd([abs(v) for v in eu])[0])} | {agree}/{len(e)} | "
+                 f"{'/'.join(str(v) for v in ov) or 'n/a'} | {pm(mean_sd([r['cpu_s'] for r in rr]), 1, 1)} | "
+                 f"{pm(mean_sd(ratio), 1, 2)} | {'; '.join(why) or '—'} |")
+    ok = [x for x in summary if x[1] == x[2] and x[3] is not None and x[4] is not None]
+    if ok:
+        best = min(ok, key=lambda x: x[3])
+        L += ["", f"Every run valid: {', '.join(x[0] for x in ok)}. The cheapest of them is **{best[0]}** at "
+              f"{best[3]:.2f}× the all-particle CPU time, with a σ_B error of {pct(best[4])} (max {pct(best[5])})"
+              + (" — at this size the far field does not pay for itself: the DEM region is most of the disk, "
+                 "and the coupling costs more than the particles it saves." if best[3] >= 1. else ".")]
+    bad = [x[0] for x in summary if x[1] < x[2]]
+    if bad:
+        L += ["", "Settings with runs that were not valid: " + ", ".join(bad) + ". A run the damage watch stopped "
+              "(`Far field/Stop on damage`: a bond softened or broke in the overlap before the failure) gives no "
+              "result; the watch names the band width that packing would have needed. The valid runs' errors are "
+              "small because a valid hybrid run is one whose damage stayed in the particles: the price of the "
+              "hybrid disk here is the runs it refuses, not its error."]
+    return L + [""]
+
+
 def cost3d_text(dims, missing):
     """The forecast CPU time of the 3D runs not made, from the measured ones (power law in D/d50)."""
     m = [(x["nd"], x["cpu_s"][0]) for x in dims or [] if x["dim"] == 3 and x["n_valid"] and x["cpu_s"][0]]
@@ -481,8 +588,9 @@ def dims_text(dims):
         sa, sb = set(a["scenarios"]), set(b["scenarios"])
         out.append(f"At D/d̄ = {nd}: σ_B/UTS is {b['sigma_B_over_uts'][0]:.3f} in 3D and {a['sigma_B_over_uts'][0]:.3f} "
                    f"in 2D, a difference of {d:+.3f} against a standard error of {se:.3f} of the difference "
-                   + ("(within two standard errors: the plane model answers the strength question here)" if abs(d) < 2 * se
-                      else "(beyond two standard errors: the plane model does not give the 3D strength ratio)")
+                   + (f"(within two standard errors, ±{2 * se:.3f}: no difference that {min(a['n_valid'], b['n_valid'])} "
+                      "packings can resolve)" if abs(d) < 2 * se
+                      else "(beyond two standard errors: at this resolution the plane model does not give the 3D strength ratio)")
                    + (f"; 3D costs {ratio:.0f}× the CPU time of 2D" if ratio else "")
                    + ("; the scenarios agree" if sa == sb else f"; scenarios 2D {sorted(sa)}, 3D {sorted(sb)}") + ".")
     return " ".join(out)
@@ -585,7 +693,8 @@ def report(cfg, runs, analysis, report_dir, figdir_rel, cmd, version, wall, src,
              if conv.get("rate") is not None else "n/a") + "."]
     # Pareto plot
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    marks = {"rate": "o", "safety": "s", "damping": "^", "preset": "*", "platens": "D", "resolution": "v"}
+    marks = {"rate": "o", "safety": "s", "damping": "^", "preset": "*", "platens": "D", "hybrid": "P",
+             "resolution": "v"}
     floor = (ref_stats["scatter"] or 1e-3) * 0.01
     for knob in marks:
         xs = [r["cpu_s"][0] for r in rows if r["knob"] == knob and r["err_sigma_B"][0] is not None]
@@ -663,6 +772,12 @@ def report(cfg, runs, analysis, report_dir, figdir_rel, cmd, version, wall, src,
         L += ["The centre biases are the signed errors of the centre circle's stresses against the Hondros average "
               "over the same circle (positive σ_yy bias: more compressive; negative σ_xx bias: less tensile), "
               "mean ± sd over the packings. " + centre_bias_text(hondros), ""]
+    L += hybrid_section(runs)
+    if dims and resolution:
+        dims_ref = [(x["nd"], x["sigma_B_over_uts"][0], x["cpu_s"][0]) for x in resolution
+                    if x["sigma_B_over_uts"][0] and x["cpu_s"][0]]
+    else:
+        dims_ref = []
     if dims:
         Dd = cfg["dims"]["disk"]
         L += ["## 2D plane stress against 3D (t = D/2)", "",
@@ -686,6 +801,9 @@ def report(cfg, runs, analysis, report_dir, figdir_rel, cmd, version, wall, src,
                      f"{', '.join(f'{k} {v}' for k, v in sorted(sc.items()))} | {pm(x['cpu_s'], 1, 0)} | "
                      f"{pm(x['uts_cpu_s'], 1, 0)} | {pm(x['max_rss_MiB'], 1, 0)} |")
         L += ["", dims_text(dims), ""]
+        if dims_ref:
+            L += ["For comparison, the 2D resolution series above (D = 50 mm) gives σ_B/UTS " + ", ".join(
+                f"{q:.2f} at D/d̄ = {nd:g} ({c:.0f} s)" for nd, q, c in dims_ref) + ".", ""]
     L += ["## The presets (`Accuracy`)", "",
           "`set Accuracy = draft | standard | fine` at the top of a Brazilian scene file (default `custom`: the "
           "entries as written) multiplies `Platens/Speed` and sets `DEM/Time step safety factor`; an entry "
@@ -704,12 +822,16 @@ def report(cfg, runs, analysis, report_dir, figdir_rel, cmd, version, wall, src,
             L.append(f"| {name} | {b['speed_factor']} | {b['safety']} | {pct(b['band_sigma_B'])} | "
                      f"{pct(b.get('mean_err_sigma_B'))} | {b['cpu_s'] or 0:.1f} | {b['cost']:.3f} |")
     L += advice(rows, resolution, ref_stats, bands, conv)
+    L += advice_more(runs, dims, resolution)
     done3d = sorted({x["nd"] for x in dims if x["n_valid"]}) if dims else []
     missing3d = [nd for nd in (15, 20, 30, 45) if nd not in done3d]
     L += ["", "Not run by this version: "
           + (f"3D at D/d̄ = {', '.join(str(nd) for nd in missing3d)}{cost3d_text(dims, missing3d)}, " if missing3d else "")
-          + "the hybrid disk's knobs (region size, overlap width, far-field refinement, strong or weak "
-          "constraints), and resolution at recalibrated moduli (E is reported, not held).", ""]
+          + ("" if any(r["knob"] == "hybrid" and r.get("valid") for r in runs) else
+             "the hybrid disk's knobs (region size, overlap width, far-field refinement, strong or weak "
+             "constraints), ")
+          + "the hybrid disk at other sizes (its knobs are measured here at D/d̄ ≈ 37.6 only), "
+          "and resolution at recalibrated moduli (E is reported, not held).", ""]
     with open(os.path.join(report_dir, "tradeoff.md" if figdir_rel == "tradeoff" else "README.md"), "w") as f:
         f.write("\n".join(L) + "\n")
     data = dict(command=cmd, version=version, quick=quick, runs_directory=os.path.abspath(OUT), wall_s=wall,
@@ -748,6 +870,38 @@ def advice(rows, resolution, ref_stats, bands, conv):
         L.append(f"- **draft** costs {b['cost']:.2f} of `fine` ({1 / b['cost']:.1f}× cheaper) for a σ_B band of "
                  f"{pct(b['band_sigma_B'])}" + (" — within 10 %: offered." if b["band_sigma_B"] <= 0.10 else
                                                  " — above 10 %: not a usable draft."))
+    return L
+
+
+def advice_more(runs, dims, resolution):
+    """Advice bullets for the hybrid disk and the 2D/3D choice, from the same numbers as their sections."""
+    L = []
+    hyb = [r for r in runs if r["kind"] == "bts" and r["knob"] == "hybrid" and r["value"] == "default"]
+    base = {r["seed"]: r for r in runs if r["kind"] == "bts" and r["knob"] == "rate" and r["value"] == 500}
+    if hyb:
+        ok = [r for r in hyb if r.get("valid") and r.get("sigma_B")]
+        frac = mean_sd([r["dem_particles"] / r["whole"] for r in hyb if r.get("dem_particles") and r.get("whole")])[0]
+        ratio = mean_sd([r["cpu_s"] / base[r["seed"]]["cpu_s"] for r in hyb
+                         if r.get("cpu_s") and base.get(r["seed"], {}).get("cpu_s")])[0]
+        if frac is not None and ratio is not None:
+            L.append(f"- **hybrid disk:** at D/d̄ ≈ 37.6 the example's DEM region holds {frac:.2f} of the particles and the "
+                     f"run costs {ratio:.2f}× the all-particle one; the damage watch refused {len(hyb) - len(ok)} of "
+                     f"{len(hyb)} packings. At this size use the all-particle disk; the far field pays only on larger "
+                     "disks (issue 14's measurements).")
+    if dims and resolution:
+        d3 = [x for x in dims if x["dim"] == 3 and x["sigma_B_over_uts"][0] is not None]
+        d2 = [x for x in dims if x["dim"] == 2 and x["sigma_B_over_uts"][0] is not None]
+        fine2 = resolution[-1]
+        if d3 and d2 and fine2["sigma_B_over_uts"][0]:
+            L.append("- **2D or 3D:** at the same particle size (D/d̄ " + "/".join(str(x["nd"]) for x in d3) + ") the 3D "
+                     "cylinder gives σ_B/UTS " + "/".join(f"{x['sigma_B_over_uts'][0]:.2f}" for x in d3) + " and the 2D disk "
+                     + "/".join(f"{x['sigma_B_over_uts'][0]:.2f}" for x in d2) + f"; the 2D disk comes to "
+                     f"{fine2['sigma_B_over_uts'][0]:.2f} at D/d̄ = {fine2['nd']:g} ({fine2['cpu_s'][0]:.0f} s), the CPU time of "
+                     f"the 3D cylinder at D/d̄ = {d3[-1]['nd']} ({d3[-1]['cpu_s'][0]:.0f} s). A coarse plane model overstates "
+                     "the strength ratio. Whether the 3D ratio has converged by D/d̄ = "
+                     f"{d3[-1]['nd']} is not measured (it moved by "
+                     f"{d3[-1]['sigma_B_over_uts'][0] - d3[0]['sigma_B_over_uts'][0]:+.2f} from D/d̄ = {d3[0]['nd']}), so "
+                     "a fine 2D disk against a 3D cylinder at one resolution is not yet a settled comparison.")
     return L
 
 

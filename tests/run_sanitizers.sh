@@ -9,7 +9,7 @@
 #   SANITIZE_JOBS build jobs (default 1; the build runs under nice -n 10)
 #
 # Configures BUILD_DIR (Release, -O1 -g1 on our code: see CMakeLists.txt),
-# builds dem_tests, fem_tests and coupling_tests, runs each binary once with
+# builds dem_tests, fem_tests, coupling_tests and scenes_tests, runs each binary once with
 # the options below, and exits 1 if a test fails or a sanitizer reports
 # anything. Logs: BUILD_DIR/sanitizers/<binary>.log
 set -uo pipefail
@@ -23,7 +23,7 @@ export CCACHE_BASEDIR=$src CCACHE_NOHASHDIR=1
 
 t0=$(date +%s)
 cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCARNEIRO_SANITIZE=ON > /dev/null || exit 1
-nice -n 10 cmake --build "$build" -j"$jobs" --target dem_tests fem_tests coupling_tests || exit 1
+nice -n 10 cmake --build "$build" -j"$jobs" --target dem_tests fem_tests coupling_tests scenes_tests || exit 1
 t1=$(date +%s)
 
 # ASan: stop at the first error; leaks are checked (detect_leaks=1) because
@@ -44,7 +44,7 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 
 mkdir -p "$build/sanitizers"
 fail=0
-for t in dem_tests fem_tests coupling_tests; do
+for t in dem_tests fem_tests coupling_tests scenes_tests; do
   log=$build/sanitizers/$t.log
   s0=$(date +%s)
   (cd "$build" && "./$t" --gtest_filter="$filter" --gtest_brief=1) > "$log" 2>&1
