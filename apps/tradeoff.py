@@ -64,7 +64,9 @@ HYBRID_KNOBS = [("default", []),
                 ("zone 10 mm", ["DEM region/Zone radius=0.01"]),
                 ("overlap 8 mm", ["DEM region/Overlap width=0.008"]),
                 ("refinements 4", ["Far field/Mesh refinements=4"]), ("refinements 5", ["Far field/Mesh refinements=5"]),
-                ("weak", ["Far field/Constraint=weak"])]
+                ("weak", ["Far field/Constraint=weak"]),
+                ("automatic + growth", ["DEM region/Shape=automatic", "DEM region/Threshold=1.5",
+                                        "DEM region/Growth=true"])]
 
 PRESETS = {"draft": dict(speed_factor=2.0, safety=0.95),
            "standard": dict(speed_factor=1.0, safety=0.8),
@@ -873,6 +875,22 @@ def advice(rows, resolution, ref_stats, bands, conv):
     return L
 
 
+def growth_advice(runs, base):
+    """The automatic region with growth, against the all-particle runs of the same packings."""
+    g = [r for r in runs if r["kind"] == "bts" and r["knob"] == "hybrid" and r["value"] == "automatic + growth"
+         and r.get("valid") and r.get("sigma_B")]
+    e = [(r["seed"], r["sigma_B"] / base[r["seed"]]["sigma_B"] - 1.) for r in g
+         if base.get(r["seed"], {}).get("sigma_B")]
+    if not e:
+        return ""
+    worst = max(e, key=lambda x: abs(x[1]))
+    return (f" With the automatic region and growth all {len(e)} packings ran, with σ_B errors "
+            + ", ".join(f"{100 * v:+.1f} %" for _, v in e)
+            + (f": on packing {worst[0]} the growing disk reported a later, higher peak than the all-particle disk "
+               "of the same packing (after the same first peak and drop, its load path diverged)."
+               if abs(worst[1]) > 0.05 else ".") )
+
+
 def advice_more(runs, dims, resolution):
     """Advice bullets for the hybrid disk and the 2D/3D choice, from the same numbers as their sections."""
     L = []
@@ -886,8 +904,8 @@ def advice_more(runs, dims, resolution):
         if frac is not None and ratio is not None:
             L.append(f"- **hybrid disk:** at D/d̄ ≈ 37.6 the example's DEM region holds {frac:.2f} of the particles and the "
                      f"run costs {ratio:.2f}× the all-particle one; the damage watch refused {len(hyb) - len(ok)} of "
-                     f"{len(hyb)} packings. At this size use the all-particle disk; the far field pays only on larger "
-                     "disks (issue 14's measurements).")
+                     f"{len(hyb)} packings." + growth_advice(runs, base) + " At this size use the all-particle disk; "
+                     "the far field pays only on larger disks (issue 14's measurements).")
     if dims and resolution:
         d3 = [x for x in dims if x["dim"] == 3 and x["sigma_B_over_uts"][0] is not None]
         d2 = [x for x in dims if x["dim"] == 2 and x["sigma_B_over_uts"][0] is not None]

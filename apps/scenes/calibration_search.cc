@@ -475,6 +475,10 @@ namespace Scenes::Calibration
           }
 
           }
+        // the scatter moves with the parameters (UCS spreads more at other beta and tau_c/sigma_c):
+        // checked again where the search ended, so that a tolerance below the final scatter is
+        // refused as the first evaluation's would be
+        s.refuse_if(scatter_refusal(targets, m), m);
         s.outcome.status           = Outcome::calibrated;
         s.outcome.best             = p;
         s.outcome.best_measurement = m;

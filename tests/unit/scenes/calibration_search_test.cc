@@ -281,6 +281,45 @@ TEST(CalibrationSearch, ShearStrengthAtItsCapIsKeptNotRefused)
   EXPECT_LE(o.best[shear_strength], 40e6);
 }
 
+// The scatter moves with the parameters: a tolerance the first evaluation's scatter allows can be
+// below the scatter where the search ends, and is refused there too (it was checked at the first
+// evaluation only).  Synthetic: three seeds whose UCS spreads by +-0.6/(UCS/UTS) of the mean (sample
+// sd exactly that fraction), so 6.4 % at the start (UCS/UTS 9.4) and 10.5 % at the hidden set's 5.7;
+// the UCS tolerance 8 % lies between.
+TEST(CalibrationSearch, ScatterAboveTheToleranceWhereTheSearchEndsIsRefused)
+{
+  Model                 model;
+  const MicroParameters hidden  = {23e9, 1.8, 11e6, 35e6, 0.4};
+  Targets               targets = targets_of(model, hidden, 0.02);
+  targets[ucs].tolerance        = 0.08;
+  const auto spread = [](const Measurement &m) { return 0.6 / (m.mean[ucs] / m.mean[uts]); };
+  const Evaluator three_seeds = [&model, &spread](const MicroParameters &p, const std::string &, bool) {
+    Measurement one = model.measure(p), m;
+    m.ok            = true;
+    const double s  = spread(one);
+    for (std::size_t q = 0; q < n_properties; ++q)
+      {
+        const double v  = one.mean[q];
+        const double sq = q == ucs ? s : 0.;
+        m.per_seed[q]   = {v * (1. - sq), v, v * (1. + sq)};
+      }
+    m.finish();
+    return m;
+  };
+  EXPECT_LT(spread(model.measure(default_start())), 0.08); // the first evaluation passes
+  EXPECT_GT(spread(model.measure(hidden)), 0.08);          // where the targets are, it does not
+  Settings settings;
+  settings.max_optimiser_evaluations = 40;
+  const Outcome o = calibrate(targets, default_bounds(), default_start(), settings, three_seeds);
+  ASSERT_EQ(o.status, Outcome::refused) << o.reason;
+  EXPECT_NE(o.reason.find("UCS tolerance 8"), std::string::npos) << o.reason;
+  EXPECT_NE(o.reason.find("seed-to-seed scatter"), std::string::npos) << o.reason;
+  EXPECT_FALSE(o.validated);
+  // the closest values reported are where the search ended: within the tolerances of the targets
+  for (std::size_t p = 0; p < n_properties; ++p)
+    EXPECT_LE(std::abs(o.closest[p] / targets[p].value - 1.), targets[p].tolerance) << property_name(p);
+}
+
 TEST(CalibrationSearch, FailedRunStopsTheSearch)
 {
   const Evaluator failing = [](const MicroParameters &, const std::string &, bool) {
