@@ -2,7 +2,7 @@
 """Speed against accuracy, measured (issue 15): one knob at a time around the standard setting.
 
 usage: apps/tradeoff.py [--carneiro BUILD/carneiro] [--jobs N] [--output DIR] [--report DIR]
-                        [--quick] [--fresh]
+                        [--quick] [--fresh] [--report-only] [--dims-resolutions 15,20,30]
 
 Every Brazilian run is `apps/brazilian_2d.prm` (D = 50 mm, rigid flat platens, softening bonds) on
 a packing made once per (resolution, seed) by the packing scene and read from HDF5, so that the
@@ -932,12 +932,24 @@ def main():
     here = os.path.dirname(os.path.abspath(__file__))
     src = os.path.dirname(here)
     add_common_arguments(ap, src, "output/tradeoff")
+    ap.add_argument("--dims-resolutions", default=None, metavar="LIST",
+                    help="D/d50 values of the 2D-against-3D series, comma-separated (default 15,20; each 3D run "
+                         "costs about (D/d50)^3.8: 30 is about half an hour of one core, 45 about two hours)")
     ap.add_argument("--report-only", action="store_true",
                     help="run nothing: the report from the runs --output holds (missing runs count as not run)")
     a = ap.parse_args()
     version = check_common_arguments(a)
     cmd = " ".join(["python3", "apps/tradeoff.py"] + [shlex.quote(x) for x in sys.argv[1:]])
     cfg = configuration(a.quick)
+    if a.dims_resolutions:
+        try:
+            nds = [int(x) for x in a.dims_resolutions.split(",") if x.strip()]
+        except ValueError:
+            nds = []
+        if not nds or min(nds) < 5 or a.quick:
+            sys.exit(f"tradeoff.py: --dims-resolutions {a.dims_resolutions!r}: give integers >= 5 separated by commas "
+                     "(e.g. 15,20,30), and not with --quick")
+        cfg.setdefault("dims", dict(disk=0.02, resolutions=[]))["resolutions"] = sorted(set(nds))
     OUT = out = os.path.abspath(a.output)
     if a.fresh and os.path.isdir(out):
         import shutil
