@@ -47,7 +47,7 @@ namespace DEM
   };
 
   template <int dim>
-  BondGeometry
+  inline BondGeometry
   bond_geometry(const BondMaterial &material, const double radius_a, const double radius_b, const double thickness);
 
   /** State of one bond (what a checkpoint must keep). */
@@ -92,7 +92,7 @@ namespace DEM
    * A broken bond returns a zero response and stays broken.
    */
   template <int dim>
-  BondResponse<dim>
+  inline BondResponse<dim>
   evaluate_bond(const BondMaterial &        material,
                 const BondGeometry &        geometry,
                 const BondKinematics<dim> & kinematics,
@@ -115,7 +115,7 @@ namespace DEM
    * spin leave the state untouched, bit for bit.
    */
   template <int dim>
-  void
+  inline void
   rotate_bond_history(BondState<dim> &   state,
                       const Vector<dim> &old_normal,
                       const Vector<dim> &normal,
@@ -128,7 +128,7 @@ namespace DEM
   bond_tension(const BondMaterial &material, const BondGeometry &geometry, const BondState<dim> &state);
 
   /** Envelope tension T_env(w) >= 0 at opening w >= 0 (PHYSICS.md §2.5), N. */
-  double
+  inline double
   envelope_tension(const BondMaterial &material, const BondGeometry &geometry, const double opening);
 
   /** Recoverable elastic energy stored in a bond, J (normal, shear, bending, twist):
@@ -155,3 +155,6 @@ namespace DEM
                 const BondState<dim> & state,
                 const Vector<dim> &    normal);
 } // namespace DEM
+
+// the per-step functions are defined inline (the force loop calls them once per bond per step)
+#include <dem/bond_law_inline.h>

@@ -48,7 +48,7 @@ namespace DEM
       return v;
     }
 
-    inline Vector<3>
+    DEM_ALWAYS_INLINE Vector<3>
     spin_about_normal(const Vector<3> &v, const Vector<3> &n, const double angle)
     {
       if (angle == 0.)
@@ -140,7 +140,7 @@ namespace DEM
    * (a saved and reloaded packing, a resumed run) leaves the history bit for bit.
    */
   template <int dim>
-  inline Vector<dim>
+  DEM_ALWAYS_INLINE Vector<dim>
   rotate_into_plane(const Vector<dim> &v, const Vector<dim> &normal, const double spin_angle)
   {
     const double old_norm2 = v.norm_square();
@@ -183,7 +183,7 @@ namespace DEM
    * @param[in,out] state shear history, assumed already rotated into the current plane
    */
   template <int dim>
-  inline PointContactResponse<dim>
+  DEM_ALWAYS_INLINE PointContactResponse<dim>
   evaluate_point_contact(const ContactStiffness &stiffness,
                          const double            friction,
                          const double            gap,

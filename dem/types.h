@@ -15,6 +15,14 @@
 #include <cmath>
 #include <cstdint>
 
+/** Inline, and inlined even where the compiler's size heuristics would make a
+ *  call: for the per-pair and per-bond functions of the force loop (issue 16). */
+#if defined(__GNUC__)
+#  define DEM_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#  define DEM_ALWAYS_INLINE inline
+#endif
+
 namespace DEM
 {
   template <int dim>

@@ -107,11 +107,18 @@ namespace
         else
           {
             const auto t0 = std::chrono::steady_clock::now();
-            generate_packing<dim>(p, a);
-            std::fprintf(stderr, "genesis of %zu spheres: %.1f s, written to %s\n", a.particles.size(),
-                         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-                         packing_file.c_str());
-            export_packing_text<dim>(packing_file, a.particles);
+            {
+              // a genesis assembly of its own: the one that runs must not keep the
+              // genesis's step count, neighbour list and contact history (with them
+              // the first run after a genesis ended in another state than the later
+              // ones, which read the file)
+              BondedAssembly<dim> genesis(s, {m});
+              generate_packing<dim>(p, genesis);
+              std::fprintf(stderr, "genesis of %zu spheres: %.1f s, written to %s\n", genesis.particles.size(),
+                           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                           packing_file.c_str());
+              export_packing_text<dim>(packing_file, genesis.particles);
+            }
             // read back, so that the first run starts from the same state as the later ones
             import_packing_text<dim>(packing_file, m.density, s.thickness, a.particles);
           }
