@@ -131,7 +131,7 @@ namespace DEM
         {
           const std::uint32_t  a = neighbors_.pairs()[k].first, b = neighbors_.pairs()[k].second;
           const std::uint32_t *route = contact_route ? contact_route + k : nullptr;
-          const Vector<dim>    dx    = x[b] - x[a];
+          const Vector<dim>    dx    = difference(x[b], x[a]);
           const double         rsum  = r[a] + r[b];
           const double         d2    = dx.norm_square();
           auto &               st    = contact_state_[k];
@@ -207,7 +207,7 @@ namespace DEM
               continue;
             }
           const std::uint32_t a = bd.a, b = bd.b;
-          const Vector<dim>   dx      = x[b] - x[a];
+          const Vector<dim>   dx      = difference(x[b], x[a]);
           const double        d       = dx.norm();
           const Vector<dim>   nrm     = dx / d;
           const double        gap     = d - r[a] - r[b];

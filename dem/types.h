@@ -48,6 +48,19 @@ namespace DEM
   template <int dim>
   using AngularVector = typename internal::AngularTraits<dim>::type;
 
+  /** p - q, component by component.  The same arithmetic as deal.II's operator-, which copies
+   *  p into a temporary on the stack and GCC then reloads it with loads that straddle the
+   *  copy's stores (a failed store-to-load forwarding: 7 % of the bond loop, issue 16). */
+  template <int dim>
+  DEM_ALWAYS_INLINE Vector<dim>
+  difference(const Vector<dim> &p, const Vector<dim> &q)
+  {
+    Vector<dim> r;
+    for (unsigned int i = 0; i < dim; ++i)
+      r[i] = p[i] - q[i];
+    return r;
+  }
+
   /** @name Cross products that hide the 2D/3D difference. */
   //@{
   /** z component of a x b for in-plane vectors. */
